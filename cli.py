@@ -1,0 +1,55 @@
+"""The `alpha69` command line: one entry point whose subcommands come from the subpackages.
+
+Each module in ``_COMMAND_MODULES`` defines ``register(subparsers)``, adding its subcommands with
+``parser.set_defaults(func=handler)``; a handler takes the parsed arguments and returns an exit
+status. A :class:`alpha69.errors.UserError` becomes one line on stderr and exit status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from alpha69 import __version__
+from alpha69.errors import UserError
+
+_COMMAND_MODULES = [
+    "alpha69.asm.commands",      # asm, disasm
+    "alpha69.isa.commands",      # exec, docs
+    "alpha69.sim.commands",      # fly, reproduce
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="alpha69",
+        description="Cycle-accurate simulator of the 1969 angle-of-attack computers "
+                    "(AFFDL-TR-69-93).")
+    parser.add_argument("--version", action="version", version=f"alpha69 {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in _COMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:
+                raise
+            continue
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except UserError as exc:
+        print(f"alpha69: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("alpha69: interrupted", file=sys.stderr)
+        return 130
