@@ -28,8 +28,8 @@ from typing import Callable, Iterable, Sequence
 
 from . import fixed
 from .tables import (BIT_TIMES, EXTENDED, FIELDS, FRAME_CLOCKS, INDEX_ADDR, INSTR_BITS, ORDERS,
-                     RESTART_PC, ROM_WORDS, SCRATCH_WORDS, WORD_BITS, Order, OperandKind, Phase,
-                     phases)
+                     RESTART_PC, ROM_WORDS, SCRATCH_WORDS, WORD_BITS, Order, Phase,
+                     format_instruction, phases)
 
 MASK = fixed.MASK
 SIGN = fixed.SIGN
@@ -59,6 +59,14 @@ class TraceRecord:
     mq: int                   # M-Q register afterwards
     x: int                    # index register (scratchpad word 0) afterwards
     write: tuple[int, int] | None   # scratchpad write (address, word) it made, if any
+
+    def line(self) -> str:
+        """One human-readable trace line (what `alpha69 exec --trace` prints)."""
+        w = "" if self.write is None else f" M[{self.write[0]}]<-{self.write[1]:04x}"
+        tag = "" if self.kind == "retire" else "  <interrupted>"
+        return (f"{self.clock:>9} +{self.clocks:<3} {self.pc:03o}  {self.word:04o}  "
+                f"{format_instruction(self.word, self.ext):<16} A={self.a:04x} MQ={self.mq:04x} "
+                f"X={self.x:04x}{w}{tag}")
 
     def key(self) -> tuple:
         return (self.kind, self.clock, self.clocks, self.pc, self.word, self.ext, self.a, self.mq,

@@ -231,3 +231,16 @@ def decode(word: int) -> Decoded:
 assert clocks(encode(Order.ADD, 1)) == 32
 assert clocks(encode(Order.MUL, 1)) == 288
 assert clocks(encode(Order.DIV, 1)) == 576
+
+
+def format_instruction(word: int, ext: int | None = None) -> str:
+    """A one-line assembler rendering of an instruction (numeric operands), for traces."""
+    d = decode(word)
+    if d.info is None:
+        return f".word 0o{word:04o}"
+    suffix = ",X" if d.index else ""
+    if is_extended(word):
+        operand = "@?" if ext is None else f"@0o{ext:03o}"
+    else:
+        operand = str(d.address)
+    return f"{d.info.mnemonic} {operand}{suffix}"

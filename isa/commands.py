@@ -1,0 +1,125 @@
+"""CLI subcommands of the machine itself: `exec` (run a ROM image) and `docs` (regenerate the
+generated tables of the docs)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from alpha69.errors import UserError
+
+from . import fixed
+from .tables import FRAME_CLOCKS, INDEX_ADDR, SCRATCH_WORDS
+
+ENGINES = ("golden", "amaranth", "verilator")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("exec", help="run a ROM image on the golden model or the RTL",
+                       description="Run a ROM image ($readmemh hex, as `alpha69 asm` writes it) "
+                                   "from reset and print the final state.")
+    p.add_argument("rom", help="ROM image (.hex)")
+    lim = p.add_mutually_exclusive_group()
+    lim.add_argument("--clocks", type=int, help="clocks to run (default: one 20 ms frame)")
+    lim.add_argument("--frames", type=int, help="20 ms frames to run")
+    lim.add_argument("--instructions", type=int, help="instructions to retire")
+    p.add_argument("--engine", choices=ENGINES, default="golden")
+    p.add_argument("--trace", action="store_true", help="print every retired instruction")
+    p.add_argument("--set", action="append", default=[], metavar="WORD=VALUE",
+                   help="initial scratchpad word (address or symbol) = integer; repeatable")
+    p.add_argument("--vcd", help="write a waveform (RTL engines only)")
+    p.set_defaults(func=cmd_exec)
+
+    p = sub.add_parser("docs", help="regenerate the generated tables in docs/")
+    p.add_argument("--root", default=".", help="repository root (default: current directory)")
+    p.set_defaults(func=cmd_docs)
+
+
+def _initial_scratch(image, settings: list[str]) -> list[int]:
+    scratch = [0] * SCRATCH_WORDS
+    symbols = {n: s for n, s in image.symbols.items() if s.kind == "scratch"}
+    for item in settings:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise UserError(f"--set {item!r}: expected WORD=VALUE")
+        try:
+            addr = int(name, 0)
+        except ValueError:
+            if name not in symbols:
+                raise UserError(f"--set {item!r}: no scratchpad symbol {name!r} in the image")
+            addr = int(symbols[name].value)
+        try:
+            v = int(value, 0)
+        except ValueError:
+            raise UserError(f"--set {item!r}: {value!r} is not an integer")
+        if not 0 <= addr < SCRATCH_WORDS:
+            raise UserError(f"--set {item!r}: address {addr} is not a scratchpad word (0..30)")
+        if not fixed.MIN <= v <= fixed.MASK:
+            raise UserError(f"--set {item!r}: {v} does not fit in a 16-bit word")
+        scratch[addr] = v & fixed.MASK
+    return scratch
+
+
+def _run(engine: str, rom, scratch, limits: dict, vcd: str | None):
+    if engine == "golden" and vcd is None:
+        from .golden import Machine
+        m = Machine(rom, scratch)
+        trace = m.run(**limits)
+        return trace, m.state()
+    if engine == "golden":
+        raise UserError("--vcd needs an RTL engine (--engine amaranth or verilator)")
+    try:
+        from alpha69.sim.engines import get_engine
+    except ImportError as exc:
+        raise UserError(f"engine {engine!r} is not available: {exc}")
+    result = get_engine(engine).run(rom, scratch, vcd=vcd, **limits)
+    return result.trace, result.state
+
+
+def cmd_exec(args: argparse.Namespace) -> int:
+    from alpha69.asm.hexfile import read_hex
+    image = read_hex(args.rom)
+    scratch = _initial_scratch(image, args.set)
+    if args.clocks is not None and args.clocks < 0 or args.frames is not None and args.frames < 0 \
+            or args.instructions is not None and args.instructions < 0:
+        raise UserError("run limits must not be negative")
+    limits = {"clocks": args.clocks, "frames": args.frames, "instructions": args.instructions}
+    limits = {k: v for k, v in limits.items() if v is not None} or {"clocks": FRAME_CLOCKS}
+    trace, state = _run(args.engine, image.rom, scratch, limits, args.vcd)
+    if args.trace:
+        print("    clock +clk  pc  word  instruction      registers afterwards")
+        for rec in trace:
+            print(rec.line())
+    print(format_state(state, image, len([r for r in trace if r.kind == "retire"])))
+    return 0
+
+
+def format_state(state: dict, image=None, retired: int | None = None) -> str:
+    names = {}
+    if image is not None:
+        for n, s in image.symbols.items():
+            if s.kind == "scratch":
+                names.setdefault(int(s.value), n)
+    names.setdefault(INDEX_ADDR, "INDEX")
+    a, mq = state["a"], state["mq"]
+    lines = [f"clock {state['clock']} ({state['clock'] / 2000:.3f} ms)"
+             + (f", {retired} instructions retired" if retired is not None else ""),
+             f"PC  {state['pc']:03o} (octal)",
+             f"A   {a:04x}  {fixed.signed(a):>6}  {fixed.from_fixed(a, 15):+.6f} (Q15)",
+             f"MQ  {mq:04x}  {fixed.signed(mq):>6}",
+             "scratchpad (nonzero words):"]
+    for addr, w in enumerate(state["mem"]):
+        if w or addr == INDEX_ADDR:
+            label = names.get(addr, "")
+            lines.append(f"  {addr:>2} {label:<10} {w:04x}  {fixed.signed(w):>6}  "
+                         f"{fixed.from_fixed(w, 15):+.6f}")
+    return "\n".join(lines)
+
+
+def cmd_docs(args: argparse.Namespace) -> int:
+    from .docgen import update
+    path = Path(args.root) / "docs" / "isa.md"
+    if not path.exists():
+        raise UserError(f"{path}: no such file (run from the repository root or give --root)")
+    print(f"{path}: {'updated' if update(path) else 'up to date'}")
+    return 0
