@@ -30,6 +30,16 @@ def register(sub) -> None:
     p.add_argument("--vcd", help="write a waveform (RTL engines only)")
     p.set_defaults(func=cmd_exec)
 
+    p = sub.add_parser("demo", help="assemble and run the embedded example program",
+                       description="Assemble an example from firmware/examples (default "
+                                   "poly.s), print its listing, run it for one 20 ms frame on "
+                                   "the golden model and print the final state and clocks.")
+    p.add_argument("--example", default="poly.s", help="example file name (default poly.s)")
+    p.add_argument("--engine", choices=ENGINES, default="golden")
+    p.add_argument("--set", action="append", default=None, metavar="WORD=VALUE",
+                   help="initial scratchpad word (default for poly.s: ALPHA=0.5 in Q15)")
+    p.set_defaults(func=cmd_demo)
+
     p = sub.add_parser("docs", help="regenerate the generated tables in docs/")
     p.add_argument("--root", default=".", help="repository root (default: current directory)")
     p.set_defaults(func=cmd_docs)
@@ -123,3 +133,36 @@ def cmd_docs(args: argparse.Namespace) -> int:
         raise UserError(f"{path}: no such file (run from the repository root or give --root)")
     print(f"{path}: {'updated' if update(path) else 'up to date'}")
     return 0
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from alpha69 import firmware
+    from alpha69.asm.assembler import assemble_file
+    from alpha69.asm.listing import listing
+    try:
+        path = firmware.source(f"examples/{args.example}")
+    except FileNotFoundError as exc:
+        names = ", ".join(p.name for p in firmware.examples())
+        raise UserError(f"{exc}; examples: {names}")
+    image = assemble_file(path)
+    print(listing(image))
+    print(image.usage())
+    settings = args.set if args.set is not None else (
+        ["ALPHA=16384"] if args.example == "poly.s" else [])
+    scratch = _initial_scratch(image, settings)
+    trace, state = _run(args.engine, image.rom, scratch, {"frames": 1}, None)
+    retired = [r for r in trace if r.kind == "retire"]
+    busy = next((r.clock for r in retired if _is_idle(r)), None)
+    print()
+    print(format_state(state, image, len(retired)))
+    if busy is not None:
+        print(f"work done by clock {busy} ({busy / 2000:.3f} ms of the 20 ms frame), "
+              "then the idle loop")
+    return 0
+
+
+def _is_idle(rec) -> bool:
+    """A jump to itself: the idle loop that waits for the real-time interrupt."""
+    from .tables import Order, decode, is_extended
+    d = decode(rec.word)
+    return d.order == Order.JMP and is_extended(rec.word) and rec.ext == rec.pc and not d.index
