@@ -83,7 +83,7 @@ class _Assembler:
         self.stmts: list[_Stmt] = []
         self.lines: list[SourceLine] = []
         self.defs: dict[str, _Def] = {"INDEX": _Def("scratch", None, None, None)}
-        self.order: list[str] = []                   # definition order (for equ evaluation)
+        self.order: list[str] = ["INDEX"]            # definition order (for equ evaluation)
         self.label_val: dict[str, int] = {}
         self.scratch_addr: dict[str, int] = {"INDEX": INDEX_ADDR}
         self.scratch_words: dict[str, int] = {"INDEX": 1}
@@ -122,6 +122,8 @@ class _Assembler:
             raise err(f"include cycle: {name!r} is already being included")
         if len(stack) >= MAX_INCLUDE_DEPTH:
             raise err(f"includes nested more than {MAX_INCLUDE_DEPTH} deep")
+        if os.path.exists(path) and not os.path.isfile(path):
+            raise err(f"cannot read include file {name!r}: not a regular file")
         try:
             with open(path, "rb") as f:
                 data = f.read()
@@ -301,11 +303,10 @@ class _Assembler:
     def allocate_scratch(self) -> None:
         owner: dict[int, str] = {INDEX_ADDR: "INDEX"}
         pinned = [n for n in self.order if self.defs[n].kind == "scratch"
-                  and self.defs[n].io != "var"]
+                  and self.defs[n].io not in ("var", None)]
         variables = [n for n in self.order if self.defs[n].io == "var"]
         for n in pinned:
             d = self.defs[n]
-            self.current_loc = d.loc
             a = self.integer(d.expr, d.loc, 0, SCRATCH_MAX, "scratchpad address")
             if a in owner:
                 od = self.defs[owner[a]]
@@ -337,6 +338,8 @@ class _Assembler:
 
     # --- pass 1: layout --------------------------------------------------------------------------
     def size_of(self, st: _Stmt) -> int:
+        if st.op == ".fix":
+            return 2
         if st.op in _DATA_DIRECTIVES:
             return _DATA_DIRECTIVES[st.op] * len(st.args)
         info = st.info
@@ -348,6 +351,9 @@ class _Assembler:
             if kind == "rom":
                 raise self.err(st, e, f"{st.op} takes a shift count 0-{COUNT_MAX}, "
                                       f"not a ROM address")
+            if kind == "scratch":
+                raise self.err(st, e, f"{st.op} takes a shift count 0-{COUNT_MAX}, not a "
+                                      f"scratchpad word (the count is the address field itself)")
             return 1
         if info.operand == OperandKind.STORE and kind == "rom":
             raise self.err(st, e, "STORE into ROM: the program memory is read-only")
@@ -360,6 +366,7 @@ class _Assembler:
     def layout(self) -> None:
         pc = 0
         for st in self.stmts:
+            self.current = st
             for name, _ in st.labels:
                 self.label_val[name] = pc
             if st.op == ".org":

@@ -1,0 +1,60 @@
+"""CLI subcommands: ``alpha69 asm`` and ``alpha69 disasm``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .assembler import assemble_file
+from .disasm import disassemble
+from .hexfile import read_hex, write_hex, write_text_atomic
+from .listing import describe_word, listing
+
+__all__ = ["register"]
+
+
+def _asm(args: argparse.Namespace) -> int:
+    image = assemble_file(args.source)
+    comments = {a: describe_word(image, a).strip() for a in range(len(image.rom))
+                if image.words[a] is not None}
+    # write the listing first: either file failing leaves no partial file behind
+    if args.listing:
+        write_text_atomic(args.listing, listing(image))
+    write_hex(image, args.output, comments)
+    print(f"{args.output}: {image.usage()}")
+    if args.verbose:
+        for note in image.notes:
+            print(note)
+    return 0
+
+
+def _disasm(args: argparse.Namespace) -> int:
+    image = read_hex(args.rom)
+    text = disassemble(image, hints=not args.no_hints, title=f"disassembled by alpha69 from "
+                                                           f"{args.rom}")
+    if args.output:
+        write_text_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("asm", help="assemble whole-number computer source into a ROM file",
+                              description="Assemble WNC source (docs/assembly.md) into a "
+                                          "$readmemh ROM file that also carries the symbols.")
+    p.add_argument("source", metavar="SOURCE", help="assembly source file (.s)")
+    p.add_argument("-o", "--output", metavar="ROM.hex", required=True, help="ROM file to write")
+    p.add_argument("--listing", metavar="FILE", help="also write a listing")
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="also print the quantization of every .fix constant")
+    p.set_defaults(func=_asm)
+
+    p = subparsers.add_parser("disasm", help="disassemble a ROM file into source",
+                              description="Disassemble a ROM file into source that reassembles "
+                                          "to the identical ROM.")
+    p.add_argument("rom", metavar="ROM.hex", help="ROM file ($readmemh format)")
+    p.add_argument("-o", "--output", metavar="FILE", help="write the source here (default stdout)")
+    p.add_argument("--no-hints", action="store_true",
+                   help="ignore the symbols and word roles the ROM file carries")
+    p.set_defaults(func=_disasm)
