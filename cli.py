@@ -18,6 +18,8 @@ _COMMAND_MODULES = [
     "alpha69.asm.commands",      # asm, disasm
     "alpha69.isa.commands",      # exec, docs
     "alpha69.sim.commands",      # fly, reproduce
+    "alpha69.sim.rtl_commands",  # verilog
+    "alpha69.sim.run_commands",  # run, fit, timing, accuracy
 ]
 
 

@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim.channels import CHANNELS, G, FlightRecord
+from alpha69.sim.channels import CHANNELS, FlightRecord
 
 __all__ = [
     "SensorSpec", "SensorConfig", "DATA_DIR", "DEFAULT_CONFIG", "ONE_PERCENT_CONFIG",
@@ -330,6 +330,9 @@ def measure(record: FlightRecord, config: SensorConfig | None = None, seed: int 
     data = {k: np.asarray(v, dtype=float) for k, v in record.data.items()}
     t = data["t"]
     sensed = dict(data)
+    if "beta_vane" not in data and "beta" in data:
+        data["beta_vane"] = data["beta"]       # the vane senses the air-mass side-slip
+        sensed["beta_vane"] = data["beta"]
     sensed.update(_accel_at_sensor(data, config))
     # continuous-time dynamics at the simulation step, before sampling
     for name in SENSOR_CHANNELS:

@@ -65,6 +65,8 @@ def _meta_lines(meta: dict, prefix: str = "") -> list[str]:
         k = f"{prefix}{key}"
         if isinstance(value, dict):
             lines += _meta_lines(value, k + ".")
+        elif isinstance(value, (np.ndarray, list, tuple)):
+            continue            # time histories (e.g. meta["extra"]) are not metadata lines
         else:
             text = str(value).replace("\n", " ")
             lines.append(f"# {k}: {text}")

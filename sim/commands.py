@@ -1,0 +1,109 @@
+"""The simulation's subcommands: ``alpha69 fly`` (a flight to a sensor-trace CSV) and
+``alpha69 reproduce`` (the report's tables side by side with ours, docs/reproduction.md).
+
+``fly`` runs helper modules in this order: sim.flight.fly (6-DOF truth, report Appendix and
+Section IV.3.1 maneuvers, Section III.3 turbulence) -> sim.sensors.measure (Section IV sensor
+errors, A/D words) -> sim.trace.write_trace (docs/trace-format.md). Bad options are a
+:class:`UserError` (one line, exit status 1), never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from alpha69.errors import UserError
+
+
+def _fc(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"flight condition must be a number, got '{text}'")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "fly", help="fly a maneuver and write the sensor trace (CSV)",
+        description="Simulate a flight of the Appendix aircraft at a Table IV flight condition, "
+                    "measure it with the sensor models and write the A/D samples as a "
+                    "sensor-trace CSV (docs/trace-format.md).")
+    p.add_argument("--fc", type=_fc, required=True, help="flight condition (1, 3, 7, 8, 10, 11)")
+    p.add_argument("--maneuver", default="steady", help="maneuver (default: steady)")
+    p.add_argument("--turbulence", default="none", help="turbulence level (default: none)")
+    p.add_argument("--seconds", type=float, default=10.0, help="flight time (default: 10)")
+    p.add_argument("--seed", type=int, default=0, help="seed of pilot, turbulence and noise")
+    p.add_argument("--sensor-errors", metavar="FILE", default=None,
+                   help="sensor error file (TOML; default: sim/data/sensors_default.toml)")
+    p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
+    p.add_argument("--plot", metavar="FILE.png", default=None,
+                   help="also plot the aircraft response (PNG)")
+    p.set_defaults(func=_fly)
+
+    r = subparsers.add_parser(
+        "reproduce", help="reproduce the report's tables and write docs/reproduction.md",
+        description="Run Table I, eq. (57), the turbulence table, the side-slip approximation "
+                    "errors and the Method III checks; write the side-by-side Markdown.")
+    r.add_argument("--plots", metavar="DIR", default=None,
+                   help="write Figures 11-18-style PNG plots to DIR")
+    r.add_argument("--output", metavar="FILE", default="docs/reproduction.md",
+                   help="Markdown to write (default: docs/reproduction.md)")
+    r.set_defaults(func=_reproduce)
+
+
+def _check_choices(args) -> None:
+    from alpha69.sim.aircraft import default_aircraft
+    from alpha69.sim.maneuvers import MANEUVERS
+    from alpha69.sim.turbulence import INTENSITY_FPS
+    fcs = sorted(default_aircraft().flight_conditions)
+    if args.fc not in fcs:
+        raise UserError(f"unknown flight condition {args.fc} (choose from "
+                        f"{', '.join(map(str, fcs))})")
+    if args.maneuver not in MANEUVERS:
+        raise UserError(f"unknown maneuver '{args.maneuver}' (choose from "
+                        f"{', '.join(MANEUVERS)})")
+    if args.turbulence not in INTENSITY_FPS:
+        raise UserError(f"unknown turbulence '{args.turbulence}' (choose from "
+                        f"{', '.join(INTENSITY_FPS)})")
+    if not (args.seconds > 0) or args.seconds > 3600:
+        raise UserError(f"--seconds must be in (0, 3600], got {args.seconds}")
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UserError(f"--plot must name a .png file, got '{args.plot}'")
+
+
+def _fly(args) -> int:
+    from alpha69.sim import sensors, trace
+    from alpha69.sim.flight import fly
+    _check_choices(args)
+    out = Path(args.output)
+    if out.is_dir():
+        raise UserError("output is a directory", file=str(out))
+    if not out.parent.exists():
+        raise UserError("output directory does not exist", file=str(out))
+    config = sensors.load_sensor_config(args.sensor_errors)   # before the flight: fail fast
+    try:
+        rec = fly(args.fc, maneuver=args.maneuver, seconds=args.seconds,
+                  turbulence=args.turbulence, seed=args.seed)
+    except RuntimeError as exc:      # the maneuver left the envelope: the user's choice of inputs
+        raise UserError(str(exc)) from None
+    measured = sensors.measure(rec, config, seed=args.seed)
+    measured.meta.pop("extra", None)
+    trace.write_trace(measured, out)
+    print(f"wrote {out} ({len(measured)} samples, FC-{args.fc} {args.maneuver}, "
+          f"turbulence {args.turbulence}, sensors {config.source})")
+    if args.plot:
+        from alpha69.sim.reproduce import plot_response
+        plot_response(rec, f"FC-{args.fc} {args.maneuver}, turbulence {args.turbulence}",
+                      Path(args.plot))
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _reproduce(args) -> int:
+    from alpha69.sim.reproduce import run
+    out = Path(args.output)
+    if out.is_dir():
+        raise UserError("output is a directory", file=str(out))
+    run(output=out, plots=args.plots, progress=True)
+    print(f"wrote {out}" + (f" and plots in {args.plots}" if args.plots else ""))
+    return 0

@@ -1,0 +1,222 @@
+"""CLI subcommands of the alpha program: `run` (the main job), `fit`, `timing`, `accuracy`."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from alpha69.errors import UserError
+
+from . import run as runmod
+
+
+def register(sub) -> None:
+    p = sub.add_parser("run", help="the main job: the alpha program flying the Appendix aircraft",
+                       description="Fly the aircraft, feed every 20 ms frame's sensor words to the "
+                                   "simulated whole-number computer running firmware/alpha.s, and "
+                                   "compare its alpha with true alpha and with the float twin.")
+    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator")
+    p.add_argument("--fc", type=int, help="one flight condition (1, 3, 7, 8, 10, 11)")
+    p.add_argument("--maneuver", help="with --fc: the maneuver (default: steady)")
+    p.add_argument("--seconds", type=float, help="seconds per segment (default: per segment)")
+    p.add_argument("--turbulence", default="none", help="none, slight, moderate, heavy, very-heavy")
+    p.add_argument("--sensor-errors", help="sensor configuration TOML (default: perfect sensors)")
+    p.add_argument("--input", help="a sensor-trace CSV to use instead of the built-in flight")
+    p.add_argument("--aircraft", help="an aircraft TOML: refit C_z and rebuild the firmware")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--vcd", help="waveform of a frame window (RTL engines), see --vcd-frames")
+    p.add_argument("--vcd-frames", default="0:1", help="frame window for --vcd, e.g. 10:12")
+    p.add_argument("-o", "--output", default="build/run", help="output folder (CSV, plot)")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("fit", help="fit C_z(alpha, Mach) and thrust for the firmware",
+                       description="Fit the alpha program's C_z and thrust polynomials to an "
+                                   "aircraft file and write the assembler include.")
+    p.add_argument("aircraft", nargs="?", help="aircraft TOML (default: the Appendix aircraft)")
+    p.add_argument("-o", "--output", default=None,
+                   help="include file to write (default: firmware/generated/appendix.inc)")
+    p.set_defaults(func=cmd_fit)
+
+
+# --- run ---------------------------------------------------------------------------------------
+
+def _segments(args):
+    if args.input:
+        from alpha69.sim.trace import read_trace
+        rec = runmod.frame_samples(read_trace(args.input))
+        return [(None, Path(args.input).name, rec)]
+    if args.maneuver and args.fc is None:
+        raise UserError("--maneuver needs --fc")
+    if args.fc is not None:
+        specs = [(args.fc, args.maneuver or "steady", args.seconds or 8.0)]
+    else:
+        specs = [(fc, m, args.seconds or s) for fc, m, s in runmod.DEFAULT_SEGMENTS]
+    return specs
+
+
+def _engine(name):
+    from alpha69.sim.engines import get_engine
+    return get_engine(name)
+
+
+def _vcd_window(text):
+    try:
+        a, b = (int(x) for x in text.split(":"))
+    except ValueError:
+        raise UserError(f"--vcd-frames {text!r}: expected FIRST:LAST, e.g. 10:12")
+    if not 0 <= a < b:
+        raise UserError(f"--vcd-frames {text!r}: need 0 <= FIRST < LAST")
+    return a * runmod.FRAME_CLOCKS, b * runmod.FRAME_CLOCKS
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import Progress
+    from alpha69.firmware.interface import build
+    from alpha69.sim.aircraft import load_aircraft
+    console = Console()
+    aircraft = load_aircraft(args.aircraft) if args.aircraft else None
+    prog, report = build(args.aircraft)
+    console.print(f"alpha program: {prog.image.usage()}")
+    if report:
+        console.print(f"C_z fit for {args.aircraft}: alpha error rms "
+                      f"{report['alpha_error_deg_rms']:.3f} deg, max "
+                      f"{report['alpha_error_deg_max']:.3f} deg")
+    engine = _engine(args.engine)
+    specs = _segments(args)
+    window = _vcd_window(args.vcd_frames) if args.vcd else None
+    segs = []
+    with Progress(console=console, transient=True) as bar:
+        task = bar.add_task("flying", total=len(specs) * 2)
+        for spec in specs:
+            if len(spec) == 3 and isinstance(spec[2], runmod.FlightRecord):
+                fc, name, rec = spec
+            else:
+                fc, name, secs = spec
+                bar.update(task, description=f"flying FC-{fc} {name}")
+                rec = runmod.fly_segment(fc, name, secs, args.turbulence, args.sensor_errors,
+                                         args.seed, aircraft)
+            bar.advance(task)
+            seg = runmod.Segment(fc, name, rec, prog.input_words(rec))
+            bar.update(task, description=f"{args.engine}: {seg.label}, {len(rec)} frames")
+            vcd = args.vcd if (args.vcd and not segs) else None
+            runmod.run_segment(prog, seg, engine, vcd=vcd, vcd_window=window)
+            bar.advance(task)
+            segs.append(seg)
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    _write_csv(segs, out / "frames.csv")
+    _plot(segs, out / "alpha.png")
+    console.print(summary_table(segs, args.engine))
+    console.print(f"wrote {out / 'frames.csv'} and {out / 'alpha.png'}")
+    return 0
+
+
+def summary_table(segs, engine):
+    from rich.table import Table
+    t = Table(title=f"alpha on the whole-number computer ({engine} engine), errors in degrees "
+                    f"after the first {runmod.SETTLE_S} s")
+    for col in ("segment", "frames", "vs true: rms", "peak", "vs float twin: rms", "peak",
+                "clocks/frame: worst", "mean", "frame margin"):
+        t.add_column(col, justify="right")
+    worst_all = 0
+    for seg in segs:
+        e = runmod.segment_errors(seg)
+        vt = e.get("vs_true", (float("nan"),) * 2)
+        worst = e["busy_max"]
+        worst_all = max(worst_all, worst or 0)
+        margin = f"{100 * (1 - worst / runmod.FRAME_CLOCKS):.0f}%" if worst else "overrun"
+        t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f}", f"{vt[1]:.3f}",
+                  f"{e['vs_float'][0]:.3f}", f"{e['vs_float'][1]:.3f}",
+                  str(worst) if worst else "-", f"{e['busy_mean']:.0f}" if worst else "-", margin)
+    t.caption = (f"worst frame {worst_all} of {runmod.FRAME_CLOCKS} clocks "
+                 f"({worst_all / 2000:.2f} ms of 20 ms): "
+                 f"{runmod.FRAME_CLOCKS / max(worst_all, 1) * 50:.0f} frames/s possible")
+    return t
+
+
+def _write_csv(segs, path: Path):
+    cols = ["segment", "frame", "t_s", "alpha_true_deg", "alpha_deg", "alpha_float_deg",
+            "alpha_i_deg", "weight_lb", "az_g", "busy_clocks"]
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    with os.fdopen(fd, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        for seg in segs:
+            r = seg.record
+            for k in range(len(r)):
+                w.writerow([seg.label, k, f"{r['t'][k]:.3f}",
+                            f"{np.degrees(r['alpha'][k]):.4f}" if "alpha" in r else "",
+                            f"{np.degrees(seg.outputs['ALPHA'][k]):.4f}",
+                            f"{np.degrees(seg.float_outputs['ALPHA'][k]):.4f}",
+                            f"{np.degrees(seg.outputs['ALPHAI'][k]):.4f}",
+                            f"{seg.outputs['WT'][k]:.1f}", f"{r['az'][k] / 32.174:.4f}",
+                            seg.busy[k] if seg.busy[k] is not None else ""])
+    os.replace(tmp, path)
+
+
+def _plot(segs, path: Path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    n = len(segs)
+    fig, axes = plt.subplots(4, n, figsize=(3.2 * n + 1, 9), squeeze=False, sharex="col")
+    for j, seg in enumerate(segs):
+        r, o = seg.record, seg.outputs
+        t = r["t"]
+        ax = axes[0][j]
+        if "alpha" in r:
+            ax.plot(t, np.degrees(r["alpha"]), "k", lw=1.2, label="true")
+        ax.plot(t, np.degrees(o["ALPHA"]), "C0", lw=0.9, label="WNC (Method III)")
+        ax.plot(t, np.degrees(o["ALPHAI"]), "C1", lw=0.7, label="WNC alpha_i (Method II)")
+        ax.set_title(seg.label, fontsize=9)
+        ax = axes[1][j]
+        if "alpha" in r:
+            ax.plot(t, np.degrees(o["ALPHA"] - r["alpha"]), "C0", lw=0.8, label="WNC - true")
+        ax.plot(t, np.degrees(o["ALPHA"] - seg.float_outputs["ALPHA"]), "C3", lw=0.8,
+                label="WNC - float twin")
+        ax.axhline(0.2, color="grey", ls=":", lw=0.7)
+        ax.axhline(-0.2, color="grey", ls=":", lw=0.7)
+        axes[2][j].plot(t, r["az"] / 32.174, "C2", lw=0.8)
+        axes[3][j].plot(t, o["WT"], "C4", lw=0.8, label="estimate")
+        if "mass" in r:
+            axes[3][j].plot(t, r["mass"] * 32.174, "k:", lw=0.8, label="true")
+        axes[3][j].set_xlabel("t (s)")
+    for i, lab in enumerate(("alpha (deg)", "alpha error (deg)", "Az (g)", "weight (lb)")):
+        axes[i][0].set_ylabel(lab)
+    axes[0][0].legend(fontsize=7)
+    axes[1][0].legend(fontsize=7)
+    axes[3][0].legend(fontsize=7)
+    fig.tight_layout()
+    tmp = path.with_suffix(".tmp.png")
+    fig.savefig(tmp, dpi=90)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+# --- fit ---------------------------------------------------------------------------------------
+
+def cmd_fit(args: argparse.Namespace) -> int:
+    from alpha69 import firmware
+    from alpha69.firmware.fit import fit, write_include
+    from alpha69.sim.aero import AeroModel
+    from alpha69.sim.aircraft import load_aircraft
+    ac = load_aircraft(args.aircraft)
+    f = fit(AeroModel(ac))
+    out = Path(args.output) if args.output else firmware.ROOT / "generated" / "appendix.inc"
+    write_include(f, out, args.aircraft or "(Appendix aircraft)")
+    r = f.report
+    print(f"{out}: C_z(alpha, Mach) fit over Mach {f.mach_range[0]:.3f}..{f.mach_range[1]:.3f}: "
+          f"alpha error rms {r['alpha_error_deg_rms']:.3f} deg, max "
+          f"{r['alpha_error_deg_max']:.3f} deg")
+    for fc, (mx, rms) in sorted(r["per_fc"].items()):
+        print(f"  near FC-{fc}: rms {rms:.3f} deg, max {mx:.3f} deg")
+    print(f"  thrust polynomial: max Z-thrust error {r['zt_error_lb_max']:.0f} lb over the "
+          "flight conditions (throttle only, V.1.3)")
+    return 0
