@@ -42,6 +42,7 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", default=None,
                    help="include file to write (default: firmware/generated/appendix.inc)")
     p.set_defaults(func=cmd_fit)
+    register_timing(sub)
 
 
 # --- run ---------------------------------------------------------------------------------------
@@ -220,3 +221,99 @@ def cmd_fit(args: argparse.Namespace) -> int:
     print(f"  thrust polynomial: max Z-thrust error {r['zt_error_lb_max']:.0f} lb over the "
           "flight conditions (throttle only, V.1.3)")
     return 0
+
+
+# --- timing ------------------------------------------------------------------------------------
+
+def register_timing(sub) -> None:
+    p = sub.add_parser("timing", help="the alpha program's cost against the 20 ms frame",
+                       description="Instruction times beside the report's Table II, executed "
+                                   "counts per frame beside the report's estimate (Section "
+                                   "V.4.2), the static worst-case path and the worst frame "
+                                   "observed in simulation.")
+    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator",
+                   help="engine for the observed frames (default verilator)")
+    p.add_argument("--seconds", type=float, default=2.0, help="seconds of each observed segment")
+    p.add_argument("--json", help="also write the figures as JSON to this file")
+    p.set_defaults(func=cmd_timing)
+
+
+def cmd_timing(args: argparse.Namespace) -> int:
+    from collections import Counter
+    from alpha69.firmware.interface import build
+    from alpha69.firmware.timing import REPORT_ESTIMATE, frame_counts, report
+    from alpha69.isa.golden import IOSchedule
+    from alpha69.sim.engines import get_engine
+    prog, _ = build()
+    observed = {"engine": args.engine, "segments": {}}
+    counts_all: list[Counter] = []
+    busy_all = []
+    for fc, man, _ in runmod.DEFAULT_SEGMENTS:
+        rec = runmod.fly_segment(fc, man, args.seconds, "none", None, 1, None)
+        seg = runmod.Segment(fc, man, rec, prog.input_words(rec))
+        runmod.run_segment(prog, seg, get_engine(args.engine))
+        busy = [b for b in seg.busy if b is not None]
+        observed["segments"][seg.label] = {"frames": len(seg.busy), "worst_clocks": max(busy),
+                                           "mean_clocks": float(np.mean(busy)),
+                                           "missed_idle": len(seg.busy) - len(busy)}
+        busy_all += busy
+        # executed instruction classes per frame: the golden model's trace of the same frames
+        g = get_engine("golden").run(prog.image.rom, prog.initial_scratchpad(seg.words),
+                                     frames=min(len(rec), 10),
+                                     io=IOSchedule(prog.schedule(seg.words, runmod.FRAME_CLOCKS)))
+        counts_all += frame_counts(g.trace, prog.idle)
+    observed["worst_clocks"] = max(busy_all)
+    observed["mean_clocks"] = float(np.mean(busy_all))
+    observed["frames_per_second"] = 2e6 / max(busy_all)
+    per = {k: max(c[k] for c in counts_all) for k in ("add", "multiply", "divide", "shift",
+                                                       "jump")}
+    observed["max_executed_per_frame"] = per
+    rep = report(prog.image, prog.idle, observed)
+    _print_timing(rep)
+    if args.json:
+        path = Path(args.json)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(rep, indent=2))
+        os.replace(tmp, path)
+        print(f"wrote {path}")
+    return 0
+
+
+def _print_timing(rep: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+    con = Console()
+    t = Table(title="Instruction times at 2 MHz (isa/tables.py) beside Table II")
+    for c in ("order", "class", "clocks", "us", "ROM operand", "report"):
+        t.add_column(c, justify="right")
+    rep_us = {"add": "16 us (Table II)", "multiply": "144 us (Table II)",
+              "divide": "288 us (Section 4.2)"}
+    for i in rep["instructions"]:
+        t.add_row(i["order"], i["class"], str(i["clocks"]), f"{i['us']:g}",
+                  f"{i['clocks_rom_operand']} clocks" if i["clocks_rom_operand"] else "-",
+                  rep_us.get(i["class"], "-"))
+    con.print(t)
+    wc, est, obs = rep["static_worst_case"], rep["report_estimate"], rep.get("observed", {})
+    t = Table(title="One frame of the alpha program")
+    for c in ("", "adds (LOAD/STORE/ADD/SUB)", "multiplies", "divides", "clocks", "us",
+              "frames/s"):
+        t.add_column(c, justify="right")
+    t.add_row("report estimate (4.2)", *[str(est["counts"][k]) for k in ("add", "multiply",
+                                                                         "divide")],
+              f"{est['us'] * 2:.0f}", f"{est['us']:.0f}", f"{est['frames_per_second']:.0f}")
+    t.add_row("static worst-case path", *[str(wc["counts"].get(k, 0)) for k in
+                                          ("add", "multiply", "divide")],
+              str(wc["clocks"]), f"{wc['us']:.0f}", f"{wc['frames_per_second']:.0f}")
+    if obs:
+        m = obs["max_executed_per_frame"]
+        t.add_row(f"observed ({obs['engine']}), worst frame",
+                  *[str(m[k]) for k in ("add", "multiply", "divide")],
+                  str(obs["worst_clocks"]), f"{obs['worst_clocks'] / 2:.0f}",
+                  f"{obs['frames_per_second']:.0f}")
+    con.print(t)
+    fits = "inside" if wc["fits_frame"] else "OUTSIDE"
+    con.print(f"static worst case {wc['clocks']} clocks: {fits} the 40,000-clock frame, margin "
+              f"{wc['margin_clocks']} clocks ({100 * wc['margin_clocks'] / 40000:.0f}%), "
+              f"{wc['frames_per_second']:.0f} frames/s against the report's estimate of "
+              f"{est['frames_per_second']:.0f}/s ({est['us']:.0f} us a frame).")

@@ -1,0 +1,138 @@
+"""One API for the three engines that run the whole-number computer (report Section V.4):
+
+- ``golden``: the word-time golden model ``isa.golden.Machine`` (the specification);
+- ``amaranth``: the bit-serial RTL (``rtl.wnc.WNC``) in Amaranth's own simulator (slow, small
+  cases, internals and VCD);
+- ``verilator``: the same RTL exported to Verilog and compiled with Verilator (fast).
+
+``get_engine(name).run(rom, scratch, clocks=..., instructions=..., frames=..., io=..., readout=...)``
+returns a :class:`RunResult` with identical meaning for all three: the retirement trace
+(``isa.golden.TraceRecord``), the final state (as ``Machine.state()``), the D/A words read at each
+frame end (clock 40,000 k, k >= 1, before that boundary's I/O writes) and the simulation speed.
+Every run starts from reset (clock 0, PC 0, registers and unloaded scratchpad words zero).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+from alpha69.isa.golden import IOSchedule, Machine, TraceRecord
+from alpha69.isa.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
+
+__all__ = ["RunResult", "get_engine", "ENGINES", "GoldenEngine", "stop_clock", "check_image",
+           "format_program", "first_difference"]
+
+ENGINES = ("golden", "amaranth", "verilator")
+
+
+@dataclass
+class RunResult:
+    trace: list[TraceRecord]
+    state: dict
+    frames: list[list[int]] = field(default_factory=list)
+    clocks_per_second: float = 0.0
+    engine: str = ""
+
+
+def stop_clock(clocks: int | None, frames: int | None, instructions: int | None) -> float:
+    """The clock at which a run from reset stops at the latest (the golden ``run()`` rule)."""
+    if clocks is None and instructions is None and frames is None:
+        raise ValueError("give clocks, instructions or frames")
+    stop = math.inf
+    if clocks is not None:
+        stop = clocks
+    if frames is not None:
+        stop = min(stop, frames * FRAME_CLOCKS)
+    return stop
+
+
+def check_image(rom: Sequence[int], scratch: Sequence[int] | None) -> tuple[list[int], list[int]]:
+    if len(rom) > ROM_WORDS:
+        raise ValueError(f"ROM image has {len(rom)} words, the machine has {ROM_WORDS}")
+    scratch = list(scratch or [])
+    if len(scratch) > SCRATCH_WORDS:
+        raise ValueError(f"scratchpad image has {len(scratch)} words, the machine has 31")
+    return ([w & 0x3FF for w in rom] + [0] * (ROM_WORDS - len(rom)),
+            [w & 0xFFFF for w in scratch] + [0] * (SCRATCH_WORDS - len(scratch)))
+
+
+class GoldenEngine:
+    name = "golden"
+
+    def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
+            io: IOSchedule | None = None, readout: list[int] | None = None, trace=True,
+            vcd: str | None = None, vcd_window=None) -> RunResult:
+        stop_clock(clocks, frames, instructions)
+        machine = Machine(rom, scratch)
+        got: list[list[int]] = []
+
+        def hook(k, mach):
+            if k >= 1 and readout:
+                got.append([mach.read(a) for a in readout])
+
+        t0 = time.perf_counter()
+        tr = machine.run(clocks=clocks, instructions=instructions, frames=frames, io=io,
+                         frame_hook=hook, trace=trace)
+        dt = time.perf_counter() - t0
+        return RunResult(tr, machine.state(), got, machine.clock / dt if dt > 0 else 0.0,
+                         self.name)
+
+
+def get_engine(name: str, **options):
+    """``golden``, ``amaranth`` or ``verilator`` (options: ``fault=`` for the RTL engines,
+    tests only; ``trace_build=True`` for a Verilator build that can write VCD)."""
+    if name == "golden":
+        return GoldenEngine()
+    if name == "amaranth":
+        from .amaranth_sim import AmaranthEngine
+        return AmaranthEngine(**options)
+    if name == "verilator":
+        from .verilator import VerilatorEngine
+        return VerilatorEngine(**options)
+    raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINES)}")
+
+
+def format_program(rom: Sequence[int], length: int | None = None) -> str:
+    """A listing of ``rom`` read as straight-line code from address 0 (the address word of an
+    extended form on its own line), then the other nonzero words: for failure reports."""
+    from alpha69.isa.tables import decode, is_extended
+    lines, a, n = [], 0, len(rom) if length is None else length
+    while a < n:
+        d = decode(rom[a] & 0x3FF)
+        if d.order is None:
+            lines.append(f"{a:3d}: {rom[a]:03x}    .word 0x{rom[a]:03x}   ; no-op")
+            a += 1
+            continue
+        idx = ",X" if d.index else ""
+        if is_extended(rom[a]) and a + 1 < len(rom):
+            lines.append(f"{a:3d}: {rom[a]:03x}    {d.info.mnemonic:5s} @{rom[a + 1]}{idx}"
+                         f"   ; address word {rom[a + 1]:03x}")
+            a += 2
+        else:
+            lines.append(f"{a:3d}: {rom[a]:03x}    {d.info.mnemonic:5s} {d.address}{idx}")
+            a += 1
+    rest = [f"{i}:{w:03x}" for i, w in enumerate(rom) if i >= a and w]
+    if rest:
+        lines.append("data: " + " ".join(rest))
+    return "\n".join(lines)
+
+
+def first_difference(expected: RunResult, got: RunResult) -> str | None:
+    """None when the traces, final states and frame readouts agree; else the first difference."""
+    for i, (e, g) in enumerate(zip(expected.trace, got.trace)):
+        if e != g:
+            return f"trace record {i} differs:\n  {expected.engine}: {e}\n  {got.engine}: {g}"
+    if len(expected.trace) != len(got.trace):
+        i = min(len(expected.trace), len(got.trace))
+        extra = (expected.trace + got.trace)[i] if i < len(expected.trace) else got.trace[i]
+        return (f"trace lengths differ ({len(expected.trace)} vs {len(got.trace)}); "
+                f"first extra record: {extra}")
+    if expected.state != got.state:
+        return f"final state differs:\n  {expected.engine}: {expected.state}\n  {got.engine}: " \
+               f"{got.state}"
+    if expected.frames != got.frames:
+        return f"frame readouts differ:\n  {expected.frames}\n  {got.frames}"
+    return None

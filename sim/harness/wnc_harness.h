@@ -1,0 +1,37 @@
+// C interface of the Verilator harness of the whole-number computer (report Section V.4).
+// Driven from Python by ctypes (sim/verilator.py); the C++ loop runs whole word times, applies the
+// I/O schedule, collects retirement records and frame readouts: no per-clock calls from Python.
+#pragma once
+#include <stdint.h>
+
+extern "C" {
+
+// One retired or abandoned instruction (the fields of isa.golden.TraceRecord).
+struct wnc_record {
+    uint64_t clock;       // clock at which its fetch began
+    uint32_t clocks;      // clocks it took
+    uint8_t interrupt;    // 1: abandoned by the real-time interrupt
+    uint8_t ext_valid;
+    uint8_t write_valid;
+    uint8_t write_addr;
+    uint16_t pc, word, ext, a, mq, x;
+};
+
+void *wnc_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to);
+void wnc_destroy(void *h);
+// program and scratchpad images, through the load ports (machine held)
+void wnc_load(void *h, const uint16_t *rom, int n_rom, const uint16_t *scratch, int n_scratch);
+// A/D words: applied at the first word boundary at or after their clock (sorted by clock)
+void wnc_set_io(void *h, const uint64_t *clock, const uint8_t *addr, const uint16_t *value, int n);
+// D/A words read at every frame end (clock 40,000 k, k >= 1)
+void wnc_set_readout(void *h, const uint8_t *addr, int n);
+// Run until clock >= stop or max_instr retirements (max_instr < 0: no limit). Returns 0 when done,
+// 1 when a buffer filled first (consume the buffers and call again to continue).
+int wnc_run(void *h, uint64_t stop, int64_t max_instr, int keep_trace,
+            wnc_record *rec, int rec_cap, int *n_rec,
+            uint16_t *frames, int frames_cap, int *n_frames);
+// architectural state: clock, program counter, accumulator, M-Q register, 31 scratchpad words
+void wnc_state(void *h, uint64_t *clock, uint16_t *pc, uint16_t *a, uint16_t *mq, uint16_t *mem);
+int wnc_has_trace(void);
+
+}
