@@ -4,7 +4,7 @@
 ; Every 20 ms the real-time interrupt restarts this program at address 0 (4.3.2). One frame:
 ;   1. airspeed rate by pseudo-differentiation (lead-lag, IV.4.3) and
 ;      K = Vdot/g + hdot/V, the right-hand side of Method II (eq. 33 / 70)
-;   2. the Mach polynomials c0(M), c1(M), cde(M) of the C_z model (alpha69 fit)
+;   2. the Mach polynomials c0(M), c1(M), cde(M) of the C_z model (alpha69 fit, quartic)
 ;   3. the normal-force ratio W Az/(q S) and the thrust term Z_T/(q S), Z_T from a throttle
 ;      polynomial (V.1.3)
 ;   4. unless |Az| is small (V.1.2-1.3): inertial alpha_i by Method II with the beta terms dropped
@@ -45,7 +45,7 @@
 
 ; --- state kept from frame to frame
         .reg    VP, 13          ; airspeed of the last frame (preset at power-up)
-        .var    VD              ; filtered airspeed rate                   FS 8 g
+        .var    VD              ; filtered airspeed rate / 2               FS 8 g
         .var    WL              ; weight, low part: 2^-7 lb steps, -64..63 FS 32768 lb * 2^-22
 ; --- this frame
         .var    KH              ; K/2 = (Vdot/g + hdot/V)/2                FS 8 g
@@ -64,9 +64,9 @@
         .var    ZT              ; Z thrust                                 FS 2^18 lb
 
 ; --- 1. airspeed rate and K --------------------------------------------------------------------
-start:  LOAD    VT              ; VD <- 0.92 VD + 63.6 (V - Vp): lead-lag s/(0.25 s + 1) on V
-        SUB     VP              ; (V - Vp) * 2^15 / 515 = 63.6 (V - Vp), no left shift needed
-        DIV     K_DV
+start:  LOAD    VT              ; VD <- 0.92 VD + 31.8 (V - Vp): lead-lag s/(0.25 s + 1) on V,
+        SUB     VP              ; kept at half scale; (V - Vp) * 2^15 / 1030 = 31.8 (V - Vp):
+        DIV     K_DV            ; a gain above one without a left shift
         STORE   T1
         LOAD    VD
         MUL     K_LAG
@@ -77,10 +77,7 @@ start:  LOAD    VT              ; VD <- 0.92 VD + 63.6 (V - Vp): lead-lag s/(0.2
         LOAD    HD              ; hdot / V = sin(gamma), both at FS 4096 ft/s
         DIV     VT
         SR      4               ; sin(gamma)/16: (g hdot/V in g)/2 at FS 8 g
-        STORE   T1
-        LOAD    VD
-        SR      1
-        ADD     T1
+        ADD     VD
         STORE   KH              ; K/2
 
 ; --- 2. Mach polynomials (Horner in u, index register steps the three rows) ------------------
@@ -90,7 +87,9 @@ start:  LOAD    VT              ; VD <- 0.92 VD + 63.6 (V - Vp): lead-lag s/(0.2
         STORE   U
         LOAD    K_FOUR          ; X = 4, 2, 0: rows cde, c1, c0
         STORE   INDEX
-cloop:  LOAD    CZ_M3,X
+cloop:  LOAD    CZ_M4,X
+        MUL     U
+        ADD     CZ_M3,X
         MUL     U
         ADD     CZ_M2,X
         MUL     U
@@ -147,7 +146,7 @@ qset:   STORE   INDEX           ; the numerators' shift count
         MUL     C_QS
         STORE   HZ
 
-; --- 4. Method II and the weight, unless |Az| < 0.25 g ---------------------------------------
+; --- 4. Method II and the weight, unless |Az| < 0.5 g ---------------------------------------
         LOAD    AZ
         ADD     K_AZLIM
         JN      method2
@@ -173,12 +172,8 @@ method2: LOAD   ALPHAI          ; a = alpha_i / 0.5 rad
         SR      1               ; Ax at FS 4 g -> FS 8 g
         ADD     T2
         SUB     KH              ; f/2 = (Ax cos + Az sin - K)/2        (eq. 70)
-        STORE   T2
-        LOAD    AZ              ; chord-Newton: df/dalpha ~ Az, step = 2 f/Az in a's units
-        SR      2
-        STORE   T1
-        LOAD    T2
-        DIV     T1
+        DIV     AZ              ; chord-Newton: df/dalpha ~ Az; step = 2 f/Az in a's units
+        SL      2               ; = 4 (f/2)/Az (a rotation: exact to 3 LSB for a negative step)
         STORE   T1
         LOAD    ALPHAI
         SUB     T1
@@ -209,18 +204,16 @@ method2: LOAD   ALPHAI          ; a = alpha_i / 0.5 rad
         STORE   WT
 
 ; --- 5. Method III: true alpha ----------------------------------------------------------------
-method3: LOAD   CZW             ; C_z needed = (W Az - Z_T)/(q S)
-        SUB     HZ
-        SUB     B0
-        DIV     B1              ; s(alpha) = (C_z - B0)/B1
-        STORE   T2
-        LOAD    CZ_S3           ; alpha = s - a^2 (S2 + S3 a), from last frame's alpha
-        MUL     ALPHA
+method3: LOAD   CZ_S3           ; alpha = s - a^2 (S2 + S3 a): a fixed-point step from last
+        MUL     ALPHA           ; frame's alpha (s is nearly the identity)
         ADD     CZ_S2
         MUL     ALPHA
         MUL     ALPHA
         STORE   T1
-        LOAD    T2
+        LOAD    CZW             ; C_z needed = (W Az - Z_T)/(q S)
+        SUB     HZ
+        SUB     B0
+        DIV     B1              ; s(alpha) = (C_z - B0)/B1
         SUB     T1
         STORE   ALPHA
 
@@ -228,16 +221,16 @@ method3: LOAD   CZW             ; C_z needed = (W Az - Z_T)/(q S)
 idle:   JMP     idle
 
 ; --- constants --------------------------------------------------------------------------------
-K_DV:   .int    515             ; 2^15/515 = 63.6 = (T/tau) x FS_V / (T FS_A), T = 0.02 s
+K_DV:   .int    1030            ; 2^15/1030 = 31.8 = (T/tau) x FS_V / (T FS_A) / 2, T = 0.02 s
 K_LAG:  .fix    0.92, 15        ; 1 - T/tau, tau = 0.25 s
 K_FOUR: .int    4
 K_TWO:  .int    2
 K_Q512: .fix    512.0 / 4096.0, 15
-K_AZLIM: .fix   0.25 / 8.0, 15  ; 0.25 g
+K_AZLIM: .fix   0.5 / 8.0, 15   ; 0.5 g
 K_96:   .fix    1.0 / 96.0, 15
 K_QTR:  .fix    0.25, 15
 K_HALF: .fix    0.5, 15
-K_MF:   .fix    2.0 * (0.02 / 10.0) * 128.0, 15   ; 2 k 2^7, k = T/tau, tau = 10 s
+K_MF:   .fix    2.0 * (0.02 / 60.0) * 128.0, 15   ; 2 k 2^7, k = T/tau, tau = 60 s
 
 ; --- the aircraft: C_z polynomial, thrust polynomial, wing area (generated by alpha69 fit) ---
         .include "generated/appendix.inc"

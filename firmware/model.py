@@ -32,8 +32,9 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
     c = _constants(prog.image)
     x = {n: from_words(words[n], 1.0) for n in words}      # fractions, as the program sees them
     n = len(x["AZ"])
+    degree = int(prog.image.symbols["MACH_DEGREE"].value)
     table = {j: [c[f"CZ_M{j}"], _next(prog.image, f"CZ_M{j}", 2), _next(prog.image, f"CZ_M{j}", 4)]
-             for j in range(4)}
+             for j in range(degree + 1)}
     vp = x["VT"][0]
     vd = 0.0
     w = prog.w_init / 32768.0
@@ -43,32 +44,46 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         az, ax, vt, hd = x["AZ"][k], x["AX"][k], x["VT"][k], x["HD"][k]
         ma, qb, de, df, th = x["MA"][k], x["QB"][k], x["DE"][k], x["DF"][k], x["TH"][k]
         # 1. airspeed rate and K/2
-        vd = vd * c["K_LAG"] + (vt - vp) / c["K_DV"]
+        vd = vd * c["K_LAG"] + _div(vt - vp, c["K_DV"])       # VD is kept at half scale
         vp = vt
-        kh = vd / 2 + (hd / vt) / 16
+        kh = vd + _div(hd, vt) / 16
         # 2. Mach polynomials
-        u = np.clip((ma - c["K_MC"]) / c["K_MR"], -1.0, 1.0)
-        c0, c1, cde = (((table[3][i] * u + table[2][i]) * u + table[1][i]) * u + table[0][i]
+        u = _div(ma - c["K_MC"], c["K_MR"])
+        c0, c1, cde = (_horner([table[j][i] for j in range(degree, -1, -1)], u)
                        for i in range(3))
         b0 = c0 + cde * de + c["CZ_F0"] * df
         b1 = c1 + c["CZ_F1"] * df
         # 3. W Az/(qS), Z_T/(qS)
         zt = (c["ZT_2"] * th + c["ZT_1"]) * th
-        czw = w * az / (16 * qb) * c["C_QS"]
-        hz = zt / (16 * qb) * c["C_QS"]
+        czw = _div(w * az / 16, qb) * c["C_QS"]
+        hz = _div(zt / 16, qb) * c["C_QS"]
         # 4. Method II and the weight
-        if not -0.25 / 8 <= az < 0.25 / 8:
+        if not -c["K_AZLIM"] <= az < c["K_AZLIM"]:
             a2 = ai * ai
             f2 = ax * (0.5 - a2 / 16) / 2 + az * ai * (0.25 - a2 / 96) - kh
-            ai = ai - f2 / (az / 4)
+            ai = ai - 4 * _div(f2, az)
             s = ai + ai * ai * (c["CZ_S2"] + c["CZ_S3"] * ai)
-            ratio = (b0 + b1 * s + hz) / (2 * czw)
+            ratio = _div((b0 + b1 * s + hz) / 2, czw)
             w = w + (ratio - 0.5) * w * c["K_MF"] / 128
         # 5. Method III
-        st = (czw - hz - b0) / b1
+        st = _div(czw - hz - b0, b1)
         al = st - al * al * (c["CZ_S2"] + c["CZ_S3"] * al)
         out["ALPHA"][k], out["ALPHAI"][k], out["WT"][k] = al * 0.5, ai * 0.5, w * 32768.0
     return out
+
+
+def _div(a, d):
+    """The machine's Divide saturates outside [-1, 1) (W8); the twin does the same."""
+    if d == 0 or abs(a) >= abs(d):
+        return 1.0 if (a >= 0) == (d >= 0) else -1.0
+    return a / d
+
+
+def _horner(coefs, x):
+    acc = 0.0
+    for cj in coefs:
+        acc = acc * x + cj
+    return acc
 
 
 def _next(image, label: str, offset: int) -> float:

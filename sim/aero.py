@@ -16,7 +16,7 @@ One function per force the report names:
   condition being flown (eq. 4, 7-9), C_m with our reconstructed C_m_0.
 
 C_z(alpha, Mach) and the elevator and flap terms are functions of Mach (a sensor input of
-Method III), interpolated piecewise-linearly between Table IV's Mach numbers. The moment and
+Method III), smooth monotone cubic curves through Table IV's Mach numbers (``MachCurve``). The moment and
 side-force derivatives are those of one flight condition (Table IV is a set of per-condition
 models); docs/aircraft.md explains both choices and the reconstruction.
 """
@@ -31,7 +31,7 @@ from alpha69.sim.atmosphere import RHO0, speed_of_sound
 
 
 def _interp(x: float, xs, ys) -> float:
-    """Piecewise-linear interpolation, held constant outside the breakpoints."""
+    """Piecewise-linear interpolation, held constant outside the breakpoints (drag polar)."""
     if x <= xs[0]:
         return ys[0]
     if x >= xs[-1]:
@@ -41,20 +41,64 @@ def _interp(x: float, xs, ys) -> float:
     return ys[i] + f * (ys[i + 1] - ys[i])
 
 
-def _shaped_alpha(alpha: float, a_b: float, a_s: float, a_bn: float, a_sn: float):
-    """(s, ds/dalpha): alpha in the linear range, a quadratic loss of slope beyond the breaks
-    (slope 1 at the break, 0 at the stall angle, flat beyond): a C1 stall model."""
-    if alpha > a_b:
-        if alpha >= a_s:
-            return a_b + 0.5 * (a_s - a_b), 0.0
-        x = alpha - a_b
-        return a_b + x - x * x / (2.0 * (a_s - a_b)), 1.0 - x / (a_s - a_b)
-    if alpha < a_bn:
-        if alpha <= a_sn:
-            return a_bn + 0.5 * (a_sn - a_bn), 0.0
-        x = alpha - a_bn
-        return a_bn + x - x * x / (2.0 * (a_sn - a_bn)), 1.0 - x / (a_sn - a_bn)
-    return alpha, 1.0
+class MachCurve:
+    """A smooth curve through (Mach, value) breakpoints: the monotone piecewise-cubic Hermite
+    interpolant (Fritsch-Carlson slopes, no overshoot between the flight conditions), continued
+    linearly beyond the ends. A real aircraft's coefficients are smooth in Mach; Table IV gives
+    them only at the flight conditions. Scalar evaluation in pure Python (the 6-DOF calls it at
+    every integration stage)."""
+
+    def __init__(self, xs, ys):
+        self.xs, self.ys = [float(x) for x in xs], [float(y) for y in ys]
+        n = len(self.xs)
+        if n == 1:
+            self.d = [0.0]
+            return
+        h = [self.xs[i + 1] - self.xs[i] for i in range(n - 1)]
+        dl = [(self.ys[i + 1] - self.ys[i]) / h[i] for i in range(n - 1)]
+        d = [0.0] * n
+        for i in range(1, n - 1):                 # weighted harmonic mean of the secants
+            if dl[i - 1] * dl[i] > 0:
+                w1, w2 = 2 * h[i] + h[i - 1], h[i] + 2 * h[i - 1]
+                d[i] = (w1 + w2) / (w1 / dl[i - 1] + w2 / dl[i])
+        d[0], d[-1] = self._end(h[0], h[1] if n > 2 else h[0], dl[0], dl[1] if n > 2 else dl[0]), \
+            self._end(h[-1], h[-2] if n > 2 else h[-1], dl[-1], dl[-2] if n > 2 else dl[-1])
+        self.d = d
+
+    @staticmethod
+    def _end(h0, h1, m0, m1):
+        d = ((2 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+        if d * m0 <= 0:
+            return 0.0
+        if m0 * m1 <= 0 and abs(d) > abs(3 * m0):
+            return 3 * m0
+        return d
+
+    def __call__(self, x: float) -> float:
+        xs, ys, d = self.xs, self.ys, self.d
+        if len(xs) == 1:
+            return ys[0]
+        if x <= xs[0]:
+            return ys[0] + d[0] * (x - xs[0])
+        if x >= xs[-1]:
+            return ys[-1] + d[-1] * (x - xs[-1])
+        i = min(bisect.bisect_right(xs, x) - 1, len(xs) - 2)
+        h = xs[i + 1] - xs[i]
+        t = (x - xs[i]) / h
+        t2, t3 = t * t, t * t * t
+        return ((2 * t3 - 3 * t2 + 1) * ys[i] + (t3 - 2 * t2 + t) * h * d[i]
+                + (-2 * t3 + 3 * t2) * ys[i + 1] + (t3 - t2) * h * d[i + 1])
+
+
+def _shaped_alpha(alpha: float, a_s: float, a_sn: float):
+    """(s, ds/dalpha): the lift curve's shape. s = a_c sin(alpha/a_c) with a_c = 2 a_s/pi, so
+    the slope falls smoothly as cos(alpha/a_c) from 1 at zero alpha to 0 at the stall angle a_s
+    (a_sn below zero), flat beyond: a smooth stall model (Figure 30 is illegible)."""
+    a_c = 2.0 * (a_s if alpha >= 0 else -a_sn) / math.pi
+    x = alpha / a_c
+    if abs(x) >= math.pi / 2:
+        return math.copysign(a_c, alpha), 0.0
+    return a_c * math.sin(x), math.cos(x)
 
 
 class AeroModel:
@@ -81,9 +125,11 @@ class AeroModel:
                 acc.setdefault(m, []).append(v)
             self._de_mach = sorted(acc)
             self._de_cz = [sum(acc[m]) / len(acc[m]) for m in self._de_mach]
+        self._de_curve = MachCurve(self._de_mach, self._de_cz)
         if spec.model == "reconstructed":
-            self._breaks = (spec.alpha_break, spec.alpha_stall,
-                            spec.alpha_break_neg, spec.alpha_stall_neg)
+            self._breaks = (spec.alpha_stall, spec.alpha_stall_neg)
+            self._cz0_curve = MachCurve(self._cz_mach, spec.cz0)
+            self._cza_curve = MachCurve(self._cz_mach, spec.cz_alpha)
         else:
             self._breaks = None
 
@@ -99,8 +145,8 @@ class AeroModel:
         spec = self._spec
         if spec.model == "reconstructed":
             s, ds = self._shape(alpha)
-            cz0 = _interp(mach, self._cz_mach, spec.cz0)
-            cza = _interp(mach, self._cz_mach, spec.cz_alpha)
+            cz0 = self._cz0_curve(mach)
+            cza = self._cza_curve(mach)
             return cz0 + cza * s, cza * ds
         # bilinear table, clamped
         al, ms = spec.alpha, spec.mach
@@ -126,7 +172,7 @@ class AeroModel:
 
     def cz_de(self, mach: float) -> float:
         """C_z_de (per rad) at this Mach (Table IV row "C_xβe", interpolated)."""
-        return _interp(mach, self._de_mach, self._de_cz)
+        return self._de_curve(mach)
 
     def cz_flap(self, alpha: float, df: float) -> tuple[float, float]:
         """(dC_z, d(dC_z)/dalpha) of the flaps (high-lift increment, linear in df)."""

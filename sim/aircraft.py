@@ -61,9 +61,7 @@ class CzSpec:
     # reconstructed
     cz0: tuple[float, ...] = ()
     cz_alpha: tuple[float, ...] = ()
-    alpha_break: float = 0.0
     alpha_stall: float = 0.0
-    alpha_break_neg: float = 0.0
     alpha_stall_neg: float = 0.0
     # table
     alpha: tuple[float, ...] = ()
@@ -145,9 +143,7 @@ def _cz_spec(r: _Reader) -> CzSpec:
     if model == "reconstructed":
         return CzSpec(model, mach, cz0=r.nums("cz0", len(mach)),
                       cz_alpha=r.nums("cz_alpha", len(mach)),
-                      alpha_break=r.num("alpha_break_deg") * _DEG,
                       alpha_stall=r.num("alpha_stall_deg") * _DEG,
-                      alpha_break_neg=r.num("alpha_break_neg_deg") * _DEG,
                       alpha_stall_neg=r.num("alpha_stall_neg_deg") * _DEG)
     if model == "table":
         alpha = r.nums("alpha_deg")

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim.aero import AeroModel
+from alpha69.sim.aero import AeroModel, MachCurve
 from alpha69.sim.aircraft import Aircraft, default_aircraft
 from alpha69.sim.atmosphere import density_and_sound
 from alpha69.sim.channels import G
@@ -162,9 +162,9 @@ def reconstruct(aircraft: Aircraft | None = None) -> dict:
         m = f.va / a
         cz_t, t = _trim_forces(am, f, m, rho, 0.0)
         slope = table_i_slope(f.id, ac)["de"]
-        s, _ = am._shape(f.alpha0)
-        c0 = cz_t - am.cz_de(m) * f.de0 - slope * s
-        mach.append(m), cz0.append(c0), cza.append(slope)
+        s, ds = am._shape(f.alpha0)
+        c0 = cz_t - am.cz_de(m) * f.de0 - slope / ds * s     # local slope = cz_alpha s'(alpha0)
+        mach.append(m), cz0.append(c0), cza.append(slope / ds)
         rows[f.id] = dict(mach=m, rho=rho, cz_trim=cz_t, thrust=t)
     out = {"mach": mach, "cz0": cz0, "cz_alpha": cza}
     for f in flapped:       # one flapped condition expected
@@ -172,11 +172,12 @@ def reconstruct(aircraft: Aircraft | None = None) -> dict:
         m = f.va / a
         cz_t, t = _trim_forces(am, f, m, rho, f.df)
         slope = table_i_slope(f.id, ac)["de"]
-        s, _ = am._shape(f.alpha0)
-        # clean C_z held constant below the first breakpoint (extrapolation as in the model)
-        basic0 = float(np.interp(m, mach, cz0)) + float(np.interp(m, mach, cza)) * s
+        s, ds = am._shape(f.alpha0)
+        # the clean C_z at this Mach from the same splines the model flies with
+        c0m, cam = MachCurve(mach, cz0)(m), MachCurve(mach, cza)(m)
+        basic0 = c0m + cam * s
         frac = f.df / ac.flap["df_ref"]
-        dcza = (slope - float(np.interp(m, mach, cza))) / frac
+        dcza = (slope / ds - cam) / frac
         dcz0 = (cz_t - am.cz_de(m) * f.de0 - basic0) / frac - dcza * s
         out["flap_dcz0"], out["flap_dcz_alpha"] = dcz0, dcza
         rows[f.id] = dict(mach=m, rho=rho, cz_trim=cz_t, thrust=t)
