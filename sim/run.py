@@ -57,11 +57,21 @@ def frame_samples(record: FlightRecord) -> FlightRecord:
     return FlightRecord(data, dict(record.meta))
 
 
+def sensor_config(path):
+    """The sensors' error model from ``path`` (default: perfect sensors), with their own
+    quantization switched off: the A/D conversion is the alpha program's, at the full scales it
+    declares (firmware.interface), so a word is quantized once."""
+    from dataclasses import replace
+    from alpha69.sim.sensors import SENSOR_CHANNELS, load_sensor_config
+    cfg = load_sensor_config(path)
+    return replace(cfg, specs={n: replace(cfg.spec(n), quantize=False) for n in SENSOR_CHANNELS})
+
+
 def fly_segment(fc, maneuver, seconds, turbulence, sensor_errors, seed, aircraft):
     from alpha69.sim.flight import fly
-    from alpha69.sim.sensors import load_sensor_config, measure
+    from alpha69.sim.sensors import measure
     rec = fly(fc, maneuver, seconds=seconds, turbulence=turbulence, seed=seed, aircraft=aircraft)
-    rec = measure(rec, load_sensor_config(sensor_errors), seed=seed)
+    rec = measure(rec, sensor_config(sensor_errors), seed=seed)
     return frame_samples(rec)
 
 

@@ -44,6 +44,15 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_fit)
     register_timing(sub)
 
+    p = sub.add_parser("accuracy", help="measure the alpha program against the report's targets",
+                       description="Fly every flight condition (perfect sensors, still air; "
+                                   "turbulence; 1 %% sensor errors) on the simulated machine and "
+                                   "write docs/accuracy.md.")
+    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator")
+    p.add_argument("--seconds", type=float, help="seconds per flight (default: per flight)")
+    p.add_argument("-o", "--output", default="docs/accuracy.md")
+    p.set_defaults(func=cmd_accuracy)
+
 
 # --- run ---------------------------------------------------------------------------------------
 
@@ -317,3 +326,10 @@ def _print_timing(rep: dict) -> None:
               f"{wc['margin_clocks']} clocks ({100 * wc['margin_clocks'] / 40000:.0f}%), "
               f"{wc['frames_per_second']:.0f} frames/s against the report's estimate of "
               f"{est['frames_per_second']:.0f}/s ({est['us']:.0f} us a frame).")
+
+
+def cmd_accuracy(args: argparse.Namespace) -> int:
+    from .accuracy import run
+    run(args.engine, args.output, args.seconds)
+    print(f"wrote {args.output}")
+    return 0
