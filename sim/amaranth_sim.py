@@ -6,6 +6,9 @@ The test bench is the same procedure as the C++ harness (``sim/harness/wnc_harne
 the program and scratchpad through the load ports with the machine held; then at every word
 boundary read the retirement port, the D/A words at a frame end, and apply the A/D words that are
 due (machine held one clock per word); then run one word time (16 clocks).
+
+``vcd=`` writes the whole run (``vcd_window`` is not supported here: runs are short) with the phase
+and instruction names decoded; any internal signal of the design can be added to ``traces``.
 """
 
 from __future__ import annotations

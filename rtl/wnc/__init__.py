@@ -1,1 +1,15 @@
-"""placeholder"""
+"""The whole-number computer (report Section V.4.3, Figure 29), bit-serial, in Amaranth 0.5.
+
+One component per block of Figure 29, composed by :class:`WNC` in ``top.py`` (wiring only):
+
+- control unit: ``timing.py`` (bit counter), ``sequencer.py``, ``pc.py`` (program counter),
+  ``ir.py`` (instruction register), ``index.py`` (index adder), ``rtc.py`` (real-time clock);
+- arithmetic unit: ``arith.py`` composing ``accumulator.py``, ``mq.py``, ``divider.py`` and the one
+  serial adder/subtractor cell of ``serial_adder.py``;
+- memory: ``memory.py`` (read-only program memory, scratchpad), ``operand.py`` (addressing);
+- ``io.py``: the I/O unit (A/D words in, D/A words out).
+"""
+
+from .top import WNC
+
+__all__ = ["WNC"]

@@ -1,0 +1,104 @@
+"""Benchmark of the whole-number computer's engines (report Section V.4): prints figures, is not a
+test. Run: ``.venv/bin/python bench/run.py`` (``--quick`` for shorter runs, ``--cold`` to also time
+a Verilator build from nothing in a temporary folder).
+
+- simulated clocks per second and multiple of real time (2 MHz) for the golden model, Verilator
+  (trace records on and off) and Amaranth's simulator, on a firmware-like loop of multiplies, adds,
+  loads and stores with a divide now and then (the alpha program's mix, report 4.3);
+- Verilog export time and Verilator build time, cold and cached.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+from alpha69.isa.tables import CLOCK_HZ, EXTENDED, FRAME_CLOCKS, Order, encode
+
+O = Order
+
+
+def firmware_like() -> tuple[list[int], list[int]]:
+    """A polynomial-like loop: 8 x (LOAD, MUL, ADD, STORE), a SUB, a DIV, back to 0."""
+    rom = []
+    for k in range(8):
+        rom += [encode(O.LOAD, 1 + k), encode(O.MUL, 10 + k), encode(O.ADD, 20),
+                encode(O.STORE, 20)]
+    rom += [encode(O.SUB, 2), encode(O.DIV, 3), encode(O.STORE, 21), encode(O.JMP, EXTENDED), 0]
+    scratch = [0] + [(0x1357 * (i + 1)) & 0xFFFF for i in range(30)]
+    return rom, scratch
+
+
+def speed(engine, clocks: int, trace: bool, repeat: int = 3) -> float:
+    """Best of ``repeat`` runs (the machine may be shared: the best run is the least disturbed)."""
+    rom, scratch = firmware_like()
+    return max(engine.run(rom, scratch, clocks=clocks, trace=trace).clocks_per_second
+               for _ in range(repeat))
+
+
+def timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--cold", action="store_true", help="also time a Verilator build from nothing")
+    args = ap.parse_args(argv)
+    from alpha69.sim.engines import get_engine
+    from alpha69.sim import verilator
+
+    rows = []
+
+    def row(name, value, unit=""):
+        rows.append((name, value, unit))
+        print(f"{name:48s} {value:>14} {unit}", flush=True)
+
+    # Verilog export: a fresh interpreter (cold) and a second call in the same process
+    code = ("import time; t=time.perf_counter(); from alpha69.rtl.export import verilog_text; "
+            "verilog_text(); print(time.perf_counter()-t)")
+    cold = float(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                text=True).stdout.split()[-1])
+    row("Verilog export, fresh process (s)", f"{cold:.2f}")
+    from alpha69.rtl.export import verilog_text
+    verilog_text.cache_clear()
+    verilog_text()
+    verilog_text.cache_clear()
+    row("Verilog export, warm process (s)", f"{timed(verilog_text):.2f}")
+
+    if args.cold:
+        with tempfile.TemporaryDirectory() as tmp:
+            saved = verilator.BUILD_ROOT
+            verilator.BUILD_ROOT = verilator.Path(tmp)
+            try:
+                row("Verilator build, cold (s)", f"{timed(verilator.build):.1f}")
+                row("Verilator build, cached (s)", f"{timed(verilator.build):.2f}")
+            finally:
+                verilator.BUILD_ROOT = saved
+    row("Verilator build or cache lookup (s)", f"{timed(verilator.build):.2f}")
+
+    frames = 25 if args.quick else 250
+    vl = get_engine("verilator")
+    speed(vl, FRAME_CLOCKS, False)            # load the library
+    for trace in (False, True):
+        cps = speed(vl, frames * FRAME_CLOCKS, trace)
+        label = "with trace records" if trace else "no trace"
+        row(f"Verilator, {label} (M clocks/s)", f"{cps / 1e6:.1f}",
+            f"= {cps / CLOCK_HZ:.1f} x real time")
+    cps = speed(get_engine("golden"), (frames // 5 or 1) * FRAME_CLOCKS, True)
+    row("golden model (M clocks/s)", f"{cps / 1e6:.2f}", f"= {cps / CLOCK_HZ:.2f} x real time")
+    cps = speed(get_engine("amaranth"), 4000 if args.quick else 20000, False, repeat=1)
+    row("Amaranth simulator (k clocks/s)", f"{cps / 1e3:.1f}",
+        f"= 1/{CLOCK_HZ / cps:.0f} of real time")
+    print(f"(one core; {os.cpu_count()} cores on this machine)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
