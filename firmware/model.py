@@ -56,17 +56,18 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         # 3. W Az/(qS), Z_T/(qS)
         zt = (c["ZT_2"] * th + c["ZT_1"]) * th
         czw = _div(w * az / 16, qb) * c["C_QS"]
-        hz = _div(zt / 16, qb) * c["C_QS"]
+        b0 = b0 + _div(zt / 16, qb) * c["C_QS"]              # Z_T/(q S) folded into B0
         # 4. Method II and the weight
         if not -c["K_AZLIM"] <= az < c["K_AZLIM"]:
             a2 = ai * ai
             f2 = ax * (0.5 - a2 / 16) / 2 + az * ai * (0.25 - a2 / 96) - kh
             ai = ai - 4 * _div(f2, az)
-            s = ai + ai * ai * (c["CZ_S2"] + c["CZ_S3"] * ai)
-            ratio = _div((b0 + b1 * s + hz) / 2, czw)
-            w = w + (ratio - 0.5) * w * c["K_MF"] / 128
+            if c["K_CZMIN"] - czw >= 0:                      # enough lift to observe the weight
+                s = ai + ai * ai * (c["CZ_S2"] + c["CZ_S3"] * ai)
+                ratio = _div((b0 + b1 * s) / 2, czw)
+                w = w + (ratio - 0.5) * w * c["K_MF"] / 128
         # 5. Method III
-        st = _div(czw - hz - b0, b1)
+        st = _div(czw - b0, b1)
         al = st - al * al * (c["CZ_S2"] + c["CZ_S3"] * al)
         out["ALPHA"][k], out["ALPHAI"][k], out["WT"][k] = al * 0.5, ai * 0.5, w * 32768.0
     return out

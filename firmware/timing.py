@@ -29,6 +29,16 @@ CLASS = {Order.LOAD: "add", Order.STORE: "add", Order.ADD: "add", Order.SUB: "ad
 REPORT_ESTIMATE = {"add": (120, 16.0), "multiply": (85, 144.0), "divide": (5, 288.0)}
 
 
+class Unknown:
+    """A word that depends on sensor data. Each is its own object, so that `x - x` is still
+    known to be zero (alpha.s clears a word that way)."""
+    __slots__ = ()
+
+
+def _unknown(v) -> bool:
+    return v is None or isinstance(v, Unknown)
+
+
 @dataclass
 class Path:
     clocks: int = 0
@@ -49,7 +59,7 @@ def worst_case(image, idle: int, max_steps: int = 20000) -> Path:
     rom = image.rom
     best = Path(clocks=-1)
     # state: (pc, A, scratch tuple) ; None = unknown
-    start = (0, None, tuple([None] * SCRATCH_WORDS), Path())
+    start = (0, Unknown(), tuple(Unknown() for _ in range(SCRATCH_WORDS)), Path())
     stack = [start]
     explored = 0
     while stack:
@@ -75,7 +85,7 @@ def worst_case(image, idle: int, max_steps: int = 20000) -> Path:
                 continue
             x = mem[INDEX_ADDR]
             ext = is_extended(word)
-            if d.index and x is None:
+            if d.index and _unknown(x):
                 raise UserError(f"timing analysis: indexed instruction at {pc:03o} (octal) with "
                                 "an index register that depends on sensor data")
             xi = (x or 0) if d.index else 0
@@ -92,19 +102,21 @@ def worst_case(image, idle: int, max_steps: int = 20000) -> Path:
             elif o == Order.STORE:
                 if not ext and ea != EXTENDED:
                     mem[ea] = a
+            elif o == Order.SUB and a is operand and isinstance(a, Unknown):
+                a = 0                                   # x - x
             elif o in (Order.ADD, Order.SUB, Order.MUL, Order.DIV):
-                a = None if a is None or operand is None else _exec_known(o, a, operand)
+                a = Unknown() if _unknown(a) or _unknown(operand) else _exec_known(o, a, operand)
             elif o == Order.SR:
-                a = None if a is None else (fixed.signed(a) >> min(ea, 16)) & 0xFFFF
+                a = Unknown() if _unknown(a) else (fixed.signed(a) >> min(ea, 16)) & 0xFFFF
             elif o == Order.SL:
                 n = ea % 16
-                a = None if a is None else ((a << n) | (a >> (16 - n))) & 0xFFFF
+                a = Unknown() if _unknown(a) else ((a << n) | (a >> (16 - n))) & 0xFFFF
             elif o in (Order.JMP, Order.JN):
                 if not ext:
                     raise UserError(f"timing analysis: indirect jump at {pc:03o} (octal)")
                 if o == Order.JMP:
                     nxt = target
-                elif a is None:
+                elif _unknown(a):
                     stack.append((target, a, tuple(mem), path))
                 elif a & 0x8000:
                     nxt = target

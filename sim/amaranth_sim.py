@@ -20,7 +20,7 @@ from amaranth.sim import Simulator
 from alpha69.isa.golden import IOSchedule, TraceRecord
 from alpha69.isa.tables import BIT_TIMES, FRAME_CLOCKS, SCRATCH_WORDS
 
-from .engines import RunResult, check_image, stop_clock
+from .engines import RunResult, busy_frames, busy_from_trace, check_image, stop_clock
 
 __all__ = ["AmaranthEngine", "record_of"]
 
@@ -43,8 +43,10 @@ class AmaranthEngine:
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
-            vcd_window=None) -> RunResult:
+            vcd_window=None, watch_pc: int | None = None) -> RunResult:
         from alpha69.rtl.wnc import WNC
+        keep = trace
+        trace = trace or watch_pc is not None       # the busy figures come from the trace
         stop = stop_clock(clocks, frames, instructions)
         rom, scratch = check_image(rom, scratch)
         dut = WNC(fault=self.fault)
@@ -121,5 +123,10 @@ class AmaranthEngine:
         else:
             sim.run()
         dt = time.perf_counter() - t0
-        return RunResult(out["trace"], out["state"], out["frames"],
-                         out["clock"] / dt if dt > 0 else 0.0, self.name)
+        busy = []
+        if watch_pc is not None:
+            seen = busy_from_trace(out["trace"], watch_pc)
+            n = -(-out["clock"] // FRAME_CLOCKS)
+            busy = busy_frames([seen.get(k) for k in range(n)], watch_pc, out["clock"])
+        return RunResult(out["trace"] if keep else [], out["state"], out["frames"],
+                         out["clock"] / dt if dt > 0 else 0.0, self.name, busy)

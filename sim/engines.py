@@ -23,7 +23,7 @@ from alpha69.isa.golden import IOSchedule, Machine, TraceRecord
 from alpha69.isa.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
 
 __all__ = ["RunResult", "get_engine", "ENGINES", "GoldenEngine", "stop_clock", "check_image",
-           "format_program", "first_difference"]
+           "format_program", "first_difference", "busy_frames", "busy_from_trace"]
 
 ENGINES = ("golden", "amaranth", "verilator")
 
@@ -35,6 +35,26 @@ class RunResult:
     frames: list[list[int]] = field(default_factory=list)
     clocks_per_second: float = 0.0
     engine: str = ""
+    busy: list = field(default_factory=list)   # per frame: clock (from its start) at which
+    #                                            the watched PC first retired, or None
+
+
+def busy_frames(values, watch_pc, end_clock: int) -> list:
+    """Per-frame ``watch_pc`` results padded to every frame the run entered (none if no PC was
+    watched): the same list from every engine."""
+    if watch_pc is None:
+        return []
+    n = -(-int(end_clock) // FRAME_CLOCKS)
+    values = list(values)[:n]
+    return values + [None] * (n - len(values))
+
+
+def busy_from_trace(trace, watch_pc) -> dict[int, int]:
+    out: dict[int, int] = {}
+    for r in trace:
+        if r.kind == "retire" and r.pc == watch_pc:
+            out.setdefault(r.clock // FRAME_CLOCKS, r.clock % FRAME_CLOCKS)
+    return out
 
 
 def stop_clock(clocks: int | None, frames: int | None, instructions: int | None) -> float:
@@ -64,21 +84,32 @@ class GoldenEngine:
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout: list[int] | None = None, trace=True,
-            vcd: str | None = None, vcd_window=None) -> RunResult:
+            vcd: str | None = None, vcd_window=None, watch_pc: int | None = None) -> RunResult:
         stop_clock(clocks, frames, instructions)
         machine = Machine(rom, scratch)
         got: list[list[int]] = []
+        seen: dict[int, int] = {}
 
         def hook(k, mach):
             if k >= 1 and readout:
                 got.append([mach.read(a) for a in readout])
 
+        def watch(r):
+            if r.kind == "retire" and r.pc == watch_pc:
+                seen.setdefault(r.clock // FRAME_CLOCKS, r.clock % FRAME_CLOCKS)
+
+        if watch_pc is not None and not trace:
+            trace = watch
         t0 = time.perf_counter()
         tr = machine.run(clocks=clocks, instructions=instructions, frames=frames, io=io,
                          frame_hook=hook, trace=trace)
         dt = time.perf_counter() - t0
+        if watch_pc is not None and trace is not watch:
+            seen = busy_from_trace(tr, watch_pc)
+        n = -(-machine.clock // FRAME_CLOCKS)
         return RunResult(tr, machine.state(), got, machine.clock / dt if dt > 0 else 0.0,
-                         self.name)
+                         self.name, busy_frames([seen.get(k) for k in range(n)], watch_pc,
+                                                machine.clock))
 
 
 def get_engine(name: str, **options):

@@ -83,12 +83,14 @@ def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None) -> None:
     kwargs = {}
     if vcd:
         kwargs = {"vcd": vcd, "vcd_window": vcd_window}
-    res = engine.run(prog.image.rom, scratch, frames=n, io=io, readout=prog.readout,
+    # one frame more than there are samples: the D/A words of frame k are read at the boundary
+    # that ends it, so the last sample's results are read at the start of frame n
+    res = engine.run(prog.image.rom, scratch, frames=n + 1, io=io, readout=prog.readout,
                      trace=False, watch_pc=prog.idle, **kwargs)
     if len(res.frames) != n:
         raise RuntimeError(f"engine returned {len(res.frames)} frame readouts for {n} frames")
     seg.outputs = prog.decode_outputs(res.frames)
-    seg.busy = list(res.busy)
+    seg.busy = list(res.busy[:n])
     seg.clocks_per_second = res.clocks_per_second
     seg.float_outputs = run_float(prog, seg.words)
 

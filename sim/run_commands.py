@@ -6,6 +6,7 @@ import argparse
 import csv
 import json
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -90,7 +91,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from rich.progress import Progress
     from alpha69.firmware.interface import build
     from alpha69.sim.aircraft import load_aircraft
-    console = Console()
+    console = Console(width=None if sys.stdout.isatty() else 110)
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
     prog, report = build(args.aircraft)
     console.print(f"alpha program: {prog.image.usage()}")
@@ -130,10 +131,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def summary_table(segs, engine):
     from rich.table import Table
-    t = Table(title=f"alpha on the whole-number computer ({engine} engine), errors in degrees "
-                    f"after the first {runmod.SETTLE_S} s")
-    for col in ("segment", "frames", "vs true: rms", "peak", "vs float twin: rms", "peak",
-                "clocks/frame: worst", "mean", "frame margin"):
+    t = Table(title=f"alpha69 run: alpha on the whole-number computer ({engine})")
+    t.add_column("flight", no_wrap=True)
+    for col in ("frames", "error vs true\nrms / peak", "vs float twin\nrms / peak",
+                "clocks/frame\nworst / mean", "frame\nmargin"):
         t.add_column(col, justify="right")
     worst_all = 0
     for seg in segs:
@@ -142,12 +143,13 @@ def summary_table(segs, engine):
         worst = e["busy_max"]
         worst_all = max(worst_all, worst or 0)
         margin = f"{100 * (1 - worst / runmod.FRAME_CLOCKS):.0f}%" if worst else "overrun"
-        t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f}", f"{vt[1]:.3f}",
-                  f"{e['vs_float'][0]:.3f}", f"{e['vs_float'][1]:.3f}",
-                  str(worst) if worst else "-", f"{e['busy_mean']:.0f}" if worst else "-", margin)
-    t.caption = (f"worst frame {worst_all} of {runmod.FRAME_CLOCKS} clocks "
-                 f"({worst_all / 2000:.2f} ms of 20 ms): "
-                 f"{runmod.FRAME_CLOCKS / max(worst_all, 1) * 50:.0f} frames/s possible")
+        t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f} / {vt[1]:.3f}",
+                  f"{e['vs_float'][0]:.4f} / {e['vs_float'][1]:.4f}",
+                  f"{worst} / {e['busy_mean']:.0f}" if worst else "-", margin)
+    t.caption = (f"errors in degrees, after the first {runmod.SETTLE_S} s of each flight; worst "
+                 f"frame {worst_all} of {runmod.FRAME_CLOCKS} clocks ({worst_all / 2000:.2f} ms "
+                 f"of 20 ms): {runmod.FRAME_CLOCKS / max(worst_all, 1) * 50:.0f} frames/s "
+                 "possible")
     return t
 
 

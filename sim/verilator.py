@@ -25,9 +25,9 @@ import time
 from pathlib import Path
 
 from alpha69.isa.golden import IOSchedule, TraceRecord
-from alpha69.isa.tables import SCRATCH_WORDS
+from alpha69.isa.tables import FRAME_CLOCKS, SCRATCH_WORDS
 
-from .engines import RunResult, check_image, stop_clock
+from .engines import RunResult, busy_frames, check_image, stop_clock
 
 __all__ = ["VerilatorEngine", "build", "verilator_command", "BUILD_ROOT"]
 
@@ -136,6 +136,9 @@ def _load(path: str):
     lib.wnc_run.argtypes = [P, U64, I64, I, ctypes.POINTER(Record), I, ctypes.POINTER(I),
                             u16p, I, ctypes.POINTER(I)]
     lib.wnc_state.argtypes = [P, ctypes.POINTER(U64), u16p, u16p, u16p, u16p]
+    lib.wnc_set_watch.argtypes = [P, I]
+    lib.wnc_busy.restype = I
+    lib.wnc_busy.argtypes = [P, ctypes.POINTER(ctypes.c_uint32), I]
     return lib
 
 
@@ -154,7 +157,7 @@ class VerilatorEngine:
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
-            vcd_window=None) -> RunResult:
+            vcd_window=None, watch_pc: int | None = None) -> RunResult:
         stop = stop_clock(clocks, frames, instructions)
         rom, scratch = check_image(rom, scratch)
         lib = _load(str(build(trace=bool(vcd) or self.trace_build, fault=self.fault)))
@@ -171,6 +174,7 @@ class VerilatorEngine:
                            _array(ctypes.c_uint16, (e[2] for e in events)), len(events))
             readout = list(readout or [])
             lib.wnc_set_readout(h, _array(ctypes.c_uint8, readout), len(readout))
+            lib.wnc_set_watch(h, -1 if watch_pc is None else int(watch_pc))
             recs = (Record * self.CHUNK)()
             fbuf_len = max(1, len(readout)) * 1024
             fbuf = (ctypes.c_uint16 * fbuf_len)()
@@ -201,11 +205,16 @@ class VerilatorEngine:
             mem = (ctypes.c_uint16 * SCRATCH_WORDS)()
             lib.wnc_state(h, ctypes.byref(clock), ctypes.byref(pc), ctypes.byref(a),
                           ctypes.byref(mq), mem)
+            nbusy = clock.value // FRAME_CLOCKS + 1
+            bbuf = (ctypes.c_uint32 * nbusy)()
+            nb = lib.wnc_busy(h, bbuf, nbusy)
+            busy = [None if v == 0xFFFFFFFF else v for v in bbuf[:nb]]
         finally:
             lib.wnc_destroy(h)
         state = {"clock": clock.value, "pc": pc.value, "a": a.value, "mq": mq.value,
                  "mem": list(mem)}
-        return RunResult(out, state, got, clock.value / dt if dt > 0 else 0.0, self.name)
+        return RunResult(out, state, got, clock.value / dt if dt > 0 else 0.0, self.name,
+                         busy_frames(busy, watch_pc, clock.value))
 
 
 def _write_phase_filter(path: str) -> None:

@@ -32,6 +32,8 @@ struct Harness {
     std::vector<uint16_t> io_value;
     size_t io_next = 0;
     std::vector<uint8_t> readout;
+    int watch_pc = -1;                    // first retirement at this PC in each frame -> busy
+    std::vector<uint32_t> busy;
 #ifdef WNC_TRACE
     VerilatedVcdC *vcd = nullptr;
     std::string vcd_path;
@@ -163,6 +165,11 @@ int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
         int valid = t->RETIRE(valid), abandoned = valid && t->RETIRE(interrupt);
         if (valid && !abandoned) {
             if (keep_trace) h->record(&rec[nr++]);
+            if (h->watch_pc >= 0 && t->RETIRE(pc) == h->watch_pc) {
+                uint64_t frame = h->last_end / FRAME_CLOCKS;     // its fetch began at last_end
+                if (h->busy.size() <= frame) h->busy.resize(frame + 1, UINT32_MAX);
+                if (h->busy[frame] == UINT32_MAX) h->busy[frame] = (uint32_t)(h->last_end % FRAME_CLOCKS);
+            }
             h->last_end = h->clock;
             h->retired++;
             if (max_instr >= 0 && (int64_t)h->retired >= max_instr) break;
@@ -195,6 +202,15 @@ int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
     *n_rec = nr;
     *n_frames = nf;
     return status;
+}
+
+void wnc_set_watch(void *p, int pc) { ((Harness *)p)->watch_pc = pc; }
+
+int wnc_busy(void *p, uint32_t *out, int cap) {
+    Harness *h = (Harness *)p;
+    int n = (int)h->busy.size() < cap ? (int)h->busy.size() : cap;
+    for (int i = 0; i < n; i++) out[i] = h->busy[i];
+    return n;
 }
 
 void wnc_state(void *p, uint64_t *clock, uint16_t *pc, uint16_t *a, uint16_t *mq, uint16_t *mem) {

@@ -30,6 +30,10 @@ void wnc_set_readout(void *h, const uint8_t *addr, int n);
 int wnc_run(void *h, uint64_t stop, int64_t max_instr, int keep_trace,
             wnc_record *rec, int rec_cap, int *n_rec,
             uint16_t *frames, int frames_cap, int *n_frames);
+// the frame-relative clock at which an instruction at ``pc`` first retired in each frame (its fetch
+// began then): how long the frame's work took when ``pc`` is the idle loop. UINT32_MAX: never.
+void wnc_set_watch(void *h, int pc);
+int wnc_busy(void *h, uint32_t *out, int cap);
 // architectural state: clock, program counter, accumulator, M-Q register, 31 scratchpad words
 void wnc_state(void *h, uint64_t *clock, uint16_t *pc, uint16_t *a, uint16_t *mq, uint16_t *mem);
 int wnc_has_trace(void);
