@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/alpha69 demo
+	$(BIN)/alpha69 run
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 -q
