@@ -294,7 +294,7 @@ def cmd_timing(args: argparse.Namespace) -> int:
 def _print_timing(rep: dict) -> None:
     from rich.console import Console
     from rich.table import Table
-    con = Console()
+    con = Console(width=None if sys.stdout.isatty() else 110)
     t = Table(title="Instruction times at 2 MHz (isa/tables.py) beside Table II")
     for c in ("order", "class", "clocks", "us", "ROM operand", "report"):
         t.add_column(c, justify="right")
