@@ -1,0 +1,81 @@
+"""The main job `alpha69 run`, `alpha69 timing` and the engines' agreement on the alpha program."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from alpha69.cli import main
+from alpha69.firmware.interface import build
+from alpha69.firmware.timing import worst_case
+from alpha69.sim import run as runmod
+from alpha69.sim.engines import get_engine
+
+
+@pytest.fixture(scope="module")
+def prog():
+    return build()[0]
+
+
+def test_golden_and_verilator_give_identical_da_words(prog):
+    rec = runmod.fly_segment(3, "pullup", 3.0, "none", None, 2, None)
+    segs = {}
+    for name in ("golden", "verilator"):
+        seg = runmod.Segment(3, "pullup", rec, prog.input_words(rec))
+        runmod.run_segment(prog, seg, get_engine(name))
+        segs[name] = seg
+    g, v = segs["golden"], segs["verilator"]
+    for k in g.outputs:
+        assert np.array_equal(g.outputs[k], v.outputs[k]), k     # frame by frame, bit for bit
+    assert g.busy == v.busy and None not in g.busy
+    assert max(g.busy) <= worst_case(prog.image, prog.idle).clocks
+
+
+def test_run_cli_writes_summary_csv_and_plot(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", "--engine", "golden", "--fc", "8", "--maneuver", "doublet",
+                 "--seconds", "1.5", "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "FC-8 doublet" in text and "frames/s possible" in text
+    rows = list(csv.DictReader(open(out / "frames.csv")))
+    assert len(rows) == 76
+    err = [abs(float(r["alpha_deg"]) - float(r["alpha_true_deg"])) for r in rows[25:]]
+    assert max(err) < 0.2
+    assert (out / "alpha.png").stat().st_size > 10000
+
+
+def test_run_from_a_users_trace(tmp_path, capsys):
+    trace = tmp_path / "fc10.csv"
+    assert main(["fly", "--fc", "10", "--maneuver", "gentle", "--seconds", "1.5",
+                 "-o", str(trace)]) == 0
+    assert main(["run", "--engine", "golden", "--input", str(trace), "-o",
+                 str(tmp_path / "r")]) == 0
+    assert "fc10.csv" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["run", "--maneuver", "pullup"], "--maneuver needs --fc"),
+    (["run", "--engine", "golden", "--fc", "2", "--seconds", "1"], "flight condition 2"),
+    (["run", "--engine", "golden", "--fc", "3", "--maneuver", "loop", "--seconds", "1"],
+     "unknown maneuver"),
+    (["run", "--input", "/nonexistent.csv"], "nonexistent.csv"),
+])
+def test_run_bad_input_is_one_line(args, needle):
+    r = subprocess.run([sys.executable, "-m", "alpha69", *args], capture_output=True, text=True)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert needle in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_timing_json(tmp_path):
+    path = tmp_path / "t.json"
+    assert main(["timing", "--engine", "verilator", "--seconds", "0.3", "--json",
+                 str(path)]) == 0
+    rep = json.loads(path.read_text())
+    wc, obs = rep["static_worst_case"], rep["observed"]
+    assert wc["fits_frame"] and wc["clocks"] < 40000
+    assert 0 < obs["worst_clocks"] <= wc["clocks"]
+    assert rep["report_estimate"]["us"] == 15600
+    assert rep["instructions"][4]["clocks"] == 288 and rep["instructions"][5]["clocks"] == 576
