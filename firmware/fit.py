@@ -63,42 +63,62 @@ class Fit:
         return poly["c0"] + poly["cde"] * de + self.f0 * df + (poly["c1"] + self.f1 * df) * s
 
 
-def _lstsq(cols, y):
-    coef, *_ = np.linalg.lstsq(np.stack(cols, 1), y, rcond=None)
+def _lstsq(cols, y, w=None):
+    """Least squares; with weights ``w`` on the rows (weighted residuals)."""
+    a = np.stack(cols, 1)
+    if w is not None:
+        a, y = a * w[:, None], y * w
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
     return coef
 
 
-ENVELOPE_MACH = 0.10     # the envelope: Mach within +-10 % of each flight condition's
+ENVELOPE_MACH = 0.10     # the envelope: Mach within +-10 % of each flight condition's ...
+LOAD_FACTORS = (-5.0, 8.0)   # ... and alpha between the -5 g and +8 g of the report (Section I)
 
 
-def envelope_mach(ac, n_each=13) -> np.ndarray:
-    """Mach numbers where the aircraft flies: around each of its flight conditions."""
-    return np.unique(np.concatenate([
-        np.linspace(f.mach * (1 - ENVELOPE_MACH), f.mach * (1 + ENVELOPE_MACH), n_each)
-        for f in ac.flight_conditions.values()]))
-
-
-def fit(aero, alpha_range=(math.radians(-6), math.radians(20)), n_alpha=53) -> Fit:
-    """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel) over
-    the aircraft's envelope: alpha in ``alpha_range``, Mach near its flight conditions."""
+def envelope(aero, alpha_range, n_mach=13, n_alpha=21) -> tuple[np.ndarray, np.ndarray]:
+    """(alpha, Mach) sample points where the aircraft can fly: around each flight condition,
+    Mach within 10 %, alpha from the -5 g to the +8 g lift at that condition's dynamic pressure
+    (within ``alpha_range``): a fit weighted to where the alpha program has to be right."""
     ac = aero.ac
-    mg = envelope_mach(ac)
-    mach_range = (float(mg[0]), float(mg[-1]))
-    al = np.linspace(*alpha_range, n_alpha)
-    A, M = np.meshgrid(al, mg)
-    cz = np.vectorize(lambda a, m: aero.cz_basic(a, m)[0])(A, M)
-    slope = np.vectorize(lambda a, m: aero.cz_basic(a, m)[1])(A, M)
+    al, ms = [], []
+    for f in ac.flight_conditions.values():
+        slope = abs(aero.dcz_dalpha(f.alpha0, f.mach, f.de0, f.df))
+        per_g = ac.W / (f.q * ac.S) / max(slope, 1e-6)         # alpha per g of load (rad)
+        lo = max(alpha_range[0], f.alpha0 + (LOAD_FACTORS[0] - 1) * per_g)
+        hi = min(alpha_range[1], f.alpha0 + (LOAD_FACTORS[1] - 1) * per_g)
+        if hi - lo < math.radians(4):                         # at least 4 deg around trim
+            lo, hi = f.alpha0 - math.radians(2), f.alpha0 + math.radians(2)
+        A, M = np.meshgrid(np.linspace(lo, hi, n_alpha),
+                           np.linspace(f.mach * (1 - ENVELOPE_MACH), f.mach * (1 + ENVELOPE_MACH),
+                                       n_mach))
+        al.append(A.ravel())
+        ms.append(M.ravel())
+    return np.concatenate(al), np.concatenate(ms)
+
+
+def fit(aero, alpha_range=(math.radians(-6), math.radians(20))) -> Fit:
+    """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel) over
+    the aircraft's envelope (:func:`envelope`)."""
+    ac = aero.ac
+    A, M = envelope(aero, alpha_range)
+    mach_range = (float(M.min()), float(M.max()))
+    mg = np.linspace(*mach_range, 61)
+    al = np.linspace(*alpha_range, 53)
+    cz = np.array([aero.cz_basic(a, m)[0] for a, m in zip(A, M)])
+    slope = np.array([aero.cz_basic(a, m)[1] for a, m in zip(A, M)])
     mc, mr = (mach_range[0] + mach_range[1]) / 2, (mach_range[1] - mach_range[0]) / 2
     a, m, y = A.ravel(), (M.ravel() - mc) / mr, cz.ravel()
     pw = [m ** j for j in range(MACH_DEGREE + 1)]
     s2 = s3 = 0.0
+    w = 1.0 / np.maximum(np.abs(slope), 0.1)   # weight C_z errors as errors in alpha
     for _ in range(40):                       # alternate: Mach polynomials, then the alpha shape
         s = a + s2 * a ** 2 + s3 * a ** 3
-        coef = _lstsq(pw + [s * p for p in pw], y)
+        coef = _lstsq(pw + [s * p for p in pw], y, w)
         c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
         c0v = np.polynomial.polynomial.polyval(m, c0)
         c1v = np.polynomial.polynomial.polyval(m, c1)
-        s2, s3 = _lstsq([c1v * a ** 2, c1v * a ** 3], y - c0v - c1v * a)
+        s2, s3 = _lstsq([c1v * a ** 2, c1v * a ** 3], y - c0v - c1v * a, w)
     cde = np.polyfit((mg - mc) / mr, [aero.cz_de(x) for x in mg], MACH_DEGREE)[::-1]
     # flap increment per radian of flap: dCz = df (F0 + F1 s(alpha)), fitted at full flap
     dfr = ac.flap.get("df_ref", math.radians(30))
@@ -122,7 +142,7 @@ def fit(aero, alpha_range=(math.radians(-6), math.radians(20)), n_alpha=53) -> F
         "per_fc": {},
     }
     for fc in ac.flight_conditions.values():
-        near = np.abs(M - fc.mach) <= 0.1 * max(fc.mach, 0.2)
+        near = np.abs(M - fc.mach) <= ENVELOPE_MACH * fc.mach * 1.0001
         if near.any():
             e = err[near]
             f.report["per_fc"][fc.id] = (float(np.abs(e).max()), float(np.sqrt((e ** 2).mean())))

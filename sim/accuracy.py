@@ -24,13 +24,15 @@ def target_deg(vt_fps: float) -> float:
 
 
 def lag_s(t, out, true, max_s=0.2) -> float:
-    """The delay d that best explains out(t) as true(t - d) (least squares): for signals slow
-    against it, the equivalent first-order time constant."""
+    """The equivalent time constant of the computed alpha: the delay d that best explains the
+    output as true(t - d) (least squares; for signals slow against d, a first-order lag of time
+    constant d looks like this delay). Frame k's D/A word is computed from the words sampled at
+    t_k and read at t_k + 20 ms, so the output's own time is t + one frame."""
+    t_out = t + runmod.FRAME_S
     best, best_d = float("inf"), 0.0
+    k = t_out >= t[0] + max_s
     for d in np.arange(0.0, max_s, 0.002):
-        shifted = np.interp(t - d, t, true)
-        k = t >= t[0] + max_s
-        e = np.mean((out[k] - shifted[k]) ** 2)
+        e = np.mean((out[k] - np.interp(t_out[k] - d, t, true)) ** 2)
         if e < best:
             best, best_d = e, d
     return float(best_d)
@@ -113,9 +115,11 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
           "reconstructed aircraft (below), and Method II's error feeding the weight estimate.",
           f"- Fixed-point error (machine minus twin fed the same A/D words): at most "
           f"{worst_twin:.4f} deg RMS in any flight, against the 0.05 deg RMS target.",
-          f"- Lag: the delay that best aligns computed with true alpha is at most {lag:.3f} s "
-          "in the maneuvering flights (one 20 ms frame: the words are sampled at the start of "
-          "a frame and the D/A word is read at its end), against the 0.075 s time constant.",
+          f"- Lag: the delay that best aligns computed with true alpha, counted from the "
+          f"sampling of the A/D words to the reading of the D/A word, is at most {lag:.3f} s in "
+          "the flights where alpha moves by more than a degree, against the 0.075 s time "
+          "constant: one 20 ms frame, plus whatever the one-step inversions of Method III "
+          "add.",
           f"- Resolution: the D/A word's step is {LSB_DEG:.5f} deg; in steady flight the output "
           f"moves by at most {steady_noise:.4f} deg peak to peak, so a 0.1 deg change is resolved "
           "(threshold 0.1 deg or better).", "",
@@ -133,8 +137,9 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
           "constant, so in these short flights the fit error shows in full.", "",
           "## Turbulence and sensor errors", "",
           "Machine (Method III, Figure 23) beside the float methods on the same measured sensors "
-          "(Methods I and II with side-slip ignored, eq. 45/46; Method III with the true mass). "
-          "rms / peak:", "",
+          "(Methods I and II with side-slip ignored, eq. 45/46, Method II with the airspeed rate "
+          "pseudo-differentiated from the measured airspeed as the machine forms it, IV.4.3; "
+          "Method III with the true mass). rms / peak:", "",
           "| flight | case | machine | Method I | Method II | Method III (true mass) |",
           "|---|---|---|---|---|---|"]
     for case, rows in disturbed:
@@ -143,8 +148,14 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
             L.append(f"| {r['segment']} | {case} | {r['rms']:.3f} / {r['peak']:.3f} | "
                      f"{f('Method I')} | {f('Method II')} | {f('Method III (true mass)')} |")
     L += ["", "In turbulence the machine stays on air-mass alpha like the float Method III, while "
-          "the inertial Methods I and II show the gust angle (Section III.3). With the report's 1 % "
-          "sensor errors the machine's error is of the size eq. (57) predicts for Method III.", ""]
+          "the inertial Methods I and II show the gust angle (Section III.3). Method II's large "
+          "figures come from the airspeed rate: a gust changes the air-relative speed, and its "
+          "rate enters eq. (33) directly (with the inertial rate, as the report's table seems to "
+          "have used, it shows the gust angle only; docs/reproduction.md). The machine's own "
+          "Method II feeds only the weight estimate, which the lift gate and the 60 s filter "
+          "shield. With the report's 1 % sensor errors the machine's error is dominated, at "
+          "FC-3, by the C_z fit, and at FC-1 by the sensors (eq. 57 gives 0.20 deg RMS there).",
+          ""]
     return "\n".join(L)
 
 
