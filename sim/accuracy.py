@@ -125,7 +125,8 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
           "(threshold 0.1 deg or better).", "",
           "## C_z polynomial fit (alpha69 fit)", "",
           "The program's separable C_z model (docs/firmware.md) against the aircraft's own C_z, "
-          "in degrees of alpha, near each flight condition (Mach +-10 %, alpha -6..20 deg):", "",
+          "in degrees of alpha, over the envelope it was fitted to: near each flight condition, Mach "
+          "within 10 % and alpha between the -5 g and +8 g lift at its dynamic pressure:", "",
           "| near | rms | max |", "|---|---|---|"]
     for fc, (mx, rms) in sorted(fit_report["per_fc"].items()):
         L.append(f"| FC-{fc} | {rms:.3f} | {mx:.3f} |")
