@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 import os
 import re
-import tempfile
 
+from alpha69.files import write_text_atomic
 from alpha69.isa.tables import ROM_WORDS, SCRATCH_WORDS
 
 from .assembler import join_constant
@@ -55,32 +55,6 @@ def format_hex(image: Image, comments: dict[int, str] | None = None) -> str:
         note = (comments or {}).get(a)
         out.append(f"{word:03X}" + (f"  // {a:03o} {note}" if note else ""))
     return "\n".join(out) + "\n"
-
-
-def write_text_atomic(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=folder)
-    except OSError as exc:
-        raise AsmError(f"cannot write: {exc.strerror or exc}", file=path) from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except OSError as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise AsmError(f"cannot write: {exc.strerror or exc}", file=path) from None
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
 
 
 def write_hex(image: Image, path: str | os.PathLike, comments: dict[int, str] | None = None) -> None:

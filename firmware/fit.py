@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.files import write_text_atomic
 
 MACH_DEGREE = 4          # c0, c1, cde: quartic in the Mach variable u (5 coefficients each)
 MACH_FS = 4.0            # firmware scale of the MACH input word (docs/firmware.md)
@@ -211,8 +212,4 @@ def include_text(f: Fit, source: str) -> str:
 
 
 def write_include(f: Fit, path: Path, source: str) -> None:
-    text = include_text(f, source)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    write_text_atomic(path, include_text(f, source))

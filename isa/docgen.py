@@ -6,6 +6,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from alpha69.files import write_text_atomic
+
 from .tables import (BIT_TIMES, CLOCK_HZ, EXTENDED, FIELDS, FRAME_CLOCKS, INDEX_ADDR, ORDERS,
                      ROM_WORDS, SCRATCH_WORDS, OperandKind, clocks, encode, phases)
 
@@ -106,9 +108,7 @@ def update(path: Path) -> bool:
     old = path.read_text()
     new = render(old)
     if new != old:
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(new)
-        tmp.replace(path)
+        write_text_atomic(path, new)
     return new != old
 
 

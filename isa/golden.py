@@ -24,10 +24,10 @@ from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Sequence
 
 from . import fixed
-from .tables import (BIT_TIMES, EXTENDED, FIELDS, FRAME_CLOCKS, INDEX_ADDR, INSTR_BITS, ORDERS,
+from .tables import (BIT_TIMES, EXTENDED, FIELDS, FRAME_CLOCKS, INDEX_ADDR, INSTR_BITS,
                      RESTART_PC, ROM_WORDS, SCRATCH_WORDS, WORD_BITS, Order, Phase,
                      format_instruction, phases)
 

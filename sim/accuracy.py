@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from alpha69.files import write_text_atomic
+
 from . import run as runmod
 
 KNOT = 1.68781                     # ft/s
@@ -193,9 +195,5 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
         dist.append((cases[1][0], rows))
     text = render(still, noise, dist, fit(AeroModel()).report, engine_name)
     if output:
-        p = Path(output)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        tmp = p.with_suffix(".tmp")
-        tmp.write_text(text)
-        tmp.replace(p)
+        write_text_atomic(output, text)
     return text

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from alpha69.errors import UserError
 from alpha69.isa.golden import IOSchedule
 from alpha69.isa.tables import CLOCK_HZ, FRAME_CLOCKS
 from alpha69.sim.channels import FlightRecord

@@ -5,14 +5,13 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.files import atomic_path, write_text_atomic
 
 from . import run as runmod
 
@@ -156,8 +155,7 @@ def summary_table(segs, engine):
 def _write_csv(segs, path: Path):
     cols = ["segment", "frame", "t_s", "alpha_true_deg", "alpha_deg", "alpha_float_deg",
             "alpha_i_deg", "weight_lb", "az_g", "busy_clocks"]
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "w", newline="") as f:
+    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for seg in segs:
@@ -170,7 +168,6 @@ def _write_csv(segs, path: Path):
                             f"{np.degrees(seg.outputs['ALPHAI'][k]):.4f}",
                             f"{seg.outputs['WT'][k]:.1f}", f"{r['az'][k] / 32.174:.4f}",
                             seg.busy[k] if seg.busy[k] is not None else ""])
-    os.replace(tmp, path)
 
 
 def _plot(segs, path: Path):
@@ -206,10 +203,9 @@ def _plot(segs, path: Path):
     axes[1][0].legend(fontsize=7)
     axes[3][0].legend(fontsize=7)
     fig.tight_layout()
-    tmp = path.with_suffix(".tmp.png")
-    fig.savefig(tmp, dpi=90)
+    with atomic_path(path, ".png") as tmp:
+        fig.savefig(tmp, dpi=90, format="png")
     plt.close(fig)
-    os.replace(tmp, path)
 
 
 # --- fit ---------------------------------------------------------------------------------------
@@ -252,7 +248,7 @@ def register_timing(sub) -> None:
 def cmd_timing(args: argparse.Namespace) -> int:
     from collections import Counter
     from alpha69.firmware.interface import build
-    from alpha69.firmware.timing import REPORT_ESTIMATE, frame_counts, report
+    from alpha69.firmware.timing import frame_counts, report
     from alpha69.isa.golden import IOSchedule
     from alpha69.sim.engines import get_engine
     prog, _ = build()
@@ -282,12 +278,9 @@ def cmd_timing(args: argparse.Namespace) -> int:
     rep = report(prog.image, prog.idle, observed)
     _print_timing(rep)
     if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(rep, indent=2))
-        os.replace(tmp, path)
-        print(f"wrote {path}")
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(args.json, json.dumps(rep, indent=2))
+        print(f"wrote {args.json}")
     return 0
 
 

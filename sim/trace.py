@@ -19,13 +19,12 @@ temporary file and renames it, so a failed write never leaves a partial trace be
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.files import write_text_atomic
 from alpha69.sim.channels import CHANNELS, G, FlightRecord
 
 __all__ = ["REQUIRED", "FORMAT", "LIMITS", "write_trace", "read_trace", "columns_of"]
@@ -101,21 +100,7 @@ def write_trace(record: FlightRecord, path: str | Path) -> Path:
     lines.append(",".join(CHANNELS[nm].column for nm in names))
     table = np.column_stack(cols) if cols else np.zeros((n, 0))
     lines += [",".join(_fmt(v) for v in row) for row in table]
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-    except OSError as exc:
-        raise UserError(f"cannot write trace: {exc.strerror}", file=str(path)) from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write("\n".join(lines) + "\n")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    write_text_atomic(path, "\n".join(lines) + "\n")
     return path
 
 

@@ -1,7 +1,6 @@
 """The alpha program (firmware/alpha.s): it fits the machine, its coefficients are generated from
 the aircraft, it meets its frame, and its alpha follows true alpha and its float twin."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -6,6 +6,8 @@ import os
 
 import pytest
 
+from alpha69.errors import UserError
+
 from alpha69.asm import AsmError, assemble_text, format_hex, parse_hex, read_hex, write_hex
 from alpha69.asm.image import Image
 
@@ -90,7 +92,7 @@ def test_write_is_atomic(tmp_path):
     img = Image()
     path = tmp_path / "rom.hex"
     path.write_text("old contents\n")
-    with pytest.raises(AsmError, match="cannot write"):
+    with pytest.raises(UserError, match="cannot write"):
         write_hex(img, tmp_path / "nodir" / "rom.hex")
     write_hex(img, path)
     assert parse_hex(path.read_text()).rom == [0] * 256
