@@ -55,3 +55,6 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("alpha69: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:                 # `alpha69 ... | head`: the reader has gone
+        sys.stderr.close()
+        return 0

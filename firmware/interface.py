@@ -119,6 +119,7 @@ def build(aircraft_file: str | None = None):
     f = fit(AeroModel(ac))
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(source("alpha.s"), Path(tmp) / "alpha.s")
+        (Path(tmp) / "generated").mkdir()
         write_include(f, Path(tmp) / "generated" / "appendix.inc", str(aircraft_file))
         image = assemble_file(Path(tmp) / "alpha.s")
     return AlphaProgram.from_image(image), f.report

@@ -79,3 +79,26 @@ def test_timing_json(tmp_path):
     assert 0 < obs["worst_clocks"] <= wc["clocks"]
     assert rep["report_estimate"]["us"] == 15600
     assert rep["instructions"][4]["clocks"] == 288 and rep["instructions"][5]["clocks"] == 576
+
+
+def test_run_with_a_users_aircraft_table(tmp_path, capsys):
+    """A user's aircraft with C_z as a table: the firmware is refitted and rebuilt from it."""
+    import math
+    from alpha69.sim import aero
+    from alpha69.sim.aircraft import DEFAULT_PATH, default_aircraft
+    ac, d = default_aircraft(), 180 / math.pi
+    alphas = np.arange(-10.0, 24.01, 2.0)
+    rows = [[float(aero.cz(a / d, m, 0.0)) for a in alphas] for m in ac.cz.mach]
+    base = DEFAULT_PATH.read_text()
+    table = ("[cz]\nmodel = \"table\"\nalpha_deg = [" + ", ".join(f"{a:.1f}" for a in alphas)
+             + "]\nmach = [" + ", ".join(repr(float(m)) for m in ac.cz.mach) + "]\ncz = [\n"
+             + "".join("  [" + ", ".join(repr(v) for v in r) + "],\n" for r in rows) + "]\n\n")
+    path = tmp_path / "mine.toml"
+    path.write_text(base[:base.index("[cz]")] + table + base[base.index("[flap]"):])
+    inc = tmp_path / "mine.inc"
+    assert main(["fit", str(path), "-o", str(inc)]) == 0
+    assert "CZ_M4:" in inc.read_text()
+    assert main(["run", "--engine", "golden", "--aircraft", str(path), "--fc", "8",
+                 "--maneuver", "doublet", "--seconds", "1.5", "-o", str(tmp_path / "r")]) == 0
+    out = capsys.readouterr().out
+    assert "C_z fit for" in out and "FC-8 doublet" in out
