@@ -125,6 +125,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     _plot(segs, out / "alpha.png")
     console.print(summary_table(segs, args.engine))
     console.print(f"wrote {out / 'frames.csv'} and {out / 'alpha.png'}")
+    if args.vcd:
+        console.print(f"wrote {args.vcd} (frames {args.vcd_frames} of {segs[0].label}; phase "
+                      f"names: GTKWave translate filter {args.vcd}.phases.txt)")
     return 0
 
 
