@@ -17,12 +17,9 @@ from alpha69.files import write_text_atomic
 
 from . import run as runmod
 
-KNOT = 1.68781                     # ft/s
+KNOT = runmod.KNOT
 LSB_DEG = math.degrees(0.5 / 32768)
-
-
-def target_deg(vt_fps: float) -> float:
-    return 0.5 if vt_fps < 125 * KNOT else 0.2
+target_deg = runmod.target_deg
 
 
 def lag_s(t, out, true, max_s=0.2) -> float:

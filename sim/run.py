@@ -21,6 +21,12 @@ from alpha69.sim.channels import FlightRecord
 
 FRAME_S = FRAME_CLOCKS / CLOCK_HZ
 SETTLE_S = 0.5        # excluded from the statistics: the lead-lag and alpha_i start from zero
+KNOT = 1.68781        # ft/s
+
+
+def target_deg(vt_fps: float) -> float:
+    """The report's accuracy target (IV.4): +-0.5 deg from 90 to 125 knots, else +-0.2 deg."""
+    return 0.5 if vt_fps < 125 * KNOT else 0.2
 
 # The embedded default: every flight condition of Table IV, each in a maneuver of the report's
 # worst-case study (IV.3.1) or a plain control doublet.

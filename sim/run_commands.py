@@ -135,7 +135,7 @@ def summary_table(segs, engine):
     from rich.table import Table
     t = Table(title=f"alpha69 run: alpha on the whole-number computer ({engine})")
     t.add_column("flight", no_wrap=True)
-    for col in ("frames", "error vs true\nrms / peak", "vs float twin\nrms / peak",
+    for col in ("frames", "error vs true\nrms / peak", "target\n(IV.4)", "vs float twin\nrms / peak",
                 "clocks/frame\nworst / mean", "frame\nmargin"):
         t.add_column(col, justify="right")
     worst_all = 0
@@ -145,7 +145,10 @@ def summary_table(segs, engine):
         worst = e["busy_max"]
         worst_all = max(worst_all, worst or 0)
         margin = f"{100 * (1 - worst / runmod.FRAME_CLOCKS):.0f}%" if worst else "overrun"
-        t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f} / {vt[1]:.3f}",
+        target = runmod.target_deg(float(np.min(seg.record["vt"])))
+        verdict = ("-" if np.isnan(vt[1]) else
+                   f"+-{target} " + ("met" if vt[1] <= target else "missed"))
+        t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f} / {vt[1]:.3f}", verdict,
                   f"{e['vs_float'][0]:.4f} / {e['vs_float'][1]:.4f}",
                   f"{worst} / {e['busy_mean']:.0f}" if worst else "-", margin)
     t.caption = (f"errors in degrees, after the first {runmod.SETTLE_S} s of each flight; worst "
