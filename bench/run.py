@@ -52,7 +52,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cold", action="store_true", help="also time a Verilator build from nothing")
     args = ap.parse_args(argv)
     from alpha69.sim.engines import get_engine
-    from alpha69.sim import verilator
+    from alpha69.sim.engines import wnc_verilator as verilator
 
     rows = []
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim.channels import G, FlightRecord
+from alpha69.sim.world.channels import G, FlightRecord
 
 from . import source
 
@@ -112,8 +112,8 @@ def build(aircraft_file: str | None = None):
     from alpha69.asm.assembler import assemble_file
     if aircraft_file is None:
         return AlphaProgram.from_image(assemble_file(source("alpha.s"))), None
-    from alpha69.sim.aero import AeroModel
-    from alpha69.sim.aircraft import load_aircraft
+    from alpha69.sim.world.aero import AeroModel
+    from alpha69.sim.world.aircraft import load_aircraft
     from .fit import fit, write_include
     ac = load_aircraft(aircraft_file)
     f = fit(AeroModel(ac))

@@ -40,7 +40,7 @@ def lag_s(t, out, true, max_s=0.2) -> float:
 def _float_methods(rec, aircraft=None):
     """Float Methods I, II (beta ignored, eq. 45/46) and III (true mass) on the same measured
     sensor record (sim.methods), for comparison with the machine."""
-    from alpha69.sim import aero, methods
+    from alpha69.sim.world import aero, methods
     am = aero.model(aircraft)
     cz = np.vectorize(am.cz)
     vdot = methods.pseudo_rate(rec["vt"], rec["t"], tau=0.25)
@@ -163,7 +163,7 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
     from rich.progress import Progress
     from alpha69.firmware.fit import fit
     from alpha69.firmware.interface import build
-    from alpha69.sim.aero import AeroModel
+    from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.engines import get_engine
     prog, _ = build()
     engine = get_engine(engine_name)
@@ -182,7 +182,7 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
         k0 = int(round(runmod.SETTLE_S / runmod.FRAME_S))
         noise = float(np.degrees(np.ptp(seg.outputs["ALPHA"][k0:])))
         adv()
-        pct = str(Path(__file__).parent / "data" / "sensors_1pct.toml")
+        pct = str(Path(__file__).parent / "world" / "data" / "sensors_1pct.toml")
         dist = []
         rows = []
         for (fc, m, s), turb in zip(disturbed_specs, ("slight", "very-heavy")):

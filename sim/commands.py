@@ -34,7 +34,7 @@ def register(subparsers) -> None:
     p.add_argument("--seconds", type=float, default=10.0, help="flight time (default: 10)")
     p.add_argument("--seed", type=int, default=0, help="seed of pilot, turbulence and noise")
     p.add_argument("--sensor-errors", metavar="FILE", default=None,
-                   help="sensor error file (TOML; default: sim/data/sensors_default.toml)")
+                   help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
     p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
     p.add_argument("--plot", metavar="FILE.png", default=None,
                    help="also plot the aircraft response (PNG)")
@@ -52,9 +52,9 @@ def register(subparsers) -> None:
 
 
 def _check_choices(args) -> None:
-    from alpha69.sim.aircraft import default_aircraft
-    from alpha69.sim.maneuvers import MANEUVERS
-    from alpha69.sim.turbulence import INTENSITY_FPS
+    from alpha69.sim.world.aircraft import default_aircraft
+    from alpha69.sim.world.maneuvers import MANEUVERS
+    from alpha69.sim.world.turbulence import INTENSITY_FPS
     fcs = sorted(default_aircraft().flight_conditions)
     if args.fc not in fcs:
         raise UserError(f"unknown flight condition {args.fc} (choose from "
@@ -72,8 +72,8 @@ def _check_choices(args) -> None:
 
 
 def _fly(args) -> int:
-    from alpha69.sim import sensors, trace
-    from alpha69.sim.flight import fly
+    from alpha69.sim.world import sensors, trace
+    from alpha69.sim.world.flight import fly
     _check_choices(args)
     out = Path(args.output)
     if out.is_dir():
@@ -92,7 +92,7 @@ def _fly(args) -> int:
     print(f"wrote {out} ({len(measured)} samples, FC-{args.fc} {args.maneuver}, "
           f"turbulence {args.turbulence}, sensors {config.source})")
     if args.plot:
-        from alpha69.sim.reproduce import plot_response
+        from alpha69.sim.world.reproduce import plot_response
         plot_response(rec, f"FC-{args.fc} {args.maneuver}, turbulence {args.turbulence}",
                       Path(args.plot))
         print(f"wrote {args.plot}")
@@ -100,7 +100,7 @@ def _fly(args) -> int:
 
 
 def _reproduce(args) -> int:
-    from alpha69.sim.reproduce import run
+    from alpha69.sim.world.reproduce import run
     out = Path(args.output)
     if out.is_dir():
         raise UserError("output is a directory", file=str(out))

@@ -41,7 +41,7 @@ def _verilog(args) -> int:
 
 def _build(args) -> int:
     from alpha69.errors import UserError
-    from alpha69.sim.verilator import build
+    from alpha69.sim.engines.wnc_verilator import build
     t0 = time.perf_counter()
     try:
         lib = build(trace=args.trace, verbose=args.verbose)

@@ -17,7 +17,7 @@ import numpy as np
 
 from alpha69.isa.golden import IOSchedule
 from alpha69.isa.tables import CLOCK_HZ, FRAME_CLOCKS
-from alpha69.sim.channels import FlightRecord
+from alpha69.sim.world.channels import FlightRecord
 
 FRAME_S = FRAME_CLOCKS / CLOCK_HZ
 SETTLE_S = 0.5        # excluded from the statistics: the lead-lag and alpha_i start from zero
@@ -67,14 +67,14 @@ def sensor_config(path):
     quantization switched off: the A/D conversion is the alpha program's, at the full scales it
     declares (firmware.interface), so a word is quantized once."""
     from dataclasses import replace
-    from alpha69.sim.sensors import SENSOR_CHANNELS, load_sensor_config
+    from alpha69.sim.world.sensors import SENSOR_CHANNELS, load_sensor_config
     cfg = load_sensor_config(path)
     return replace(cfg, specs={n: replace(cfg.spec(n), quantize=False) for n in SENSOR_CHANNELS})
 
 
 def fly_segment(fc, maneuver, seconds, turbulence, sensor_errors, seed, aircraft):
-    from alpha69.sim.flight import fly
-    from alpha69.sim.sensors import measure
+    from alpha69.sim.world.flight import fly
+    from alpha69.sim.world.sensors import measure
     rec = fly(fc, maneuver, seconds=seconds, turbulence=turbulence, seed=seed, aircraft=aircraft)
     rec = measure(rec, sensor_config(sensor_errors), seed=seed)
     return frame_samples(rec)

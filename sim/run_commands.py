@@ -58,7 +58,7 @@ def register(sub) -> None:
 
 def _segments(args):
     if args.input:
-        from alpha69.sim.trace import read_trace
+        from alpha69.sim.world.trace import read_trace
         rec = runmod.frame_samples(read_trace(args.input))
         return [(None, Path(args.input).name, rec)]
     if args.maneuver and args.fc is None:
@@ -89,7 +89,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.progress import Progress
     from alpha69.firmware.interface import build
-    from alpha69.sim.aircraft import load_aircraft
+    from alpha69.sim.world.aircraft import load_aircraft
     console = Console(width=None if sys.stdout.isatty() else 110)
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
     prog, report = build(args.aircraft)
@@ -219,8 +219,8 @@ def _plot(segs, path: Path):
 def cmd_fit(args: argparse.Namespace) -> int:
     from alpha69 import firmware
     from alpha69.firmware.fit import fit, write_include
-    from alpha69.sim.aero import AeroModel
-    from alpha69.sim.aircraft import load_aircraft
+    from alpha69.sim.world.aero import AeroModel
+    from alpha69.sim.world.aircraft import load_aircraft
     ac = load_aircraft(args.aircraft)
     f = fit(AeroModel(ac))
     out = Path(args.output) if args.output else firmware.ROOT / "generated" / "appendix.inc"

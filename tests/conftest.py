@@ -2,7 +2,7 @@
 
 Profiles: ``ci`` (default; derandomized, so a CI run is reproducible) and ``long`` (ten times the
 examples, random); choose with the environment variable HYPOTHESIS_PROFILE. The Verilator engine is
-built once per test session (and cached on disk between sessions, ``sim/verilator.py``).
+built once per test session (and cached on disk between sessions, ``sim/engines/wnc_verilator.py``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 @pytest.fixture(scope="session")
 def verilator_engine():
     from alpha69.sim.engines import get_engine
-    from alpha69.sim.verilator import build
+    from alpha69.sim.engines.wnc_verilator import build
     build()                      # build (or find) once per session, before any test times out
     return get_engine("verilator")
 

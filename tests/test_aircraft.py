@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.sim import aero, atmosphere
-from alpha69.sim.aircraft import DEFAULT_PATH, default_aircraft, load_aircraft
-from alpha69.sim.trim import reconstruct, table_i_slope, trim
+from alpha69.sim.world import aero, atmosphere
+from alpha69.sim.world.aircraft import DEFAULT_PATH, default_aircraft, load_aircraft
+from alpha69.sim.world.trim import reconstruct, table_i_slope, trim
 
 D = 180 / math.pi
 FCS = (1, 3, 7, 8, 10, 11)

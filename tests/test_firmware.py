@@ -14,7 +14,7 @@ from alpha69.firmware.timing import worst_case
 from alpha69.isa.golden import IOSchedule, Machine
 from alpha69.isa.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
 from alpha69.sim import run as runmod
-from alpha69.sim.aero import AeroModel
+from alpha69.sim.world.aero import AeroModel
 
 
 @pytest.fixture(scope="module")

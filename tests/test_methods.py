@@ -1,11 +1,11 @@
-"""Float methods (sim/methods.py) on synthetic, self-consistent data: each recovers alpha exactly
+"""Float methods (sim/world/methods.py) on synthetic, self-consistent data: each recovers alpha exactly
 when its assumptions hold."""
 
 import numpy as np
 import pytest
 
-from alpha69.sim import methods as M
-from alpha69.sim.channels import G
+from alpha69.sim.world import methods as M
+from alpha69.sim.world.channels import G
 
 RNG = np.random.default_rng(69)
 N = 2000
@@ -156,7 +156,7 @@ def test_pseudo_rate_and_complementary():
 
 
 def test_air_data_lag_compensation_eq59():
-    from alpha69.sim.sensors import first_order_lag
+    from alpha69.sim.world.sensors import first_order_lag
     t = np.arange(0, 10, 0.005)
     va = 600 + 20 * np.sin(0.8 * t)
     vdot = 16 * np.cos(0.8 * t)

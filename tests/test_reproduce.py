@@ -1,12 +1,12 @@
-"""Reproduction of the report (sim/reproduce.py) and the sim CLI (sim/commands.py)."""
+"""Reproduction of the report (sim/world/reproduce.py) and the sim CLI (sim/commands.py)."""
 
 import numpy as np
 import pytest
 
 from alpha69 import cli
-from alpha69.sim import methods as M
-from alpha69.sim import reproduce as R
-from alpha69.sim import sensors, trace
+from alpha69.sim.world import methods as M
+from alpha69.sim.world import reproduce as R
+from alpha69.sim.world import sensors, trace
 
 
 @pytest.fixture(scope="module")

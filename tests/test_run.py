@@ -84,8 +84,8 @@ def test_timing_json(tmp_path):
 def test_run_with_a_users_aircraft_table(tmp_path, capsys):
     """A user's aircraft with C_z as a table: the firmware is refitted and rebuilt from it."""
     import math
-    from alpha69.sim import aero
-    from alpha69.sim.aircraft import DEFAULT_PATH, default_aircraft
+    from alpha69.sim.world import aero
+    from alpha69.sim.world.aircraft import DEFAULT_PATH, default_aircraft
     ac, d = default_aircraft(), 180 / math.pi
     alphas = np.arange(-10.0, 24.01, 2.0)
     rows = [[float(aero.cz(a / d, m, 0.0)) for a in alphas] for m in ac.cz.mach]

@@ -1,4 +1,4 @@
-"""Sensor models (sim/sensors.py): each error term does what docs/sensors.md says."""
+"""Sensor models (sim/world/sensors.py): each error term does what docs/sensors.md says."""
 
 from pathlib import Path
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.sim import sensors as S
-from alpha69.sim.channels import CHANNELS, G, FlightRecord
+from alpha69.sim.world import sensors as S
+from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 
 
 def _record(seconds=2.0, dt=1 / 400, **over):

@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.sim import aero
-from alpha69.sim.aero import AeroModel
-from alpha69.sim.aircraft import default_aircraft
-from alpha69.sim.channels import CHANNELS, G
-from alpha69.sim.flight import fly
-from alpha69.sim.maneuvers import MANEUVERS
-from alpha69.sim.sixdof import SixDOF
-from alpha69.sim.trim import trim
+from alpha69.sim.world import aero
+from alpha69.sim.world.aero import AeroModel
+from alpha69.sim.world.aircraft import default_aircraft
+from alpha69.sim.world.channels import CHANNELS, G
+from alpha69.sim.world.flight import fly
+from alpha69.sim.world.maneuvers import MANEUVERS
+from alpha69.sim.world.sixdof import SixDOF
+from alpha69.sim.world.trim import trim
 
 D = 180 / math.pi
 FCS = (1, 3, 7, 8, 10, 11)

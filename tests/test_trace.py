@@ -1,11 +1,11 @@
-"""Sensor-trace CSV (sim/trace.py, docs/trace-format.md): round trip and every bad-file error."""
+"""Sensor-trace CSV (sim/world/trace.py, docs/trace-format.md): round trip and every bad-file error."""
 
 import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.sim import sensors, trace
-from alpha69.sim.channels import CHANNELS, G, FlightRecord
+from alpha69.sim.world import sensors, trace
+from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 
 
 def _record(n=50):

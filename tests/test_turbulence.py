@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.sim import turbulence as turb
-from alpha69.sim.channels import G
-from alpha69.sim.flight import fly
+from alpha69.sim.world import turbulence as turb
+from alpha69.sim.world.channels import G
+from alpha69.sim.world.flight import fly
 
 
 def test_gust_rms_matches_intensity():

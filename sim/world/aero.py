@@ -26,8 +26,8 @@ from __future__ import annotations
 import bisect
 import math
 
-from alpha69.sim.aircraft import Aircraft, FlightCondition, default_aircraft
-from alpha69.sim.atmosphere import RHO0, speed_of_sound
+from alpha69.sim.world.aircraft import Aircraft, FlightCondition, default_aircraft
+from alpha69.sim.world.atmosphere import RHO0, speed_of_sound
 
 
 def _interp(x: float, xs, ys) -> float:

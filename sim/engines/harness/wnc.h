@@ -1,5 +1,5 @@
 // C interface of the Verilator harness of the whole-number computer (report Section V.4).
-// Driven from Python by ctypes (sim/verilator.py); the C++ loop runs whole word times, applies the
+// Driven from Python by ctypes (sim/engines/wnc_verilator.py); the C++ loop runs whole word times, applies the
 // I/O schedule, collects retirement records and frame readouts: no per-clock calls from Python.
 #pragma once
 #include <stdint.h>

@@ -1,7 +1,7 @@
 """Fly the simulated aircraft: trim at a Table IV flight condition, run a maneuver (optionally in
 turbulence) through the 6-DOF model, return the truth time histories (report Sections III-IV).
 
-``fly(fc, maneuver, seconds, turbulence, seed, dt)`` -> :class:`alpha69.sim.channels.FlightRecord`
+``fly(fc, maneuver, seconds, turbulence, seed, dt)`` -> :class:`alpha69.sim.world.channels.FlightRecord`
 with the channels of sim.channels (Python units) sampled every ``dt`` from t = 0, and in
 ``meta["extra"]`` the surfaces and states that are not channels (da, dr, psi, u, v, w).
 """
@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim import turbulence as turb
-from alpha69.sim.aero import AeroModel
-from alpha69.sim.aircraft import Aircraft, default_aircraft
-from alpha69.sim.channels import CHANNELS, FlightRecord
-from alpha69.sim.maneuvers import MANEUVERS
-from alpha69.sim.sixdof import SixDOF
-from alpha69.sim.trim import trim
+from alpha69.sim.world import turbulence as turb
+from alpha69.sim.world.aero import AeroModel
+from alpha69.sim.world.aircraft import Aircraft, default_aircraft
+from alpha69.sim.world.channels import CHANNELS, FlightRecord
+from alpha69.sim.world.maneuvers import MANEUVERS
+from alpha69.sim.world.sixdof import SixDOF
+from alpha69.sim.world.trim import trim
 
 EXTRA = ("da", "dr", "psi", "u", "v", "w")
 

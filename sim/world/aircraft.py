@@ -1,6 +1,6 @@
 """The simulated aircraft's data (report Appendix, Table IV), loaded from one TOML file.
 
-``load_aircraft()`` reads the packaged ``sim/data/appendix_aircraft.toml`` (Table IV's six flight
+``load_aircraft()`` reads the packaged ``sim/world/data/appendix_aircraft.toml`` (Table IV's six flight
 conditions and constants, plus the reconstructed C_z(alpha, Mach), drag, thrust and flap data the
 report does not print); ``load_aircraft(path)`` reads a user's aircraft in the same format
 (docs/aircraft.md, "Aircraft file format"). Angles are degrees in the file, radians here.

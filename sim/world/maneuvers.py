@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 from typing import Callable
 
-from alpha69.sim.aero import AeroModel
-from alpha69.sim.channels import G
-from alpha69.sim.trim import TrimPoint
+from alpha69.sim.world.aero import AeroModel
+from alpha69.sim.world.channels import G
+from alpha69.sim.world.trim import TrimPoint
 
 _DEG = math.pi / 180.0
 

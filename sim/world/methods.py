@@ -27,7 +27,7 @@ from typing import Callable
 
 import numpy as np
 
-from alpha69.sim.channels import G
+from alpha69.sim.world.channels import G
 
 __all__ = [
     "method1", "method1_simplified", "method2", "method2_small_angle", "method2_simplified",

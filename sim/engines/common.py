@@ -1,4 +1,5 @@
-"""One API for the three engines that run the whole-number computer (report Section V.4):
+"""The whole-number computer's engines behind one API (report Section V.4), and ``get_engine`` for
+both machines (the DDA's engines are ``dda_*.py`` beside this file):
 
 - ``golden``: the word-time golden model ``isa.golden.Machine`` (the specification);
 - ``amaranth``: the bit-serial RTL (``rtl.wnc.WNC``) in Amaranth's own simulator (slow, small
@@ -112,18 +113,30 @@ class GoldenEngine:
                                                 machine.clock))
 
 
-def get_engine(name: str, **options):
-    """``golden``, ``amaranth`` or ``verilator`` (options: ``fault=`` for the RTL engines,
-    tests only; ``trace_build=True`` for a Verilator build that can write VCD)."""
-    if name == "golden":
-        return GoldenEngine()
-    if name == "amaranth":
-        from .amaranth_sim import AmaranthEngine
-        return AmaranthEngine(**options)
-    if name == "verilator":
-        from .verilator import VerilatorEngine
+def get_engine(name: str, machine: str = "wnc", **options):
+    """The engine ``name`` (``golden``, ``amaranth`` or ``verilator``) of ``machine`` (``wnc`` or
+    ``dda``). Options: ``fault=`` for the RTL engines (tests only); ``trace_build=True`` for a
+    Verilator build that can write VCD."""
+    if name not in ENGINES:
+        raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINES)}")
+    if machine == "wnc":
+        if name == "golden":
+            return GoldenEngine()
+        if name == "amaranth":
+            from .wnc_amaranth import AmaranthEngine
+            return AmaranthEngine(**options)
+        from .wnc_verilator import VerilatorEngine
         return VerilatorEngine(**options)
-    raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINES)}")
+    if machine == "dda":
+        if name == "golden":
+            from .dda_golden import DDAGoldenEngine
+            return DDAGoldenEngine()
+        if name == "amaranth":
+            from .dda_amaranth import DDAAmaranthEngine
+            return DDAAmaranthEngine(**options)
+        from .dda_verilator import DDAVerilatorEngine
+        return DDAVerilatorEngine(**options)
+    raise ValueError(f"unknown machine {machine!r}; choose wnc or dda")
 
 
 def format_program(rom: Sequence[int], length: int | None = None) -> str:

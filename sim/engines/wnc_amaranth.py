@@ -2,7 +2,7 @@
 Amaranth's own simulator: the reference for the Verilator build, slow (tens of thousands of clocks
 per second), for small cases, internals and VCD.
 
-The test bench is the same procedure as the C++ harness (``sim/harness/wnc_harness.cpp``): load
+The test bench is the same procedure as the C++ harness (``sim/engines/harness/wnc.cpp``): load
 the program and scratchpad through the load ports with the machine held; then at every word
 boundary read the retirement port, the D/A words at a frame end, and apply the A/D words that are
 due (machine held one clock per word); then run one word time (16 clocks).
@@ -20,7 +20,7 @@ from amaranth.sim import Simulator
 from alpha69.isa.golden import IOSchedule, TraceRecord
 from alpha69.isa.tables import BIT_TIMES, FRAME_CLOCKS, SCRATCH_WORDS
 
-from .engines import RunResult, busy_frames, busy_from_trace, check_image, stop_clock
+from .common import RunResult, busy_frames, busy_from_trace, check_image, stop_clock
 
 __all__ = ["AmaranthEngine", "record_of"]
 

@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim.aero import AeroModel, MachCurve
-from alpha69.sim.aircraft import Aircraft, default_aircraft
-from alpha69.sim.atmosphere import density_and_sound
-from alpha69.sim.channels import G
+from alpha69.sim.world.aero import AeroModel, MachCurve
+from alpha69.sim.world.aircraft import Aircraft, default_aircraft
+from alpha69.sim.world.atmosphere import density_and_sound
+from alpha69.sim.world.channels import G
 
 _DEG = math.pi / 180.0
 

@@ -1,8 +1,8 @@
 // Verilator harness of the whole-number computer (report Section V.4): the same procedure as the
-// Amaranth test bench in sim/amaranth_sim.py, in C++ for speed. At every word boundary: read the
+// Amaranth test bench in sim/engines/wnc_amaranth.py, in C++ for speed. At every word boundary: read the
 // retirement port, read the D/A words at a frame end, write the A/D words that are due (machine
 // held one clock per word, between word times), then run one word time of 16 clocks.
-#include "wnc_harness.h"
+#include "wnc.h"
 #include "Vtop.h"
 #ifdef WNC_ONE_EVAL
 #include "Vtop___024root.h"

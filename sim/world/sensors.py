@@ -18,8 +18,8 @@ the control-position transducers (elevator, flap, throttle: IV.4.6-4.7), the sid
    (16-bit words by default, the whole-number computer's word, Table II); the word's value in
    channel units (the LSB) is :func:`quantization_scale`, which the firmware side reads.
 
-Everything is configured from a TOML file (``sim/data/sensors_default.toml``: perfect sensors
-except quantization; ``sim/data/sensors_1pct.toml``: the report's 1-percent errors, IV.3.2); see
+Everything is configured from a TOML file (``sim/world/data/sensors_default.toml``: perfect sensors
+except quantization; ``sim/world/data/sensors_1pct.toml``: the report's 1-percent errors, IV.3.2); see
 ``docs/sensors.md`` for every key. Values in the file are in the CSV units of ``channels.py``
 (g, deg, fps, ...), because those are the units people read; conversion happens here.
 """
@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.sim.channels import CHANNELS, FlightRecord
+from alpha69.sim.world.channels import CHANNELS, FlightRecord
 
 __all__ = [
     "SensorSpec", "SensorConfig", "DATA_DIR", "DEFAULT_CONFIG", "ONE_PERCENT_CONFIG",
@@ -165,7 +165,7 @@ def _parse_spec(table: dict, base: SensorSpec, file: str, prefix: str) -> Sensor
 
 
 def load_sensor_config(path: str | Path | None = None) -> SensorConfig:
-    """Read a sensor error file (TOML). ``None`` = ``sim/data/sensors_default.toml``.
+    """Read a sensor error file (TOML). ``None`` = ``sim/world/data/sensors_default.toml``.
 
     Raises :class:`UserError` naming the file and the offending key.
     """

@@ -23,9 +23,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from alpha69.sim.aero import AeroModel
-from alpha69.sim.atmosphere import density_and_sound
-from alpha69.sim.channels import G
+from alpha69.sim.world.aero import AeroModel
+from alpha69.sim.world.atmosphere import density_and_sound
+from alpha69.sim.world.channels import G
 
 N_STATE = 10   # U V W P Q R phi theta psi h
 
