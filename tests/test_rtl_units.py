@@ -16,7 +16,7 @@ from hypothesis import example, given, settings, strategies as st
 from alpha69.isa.tables import EXTENDED, FIELDS, ORDER_FIELD_BITS, Phase, phases
 from alpha69.rtl.wnc.arith import ArithmeticUnit
 from alpha69.rtl.wnc.sequencer import STEP_BITS, phase_chart, sequence_table
-from alpha69.rtl.wnc.serial_adder import SerialAdder
+from alpha69.rtl.serial_adder import SerialAdder
 
 
 def serial_sum(a: int, b: int, sub: bool, inc: bool = False, fault=None) -> tuple[int, int]:

@@ -5,7 +5,7 @@ One component per block of Figure 29, composed by :class:`WNC` in ``top.py`` (wi
 - control unit: ``timing.py`` (bit counter), ``sequencer.py``, ``pc.py`` (program counter),
   ``ir.py`` (instruction register), ``index.py`` (index adder), ``rtc.py`` (real-time clock);
 - arithmetic unit: ``arith.py`` composing ``accumulator.py``, ``mq.py``, ``divider.py`` and the one
-  serial adder/subtractor cell of ``serial_adder.py``;
+  serial adder/subtractor cell of ``rtl/serial_adder.py`` (shared with the DDA);
 - memory: ``memory.py`` (read-only program memory, scratchpad), ``operand.py`` (addressing);
 - ``io.py``: the I/O unit (A/D words in, D/A words out).
 """

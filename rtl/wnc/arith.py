@@ -29,7 +29,7 @@ from alpha69.isa.tables import WORD_BITS, Phase
 from .accumulator import Accumulator
 from .divider import DivideControl
 from .mq import MQRegister
-from .serial_adder import SerialAdder
+from ..serial_adder import SerialAdder
 
 __all__ = ["ArithmeticUnit"]
 

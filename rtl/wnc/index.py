@@ -23,7 +23,7 @@ from amaranth.lib.wiring import In, Out
 from alpha69.isa.tables import ADDR_FIELD_BITS, BIT_TIMES, INSTR_BITS, ROM_ADDR_BITS, Phase
 
 from .fields import field
-from .serial_adder import SerialAdder
+from ..serial_adder import SerialAdder
 
 __all__ = ["IndexAdder"]
 

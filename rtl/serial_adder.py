@@ -1,5 +1,6 @@
-"""The one-bit serial adder/subtractor cell with its carry flip-flop (report 4.3.3: "a serial
-adder/subtractor"; also the index adder of 4.3.2).
+"""The one-bit serial adder/subtractor cell with its carry flip-flop, shared by both machines:
+the whole-number computer's "serial adder/subtractor" (report 4.3.3) and index adder (4.3.2), and
+the DDA's "four serial adder/subtractors" and increment-generator adder and comparator (3.3, 3.6).
 
 Operands stream in least significant bit first, one bit per clock. Subtraction is a + ~b + 1: ``sub``
 inverts b and presets the carry at the first bit (as SERV's ``serv_alu``). ``inc`` presets the
@@ -11,9 +12,9 @@ a, b, sub, inc : In(1)   operand bits and mode for the current bit time
 first : In(1)            bit time 0 of a word time: the carry flip-flop's content is ignored
 sum : Out(1)             sum bit
 carry_in, carry_out : Out(1)
-                         the carry into and out of this bit; at bit 15 their XOR is the two's-
-                         complement overflow, so ``sum ^ carry_in ^ carry_out`` is the sign of the
-                         17-bit sum (the multiply's extension bit)
+                         the carry into and out of this bit; at the most significant bit (15 in
+                         the WNC, 19 in the DDA) their XOR is the two's-complement overflow, and
+                         ``sum ^ carry_in ^ carry_out`` the sign of the exact (one bit longer) sum
 """
 
 from amaranth import Module, Mux, Signal
