@@ -1,46 +1,379 @@
-"""Writing output files so that a failure never leaves a partial or corrupt file behind."""
+"""Reading and writing the files a user names: one place that gets the edge cases right.
+
+Output. :func:`check_writable` (or :class:`OutputSet` for several files) is called before a
+command does its work, so a path that cannot be written fails in a second, not after a minute.
+Writing then goes by the kind of thing the path names:
+
+* a regular file or a new name: a temporary file in the same folder, renamed over it at the end
+  (a failure never leaves a partial file); an existing file keeps its mode, a new one gets
+  ``0666 & ~umask`` like any other program's output;
+* a symlink: written through, to its target (the link stays a link);
+* a FIFO, a character device, a socket: opened and written directly (never replaced), a write
+  error (``/dev/full``) reported;
+* a folder: refused.
+
+:class:`OutputSet` commits all files of one command together at the end, or none of them.
+
+Input. :func:`read_text` and :func:`read_toml` turn every way a named file can be unreadable
+(missing, a folder, not UTF-8, not TOML) into one-line :class:`UserError` messages; a UTF-8 byte
+order mark is dropped.
+"""
 
 from __future__ import annotations
 
 import os
+import shutil
+import stat
 import tempfile
+import tomllib
 from contextlib import contextmanager
 from pathlib import Path
 
 from alpha69.errors import UserError
 
+__all__ = ["check_writable", "check_folder", "Output", "OutputSet", "atomic_path",
+           "write_text_atomic", "read_text", "read_toml", "describe_number"]
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc)
+
+
+def _probe(folder: Path) -> str | None:
+    """Why a file cannot be made in ``folder`` (None if it can). A real try, not ``os.access``,
+    which says yes to root everywhere (even in /proc)."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".alpha69-probe.", dir=folder)
+    except OSError as exc:
+        return _reason(exc)
+    os.close(fd)
+    os.unlink(tmp)
+    return None
+
+
+class Output:
+    """One output file, checked when made (:func:`check_writable`).
+
+    ``with out.writing() as tmp:`` gives a path to write; on success it becomes the output.
+    Inside an :class:`OutputSet`, :meth:`stage` writes the temporary file and the set commits.
+    """
+
+    def __init__(self, path: str | os.PathLike, suffix: str = ""):
+        self.path = Path(path)
+        self.suffix = suffix
+        self.name = str(path)
+        self._tmp: Path | None = None
+        self._tmpdir: str | None = None
+        self.target, self.special = self._check()
+
+    def _err(self, message: str) -> UserError:
+        return UserError(message, file=self.name)
+
+    def _check(self) -> tuple[Path, bool]:
+        if not str(self.path):
+            raise self._err("empty output path")
+        try:
+            target = self.path.resolve()          # through every symlink
+        except (OSError, RuntimeError) as exc:     # a symlink loop
+            raise self._err(f"cannot write: {getattr(exc, 'strerror', None) or exc}") from None
+        try:
+            st = os.stat(target)
+        except FileNotFoundError:
+            st = None
+        except OSError as exc:
+            raise self._err(f"cannot write: {_reason(exc)}") from None
+        if st is not None and stat.S_ISDIR(st.st_mode):
+            raise self._err("cannot write: is a directory")
+        if st is not None and not stat.S_ISREG(st.st_mode):     # FIFO, device, socket
+            if not os.access(target, os.W_OK):
+                raise self._err("cannot write: permission denied")
+            return target, True
+        folder = target.parent
+        if not folder.is_dir():
+            raise self._err(f"cannot write: folder {folder} does not exist")
+        why = _probe(folder)
+        if why:
+            raise self._err(f"cannot write in folder {folder}: {why}")
+        return target, False
+
+    # --- writing -------------------------------------------------------------------------------
+    def stage(self) -> Path:
+        """A fresh temporary path to write the output into (removed again by :meth:`discard`)."""
+        self.discard()
+        try:
+            if self.special:
+                self._tmpdir = tempfile.mkdtemp(prefix="alpha69.")
+                self._tmp = Path(self._tmpdir) / ("out" + self.suffix)
+            else:
+                fd, tmp = tempfile.mkstemp(prefix=f".{self.target.name}.",
+                                           suffix=self.suffix + ".tmp", dir=self.target.parent)
+                os.close(fd)
+                self._tmp = Path(tmp)
+        except OSError as exc:
+            raise self._err(f"cannot write: {_reason(exc)}") from None
+        return self._tmp
+
+    def commit(self) -> None:
+        """Move the staged temporary file onto the output (or copy it into a special file)."""
+        if self._tmp is None:
+            raise RuntimeError(f"{self.name}: nothing staged")
+        try:
+            if self.special:
+                self._copy_into_special()
+            else:
+                try:
+                    mode = stat.S_IMODE(os.stat(self.target).st_mode)
+                except FileNotFoundError:
+                    mode = 0o666 & ~_umask()
+                os.chmod(self._tmp, mode)
+                os.replace(self._tmp, self.target)
+                self._tmp = None
+        except OSError as exc:
+            raise self._err(f"cannot write: {_reason(exc)}") from None
+        finally:
+            self.discard()
+
+    def _copy_into_special(self) -> None:
+        # O_WRONLY without O_CREAT: if the FIFO or device has gone, fail rather than create a file
+        fd = os.open(self.target, os.O_WRONLY)
+        with open(fd, "wb", closefd=True) as dst, open(self._tmp, "rb") as src:
+            shutil.copyfileobj(src, dst)
+
+    def discard(self) -> None:
+        if self._tmp is not None:
+            try:
+                os.unlink(self._tmp)
+            except OSError:
+                pass
+            self._tmp = None
+        if self._tmpdir is not None:
+            shutil.rmtree(self._tmpdir, ignore_errors=True)
+            self._tmpdir = None
+
+    @contextmanager
+    def writing(self):
+        """Yield a temporary path; on success it becomes the output, on any failure it goes."""
+        tmp = self.stage()
+        try:
+            yield tmp
+        except OSError as exc:
+            self.discard()
+            raise self._err(f"cannot write: {_reason(exc)}") from None
+        except BaseException:
+            self.discard()
+            raise
+        self.commit()
+
+    def write_text(self, text: str) -> None:
+        with self.writing() as tmp:
+            with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+                f.write(text)
+
+    def __str__(self) -> str:
+        return self.name
+
+
+def check_writable(path: str | os.PathLike, suffix: str = "") -> Output:
+    """Check now that ``path`` can be written (raise :class:`UserError` if not); return the
+    :class:`Output` that writes it later."""
+    return Output(path, suffix)
+
+
+def check_folder(path: str | os.PathLike) -> Path:
+    """Check that ``path`` is a folder that exists or can be made (its nearest existing ancestor
+    is a writable folder); it is made when the outputs are committed. Return it as a Path."""
+    p = Path(path)
+    probe = p
+    while True:
+        try:
+            st = os.stat(probe)
+        except (FileNotFoundError, NotADirectoryError):
+            if probe.parent == probe:
+                break
+            probe = probe.parent
+            continue
+        except OSError as exc:
+            raise UserError(f"cannot write: {_reason(exc)}", file=str(p)) from None
+        if not stat.S_ISDIR(st.st_mode):
+            what = "is not a folder" if probe == p else f"{probe} is not a folder"
+            raise UserError(f"cannot write into it: {what}", file=str(p))
+        why = _probe(probe)
+        if why and probe != p:
+            raise UserError(f"cannot make the folder in {probe}: {why}", file=str(p))
+        if why:
+            raise UserError(f"cannot write into the folder: {why}", file=str(p))
+        break
+    return p
+
+
+def _make_folder(p: Path) -> None:
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot make the folder: {_reason(exc)}", file=str(p)) from None
+
+
+class OutputSet:
+    """All output files of one command, checked when added, written together at the end.
+
+    ::
+
+        outs = OutputSet()
+        csv = outs.add("build/run/frames.csv")        # checked now, before the work
+        ...                                            # the work
+        with outs:                                     # all or nothing
+            write(csv.stage()); plot(png.stage())
+
+    Leaving the ``with`` normally commits every staged file; an exception removes them all and
+    leaves every existing output as it was. Files in folders not yet made are added with
+    ``add(path, folder=...)``: the folder is checked now and made at the commit.
+    """
+
+    def __init__(self) -> None:
+        self.outputs: list[Output] = []
+        self._folders: list[Path] = []
+
+    def add(self, path: str | os.PathLike, suffix: str = "", *,
+            folder: str | os.PathLike | None = None) -> Output:
+        if folder is not None:
+            f = check_folder(folder)
+            if not f.is_dir():
+                self._folders.append(f)
+                out = _Deferred(Path(path), suffix, f)
+                self.outputs.append(out)
+                return out
+        out = Output(path, suffix)
+        self.outputs.append(out)
+        return out
+
+    def __enter__(self) -> "OutputSet":
+        for f in self._folders:
+            _make_folder(f)
+        for out in self.outputs:
+            if isinstance(out, _Deferred):
+                out.resolve_now()
+        return self
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if kind is not None:
+            self.discard()
+            if issubclass(kind, OSError):
+                raise UserError(f"cannot write: {_reason(exc)}") from None
+            return False
+        staged = [o for o in self.outputs if o._tmp is not None]
+        try:
+            for out in staged:
+                out.commit()
+        finally:
+            self.discard()
+        return False
+
+    def discard(self) -> None:
+        for out in self.outputs:
+            out.discard()
+
+
+class _Deferred(Output):
+    """An output in a folder that does not exist yet: checked as a folder now, as a file once the
+    folder is made."""
+
+    def __init__(self, path: Path, suffix: str, folder: Path):
+        self.path, self.suffix, self.name = path, suffix, str(path)
+        self._tmp = self._tmpdir = None
+        self.folder = folder
+        self.target, self.special = path, False
+
+    def resolve_now(self) -> None:
+        self.target, self.special = self._check()
+
+
+# --- the one-call forms -------------------------------------------------------------------------
 
 @contextmanager
 def atomic_path(path: str | os.PathLike, suffix: str = ""):
-    """Yield a temporary path in the destination's folder; on success rename it onto ``path``,
-    on any failure remove it. OS errors become a UserError naming the file."""
-    path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix + ".tmp", dir=folder)
-        os.close(fd)
-    except OSError as exc:
-        raise UserError(f"cannot write: {exc.strerror or exc}", file=str(path)) from None
-    try:
-        yield Path(tmp)
-        os.replace(tmp, path)
-    except OSError as exc:
-        _remove(tmp)
-        raise UserError(f"cannot write: {exc.strerror or exc}", file=str(path)) from None
-    except BaseException:
-        _remove(tmp)
-        raise
+    """Yield a temporary path; on success it becomes ``path`` (see the module docstring for
+    symlinks, FIFOs and devices); on any failure it is removed. Errors are UserErrors."""
+    with Output(path, suffix).writing() as tmp:
+        yield tmp
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    with atomic_path(path) as tmp:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
+    """Write ``text`` (UTF-8) to ``path`` all at once or not at all."""
+    Output(path).write_text(text)
 
 
-def _remove(tmp) -> None:
+# --- input --------------------------------------------------------------------------------------
+
+def read_bytes(path: str | os.PathLike, what: str = "file") -> bytes:
+    file = str(path)
     try:
-        os.unlink(tmp)
-    except OSError:
-        pass
+        with open(path, "rb") as f:
+            return f.read()
+    except IsADirectoryError:
+        raise UserError(f"cannot read {what}: is a directory", file=file) from None
+    except FileNotFoundError:
+        raise UserError(f"cannot read {what}: no such file", file=file) from None
+    except OSError as exc:
+        raise UserError(f"cannot read {what}: {_reason(exc)}", file=file) from None
+
+
+def decode_utf8(data: bytes, file: str) -> str:
+    """UTF-8 text without a byte order mark; a bad byte is an error naming its line."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise UserError(f"not UTF-8 text (byte 0x{data[exc.start]:02x})", file=file, line=line,
+                        column=col) from None
+    return text.removeprefix("\ufeff")
+
+
+def read_text(path: str | os.PathLike, what: str = "file") -> str:
+    """A UTF-8 text file, its BOM dropped; every failure a one-line :class:`UserError`."""
+    return decode_utf8(read_bytes(path, what), str(path))
+
+
+def read_toml(path: str | os.PathLike, what: str = "TOML file") -> dict:
+    """A TOML file as a dict; unreadable, not UTF-8 or not TOML is a one-line UserError with the
+    line and column where tomllib gives them."""
+    text = read_text(path, what)
+    file = str(path)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        line = col = None
+        # tomllib: "Invalid value (at line 3, column 7)"
+        if msg.endswith(")") and "(at line " in msg:
+            head, _, where = msg.rpartition(" (at line ")
+            try:
+                ln, _, c = where[:-1].partition(", column ")
+                line, col, msg = int(ln), int(c), head
+            except ValueError:
+                pass
+        elif msg.endswith("(at end of document)"):
+            msg = msg.removesuffix(" (at end of document)") + " at the end of the file"
+        raise UserError(f"not valid TOML: {msg}", file=file, line=line, column=col) from None
+    except (ValueError, OverflowError, RecursionError) as exc:   # e.g. a 10^6-deep array
+        raise UserError(f"not valid TOML: {exc.__class__.__name__}", file=file) from None
+
+
+def describe_number(v) -> str:
+    """A number for a message: a plain float or int (never ``np.float64(...)``), and no integer
+    of hundreds of digits."""
+    try:
+        if isinstance(v, bool):
+            return str(v)
+        if isinstance(v, int) or (hasattr(v, "dtype") and v.dtype.kind in "iu"):
+            v = int(v)
+            return str(v) if abs(v) < 10 ** 15 else f"{float(v):.6g}"
+        return f"{float(v):.6g}"
+    except (TypeError, ValueError, OverflowError):
+        return str(v)
