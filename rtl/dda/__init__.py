@@ -1,0 +1,20 @@
+"""The digital differential analyzer (report Section V.3.6, Figure 28), bit-serial, in Amaranth 0.5.
+
+One component per block of Figure 28, composed by :class:`DDA` in ``top.py`` (wiring only):
+
+- timing and control: ``timing.py`` (bit counter, word counter, their decoders, the load cycle);
+- the MOS data memory and the whole-word memory: ``shiftmem.py`` (recirculating shift registers);
+- the arithmetic unit: ``arith.py`` (four serial adder/subtractors, the one cell of
+  ``rtl/serial_adder.py``, overflow and zero detection);
+- ``increment.py``: the increment memory and its read multiplexers;
+- ``generator.py``: the increment generator (Figure 26);
+- ``memory.py``: program, scale-constant, initial-condition and D/A-map read-only memories;
+- ``io.py``: the A/D input and D/A output registers; ``check.py``: the check port and alarm.
+
+The specification is ``isa.dda.golden`` (via ``isa.dda.tables``), checked by
+``tests/test_dda_crosscheck.py``.
+"""
+
+from .top import DDA
+
+__all__ = ["DDA"]

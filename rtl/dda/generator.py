@@ -1,0 +1,78 @@
+"""The increment generator of the DDA (report 3.3, Figure 26): "storage space for each input
+variable in a data memory, an adder/subtractor, and a comparator. An analog input to the A/D
+converter is compared to the accumulated value of the increments of that quantity held in storage.
+If they are not equal an increment is generated, positive if the input is larger and negative if
+the input is smaller than the stored value. The increment is then added to the stored value."
+
+The specification is ``isa.dda.tables.generator_step``. Channel ``c`` is served in word time
+``c`` (0-14), beside unit ``c``: its whole word W leaves the whole-word shift memory (15 x 20
+bits, shifting only in channel word times), the adder/subtractor adds the increment sent last
+cycle (the increment memory's entry 48 + c, ``pending``) and W' goes back; the comparator (a
+second serial subtractor) forms A - W', its zero detection ORs the difference's bits and its sign
+is the difference's sign bit xor the overflow. The increment (valid at bit 19) is written to entry
+48 + c at the word's end. In load cycles W' is the initial whole word w0 and the increment 0.
+
+The A/D input registers are in ``io.py`` (the interface equipment): they are written while the
+machine is held, and everything here advances only while it runs.
+
+Members
+-------
+first, last, channel, load : In(1)        timing strobes
+a_bit : In(1)                             the channel's A/D word, bit t (I/O unit)
+pending : In(2)                           the channel's last increment
+w0_bit : In(1)                            initial whole word bit (load cycles)
+channel_dz : Out(2)                       the channel's new increment (at bit 19)
+w_tail : Out(20); w_contents : Out(300)   whole-word memory taps (check port)
+"""
+
+from amaranth import Cat, Module, Mux, Signal
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from alpha69.isa.dda.tables import CHANNELS, WORD_BITS
+from alpha69.rtl.serial_adder import SerialAdder
+
+from .shiftmem import ShiftMemory
+
+__all__ = ["IncrementGenerator"]
+
+
+class IncrementGenerator(wiring.Component):
+    first: In(1)
+    last: In(1)
+    channel: In(1)
+    load: In(1)
+    a_bit: In(1)
+    pending: In(2)
+    w0_bit: In(1)
+    channel_dz: Out(2)
+    w_tail: Out(WORD_BITS)
+    w_contents: Out(CHANNELS * WORD_BITS)
+
+    def __init__(self, *, fault: str | None = None):
+        self._fault = fault
+        super().__init__()
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.whole_words = mem = ShiftMemory(CHANNELS * WORD_BITS)
+        m.submodules.adder = add = SerialAdder(fault=self._fault)
+        m.submodules.comparator = cmp = SerialAdder(fault=self._fault)
+        pend_nz, pend_neg = self.pending[0], self.pending[1]
+        diff_nz_cy = Signal()            # zero detection: OR of A - W' bits 0..18
+        m.d.sync += diff_nz_cy.eq(cmp.sum | (diff_nz_cy & ~self.first))
+        diff_nz = cmp.sum | (diff_nz_cy & ~self.first)
+        diff_neg = cmp.sum ^ cmp.carry_in ^ cmp.carry_out     # sign of the exact difference
+        m.d.comb += [
+            mem.shift.eq(self.channel),
+            # W' = W + pending: the increment is +-1 in bit 0 (subtract 1 = add ~1 + 1)
+            add.a.eq(mem.dout), add.b.eq(self.first & pend_nz), add.sub.eq(pend_nz & pend_neg),
+            add.inc.eq(0), add.first.eq(self.first),
+            mem.din.eq(Mux(self.load, self.w0_bit, add.sum)),
+            # comparator: A - W'
+            cmp.a.eq(self.a_bit), cmp.b.eq(add.sum), cmp.sub.eq(1), cmp.inc.eq(0),
+            cmp.first.eq(self.first),
+            self.channel_dz.eq(Mux(self.load, 0, Cat(diff_nz, diff_nz & diff_neg))),
+            self.w_tail.eq(mem.tail), self.w_contents.eq(mem.contents),
+        ]
+        return m

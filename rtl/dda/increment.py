@@ -1,0 +1,83 @@
+"""The increment memory of the DDA (report 3.6, Figure 28): "The increment memory stores the
+outputs from the increment generator and each DDA integrator and servo", read at "addresses" the
+program memory provides "at the proper times to select outputs from integrators as inputs to
+other integrators".
+
+64 two-bit registers (the ternary increment code of ``isa.dda.tables``: bit 0 nonzero, bit 1
+negative) at the address map of D5: 0-31 integrators, 32-47 servos, 48-62 A/D channels 0-14,
+63 the constant +1 per cycle ("dt"), which is not stored: its read multiplexers give +1 always.
+Four read multiplexers serve the unit's inputs (dx, dy1, dy2, dy3) at the addresses of its
+program word, each followed by the field's negate and enable gates (an unconnected input reads
+0); a fifth serves the increment generator (the channel's own last increment), a sixth the
+engines' final-state readout.
+
+Writes happen at the end of a word time only (the clock edge ending bit 19): the unit's dz at
+address ``unit``, and in channel word times the channel's increment at 48 + ``unit``. A unit
+therefore reads every increment as it was at the start of its word time (D6). In load cycles the
+same writes store zeros, so after one load cycle every entry is 0 (and "dt" still +1).
+
+Members
+-------
+program : In(33)                      the unit's program word
+dx, dy1, dy2, dy3 : Out(2)            its inputs, negated and gated; dx_en : Out(1)
+channel_data : Out(2)                 entry 48 + ``unit`` (the channel's pending increment)
+peek_addr : In(6); peek_data : Out(2) any entry (check port)
+unit : In(6)                          the word time
+write : In(1)                         the word's last clock: write ``dz`` (and ``channel_dz``)
+channel : In(1)                       a channel word time (unit < 15)
+clear : In(1)                         a load cycle: write zeros
+dz, channel_dz : In(2)
+"""
+
+from amaranth import Cat, Const, Module, Mux, Signal
+from amaranth.lib import wiring
+from amaranth.lib.memory import Memory
+from amaranth.lib.wiring import In, Out
+
+from alpha69.isa.dda.tables import (CHANNEL_BASE, DT_ADDR, INC_ADDR_BITS, INC_ADDRS, INPUTS,
+                                    PROG_BITS, InputField, encode_increment)
+
+__all__ = ["IncrementMemory"]
+_PLUS_ONE = encode_increment(1)
+
+
+class IncrementMemory(wiring.Component):
+    def __init__(self):
+        members = {"program": In(PROG_BITS), "dx_en": Out(1)}
+        for f in INPUTS:
+            members[f.name] = Out(2)
+        members.update({
+            "channel_data": Out(2), "peek_addr": In(INC_ADDR_BITS), "peek_data": Out(2),
+            "unit": In(INC_ADDR_BITS), "write": In(1), "channel": In(1), "clear": In(1),
+            "dz": In(2), "channel_dz": In(2),
+        })
+        super().__init__(members)
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.storage = storage = Memory(shape=2, depth=INC_ADDRS, init=[])
+
+        def read(addr, data):
+            port = storage.read_port(domain="comb")
+            m.d.comb += [port.addr.eq(addr),
+                         data.eq(Mux(addr == DT_ADDR, _PLUS_ONE, port.data))]
+
+        for f in INPUTS:
+            field = self.program[f.lsb:f.lsb + f.WIDTH]
+            raw = Signal(2, name=f"{f.name}_raw")
+            read(field[f.ADDR:f.ADDR + INC_ADDR_BITS], raw)
+            nonzero = raw[0] & field[f.EN]
+            m.d.comb += getattr(self, f.name).eq(Cat(nonzero, nonzero & (raw[1] ^ field[f.NEG])))
+        m.d.comb += self.dx_en.eq(self.program[INPUTS[0].lsb + InputField.EN])
+        channel_addr = self.unit + CHANNEL_BASE
+        read(channel_addr, self.channel_data)
+        read(self.peek_addr, self.peek_data)
+        unit_w = storage.write_port()
+        channel_w = storage.write_port()
+        m.d.comb += [
+            unit_w.addr.eq(self.unit), unit_w.en.eq(self.write),
+            unit_w.data.eq(Mux(self.clear, Const(0, 2), self.dz)),
+            channel_w.addr.eq(channel_addr), channel_w.en.eq(self.write & self.channel),
+            channel_w.data.eq(Mux(self.clear, Const(0, 2), self.channel_dz)),
+        ]
+        return m

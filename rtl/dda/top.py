@@ -1,0 +1,134 @@
+"""The digital differential analyzer, Figure 28 of the report: the blocks wired together (no logic
+here). 32 integrators and 16 servos processed in sequence, 20-bit words, 20 clocks per unit, one
+computer cycle of 960 clocks (192 us at 5 MHz).
+
+Ports
+-----
+run : In(1)
+    The machine advances only while high. While low every register holds (the counters too), and
+    the load and A/D ports may write: the memories are loaded before start, and A/D words due at
+    a word boundary are written there, between two word times.
+reload : In(1)
+    Sampled at the cycle boundary: the next cycle is a load cycle (3.3's periodic reset).
+load_en / load_sel / load_addr / load_data : In
+    Read-only memory load port (mask programming, machine held); ``load_sel`` per ``memory.ROMS``.
+ad_write_en / ad_write_addr / ad_write_data : In
+    A/D register write (machine held).
+da_addr : In(3); da_data : Out(20)
+    D/A register read, combinational.
+check : Out(CheckSignature); alarm : Out(1)
+    Check port: ``valid`` on the clock after each word's last bit, the unit's record
+    (``isa.dda.golden.UnitRecord``); the sticky overflow / lost-increment alarm.
+word_count, bit_count : Out
+    The timing counters.
+y_contents, r_contents : Out(960); w_contents : Out(300); peek_addr : In(6); peek_inc : Out(2)
+    Final-state readout (engines only, at a cycle boundary): the shift registers whole, one
+    increment-memory entry.
+"""
+
+from amaranth import Module
+from amaranth.hdl import EnableInserter
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, DA_CHANNELS, INC_ADDR_BITS, PROG_BITS,
+                                    TRAP_BIT, UNITS, WORD_BITS)
+
+from .arith import ArithmeticUnit
+from .check import CheckPort, CheckSignature
+from .generator import IncrementGenerator
+from .increment import IncrementMemory
+from .io import IOUnit
+from .memory import ReadOnlyMemories
+from .shiftmem import ShiftMemory
+from .timing import Timing
+
+__all__ = ["DDA"]
+
+_Y_R_BITS = UNITS * WORD_BITS
+_W_BITS = CHANNELS * WORD_BITS
+
+
+class DDA(wiring.Component):
+    run: In(1)
+    reload: In(1)
+    load_en: In(1)
+    load_sel: In(3)
+    load_addr: In(INC_ADDR_BITS)
+    load_data: In(PROG_BITS)
+    ad_write_en: In(1)
+    ad_write_addr: In(range(CHANNELS))
+    ad_write_data: In(WORD_BITS)
+    da_addr: In(range(DA_CHANNELS))
+    da_data: Out(WORD_BITS)
+    check: Out(CheckSignature)
+    alarm: Out(1)
+    word_count: Out(range(UNITS))
+    bit_count: Out(range(BIT_TIMES))
+    y_contents: Out(_Y_R_BITS)
+    r_contents: Out(_Y_R_BITS)
+    w_contents: Out(_W_BITS)
+    peek_addr: In(INC_ADDR_BITS)
+    peek_inc: Out(2)
+
+    def __init__(self, *, fault: str | None = None):
+        self.fault = fault          # tests only: see rtl/serial_adder.py
+        super().__init__()
+
+    def elaborate(self, platform):
+        m = Module()
+        held = EnableInserter(self.run)     # the machine's registers advance only while running
+        units = {
+            "timing": Timing(), "y_memory": ShiftMemory(_Y_R_BITS),
+            "r_memory": ShiftMemory(_Y_R_BITS), "arith": ArithmeticUnit(fault=self.fault),
+            "increments": IncrementMemory(), "generator": IncrementGenerator(),
+            "check_port": CheckPort(),
+        }
+        for name, unit in units.items():
+            m.submodules[name] = held(unit)
+        tm, ym, rm, au, inc, gen, ck = units.values()
+        m.submodules.roms = rom = ReadOnlyMemories()
+        m.submodules.io = io = IOUnit()
+
+        c = m.d.comb
+        for unit in (au, gen):
+            c += [unit.first.eq(tm.first), unit.load.eq(tm.load)]
+        for unit in (gen, ck, io):
+            c += [unit.last.eq(tm.last), unit.channel.eq(tm.channel)]
+        c += [
+            tm.reload.eq(self.reload), ck.load.eq(tm.load), ck.word.eq(tm.word),
+            au.last.eq(tm.last), au.servo.eq(tm.servo),
+            # read-only memories, loaded with the machine held
+            rom.run.eq(self.run), rom.word.eq(tm.word), rom.bit.eq(tm.bit),
+            rom.channel.eq(tm.channel), rom.load_en.eq(self.load_en),
+            rom.load_sel.eq(self.load_sel), rom.load_addr.eq(self.load_addr),
+            rom.load_data.eq(self.load_data),
+            # increment memory: inputs at the program word's addresses, written at the word's end
+            inc.program.eq(rom.program), inc.unit.eq(tm.word), inc.write.eq(tm.last),
+            inc.channel.eq(tm.channel), inc.clear.eq(tm.load), inc.dz.eq(au.dz),
+            inc.channel_dz.eq(gen.channel_dz), inc.peek_addr.eq(self.peek_addr),
+            self.peek_inc.eq(inc.peek_data),
+            # arithmetic unit between the Y and R shift memories
+            au.y_bit.eq(ym.dout), au.r_bit.eq(rm.dout), ym.din.eq(au.y_in), rm.din.eq(au.r_in),
+            au.q_bit.eq(rom.q_bit), au.q_next.eq(rom.q_next), au.y0_bit.eq(rom.y0_bit),
+            au.r0_bit.eq(rom.r0_bit), au.dx.eq(inc.dx), au.dy1.eq(inc.dy1), au.dy2.eq(inc.dy2),
+            au.dy3.eq(inc.dy3), au.dx_en.eq(inc.dx_en), au.trapezoidal.eq(rom.program[TRAP_BIT]),
+            # increment generator and the interface equipment
+            gen.pending.eq(inc.channel_data), gen.w0_bit.eq(rom.w0_bit), gen.a_bit.eq(io.a_bit),
+            io.run.eq(self.run), io.word.eq(tm.word), io.bit.eq(tm.bit),
+            io.ad_write_en.eq(self.ad_write_en), io.ad_write_addr.eq(self.ad_write_addr),
+            io.ad_write_data.eq(self.ad_write_data), io.y_tail.eq(ym.tail), io.y_in.eq(au.y_in),
+            io.da_addr.eq(self.da_addr), self.da_data.eq(io.da_data),
+            # check port and views
+            ck.dz.eq(au.dz), ck.channel_dz.eq(gen.channel_dz), ck.y_overflow.eq(au.y_overflow),
+            ck.lost.eq(au.lost), ck.y_tail.eq(ym.tail), ck.r_tail.eq(rm.tail),
+            ck.w_tail.eq(gen.w_tail),
+            self.alarm.eq(ck.alarm), self.word_count.eq(tm.word), self.bit_count.eq(tm.bit),
+            self.y_contents.eq(ym.contents), self.r_contents.eq(rm.contents),
+            self.w_contents.eq(gen.w_contents),
+        ]
+        for name in CheckSignature.members:
+            c += getattr(self.check, name).eq(getattr(ck.check, name))
+        for j in range(DA_CHANNELS):
+            c += getattr(io, f"da_map{j}").eq(getattr(rom, f"da_map{j}"))
+        return m
