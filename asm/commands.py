@@ -1,4 +1,4 @@
-"""CLI subcommands: ``alpha69 asm`` and ``alpha69 disasm``."""
+"""CLI subcommands: ``alpha69 asm``, ``alpha69 disasm`` and ``alpha69 dda-asm``."""
 
 from __future__ import annotations
 
@@ -9,6 +9,9 @@ from .assembler import assemble_file
 from .disasm import disassemble
 from .hexfile import read_hex, write_hex, write_text_atomic
 from .listing import describe_word, listing
+from .patch import assemble_patch_file
+from .patch_image import write_image
+from .patch_listing import patch_listing
 
 __all__ = ["register"]
 
@@ -39,6 +42,15 @@ def _disasm(args: argparse.Namespace) -> int:
     return 0
 
 
+def _dda_asm(args: argparse.Namespace) -> int:
+    compiled = assemble_patch_file(args.patch)
+    if args.listing:
+        write_text_atomic(args.listing, patch_listing(compiled))
+    write_image(compiled.program, args.output)
+    print(f"{args.output}: {compiled.usage()}")
+    return 0
+
+
 def register(subparsers) -> None:
     p = subparsers.add_parser("asm", help="assemble whole-number computer source into a ROM file",
                               description="Assemble WNC source (docs/assembly.md) into a "
@@ -58,3 +70,12 @@ def register(subparsers) -> None:
     p.add_argument("--no-hints", action="store_true",
                    help="ignore the symbols and word roles the ROM file carries")
     p.set_defaults(func=_disasm)
+
+    p = subparsers.add_parser("dda-asm", help="compile a DDA patch into a DDA image file",
+                              description="Compile a DDA patch (docs/dda-patch.md) into an image "
+                                          "file holding the DDA's program, scale constants, "
+                                          "initial conditions and D/A map.")
+    p.add_argument("patch", metavar="PATCH", help="patch source file (.dda)")
+    p.add_argument("-o", "--output", metavar="IMAGE", required=True, help="image file to write")
+    p.add_argument("--listing", metavar="FILE", help="also write a listing")
+    p.set_defaults(func=_dda_asm)
