@@ -1,0 +1,206 @@
+// Verilator harness of the DDA (report Section V.3): the same procedure as the Amaranth test
+// bench in sim/engines/dda_amaranth.py, in C++ for speed. At every word boundary: write the A/D
+// words that are due (machine held one clock per word, between word times), run one word time
+// of 20 clocks, read the check port's record; at every cycle end read the 8 D/A words.
+#include "dda.h"
+#include "Vtop.h"
+#ifdef DDA_ONE_EVAL
+#include "Vtop___024root.h"
+// the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes)
+void Vtop___024root___eval(Vtop___024root *vlSelf);
+#endif
+#include "verilated.h"
+#ifdef DDA_TRACE
+#include "verilated_vcd_c.h"
+#endif
+#include <vector>
+
+// Verilator spells the flattened port "check__y" (Amaranth) as "check___05Fy"
+#define CHECK(field) check___05F##field
+
+static const int BIT_TIMES = 20, UNITS = 48, CHANNELS = 15, DA_CHANNELS = 8, INC_ADDRS = 64;
+static const uint64_t CYCLE_CLOCKS = 960;
+static const uint32_t WORD_MASK = 0xFFFFF;
+
+struct Harness {
+    VerilatedContext ctx;
+    Vtop *top;
+    uint64_t clock = 0, cycle = 0;
+    int64_t last_io = -1;
+    std::vector<int64_t> ad_clock;
+    std::vector<uint8_t> ad_channel;
+    std::vector<uint32_t> ad_value;
+    size_t ad_next = 0;
+    std::vector<uint8_t> reload;
+#ifdef DDA_TRACE
+    VerilatedVcdC *vcd = nullptr;
+    uint64_t vcd_from = 0, vcd_to = 0;
+#endif
+    Harness() { top = new Vtop(&ctx); }
+    ~Harness() {
+#ifdef DDA_TRACE
+        if (vcd) { vcd->close(); delete vcd; }
+#endif
+        top->final();
+        delete top;
+    }
+    inline void half(int level) {
+        top->clk = level;
+        top->eval();
+#ifdef DDA_TRACE
+        // 100 ns per half clock: one DDA clock (5 MHz) is 200 ns in the VCD (1 ns precision)
+        if (vcd && clock >= vcd_from && clock < vcd_to) vcd->dump(ctx.time());
+        ctx.timeInc(100);
+#endif
+    }
+    inline void tick() {
+#ifdef DDA_TRACE
+        if (vcd) { half(0); half(1); return; }
+#endif
+#ifdef DDA_ONE_EVAL
+        // One evaluation per clock (see wnc.cpp): the design uses only the rising edge.
+        top->clk = 1;
+        top->rootp->__Vtrigprevexpr___TOP__clk__0 = 0;
+        Vtop___024root___eval(top->rootp);
+#else
+        half(0); half(1);
+#endif
+    }
+    void write_ad(int channel, uint32_t value) {     // machine held by the caller
+        top->ad_write_en = 1; top->ad_write_addr = channel; top->ad_write_data = value;
+        tick();
+        top->ad_write_en = 0;
+    }
+    void record(dda_record *r) {
+        r->cycle = (uint32_t)cycle;
+        r->unit = top->CHECK(unit);
+        r->dz = top->CHECK(dz);
+        r->ch_dz = top->CHECK(ch_dz);
+        r->flags = top->CHECK(y_overflow) | top->CHECK(lost) << 1 | top->CHECK(load) << 2
+                   | (top->CHECK(valid) ? 0 : 0x80);          // bit 7: no record shown
+        r->y = top->CHECK(y); r->r = top->CHECK(r); r->w = top->CHECK(w);
+    }
+    uint32_t read_da(int j) { top->da_addr = j; top->eval(); return top->da_data; }
+};
+
+// word k (20 bits) of a Verilator wide signal (32-bit words, least significant first)
+template <typename W> static uint32_t word_of(const W &bits, int k) {
+    int lo = k * 20, i = lo / 32, s = lo % 32;
+    uint64_t v = bits[i] >> s;
+    if (s > 12) v |= (uint64_t)bits[i + 1] << (32 - s);
+    return (uint32_t)v & WORD_MASK;
+}
+
+extern "C" {
+
+int dda_has_trace(void) {
+#ifdef DDA_TRACE
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+int dda_fast_path(void) {
+#ifdef DDA_ONE_EVAL
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+void *dda_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to) {
+    Harness *h = new Harness();
+#ifdef DDA_TRACE
+    if (vcd_path && *vcd_path) {
+        h->ctx.traceEverOn(true);
+        h->ctx.timeunit(-9);
+        h->ctx.timeprecision(-9);
+        h->vcd = new VerilatedVcdC;
+        h->top->trace(h->vcd, 99);
+        h->vcd->open(vcd_path);
+        h->vcd_from = vcd_from; h->vcd_to = vcd_to;
+    }
+#else
+    (void)vcd_path; (void)vcd_from; (void)vcd_to;
+#endif
+    Vtop *t = h->top;
+    t->run = 0; t->reload = 0; t->load_en = 0; t->ad_write_en = 0; t->clk = 0;
+    t->eval();                       // initial and settle, through the public entry point
+    t->rst = 1; h->tick(); t->rst = 0;
+    return h;
+}
+
+void dda_destroy(void *p) { delete (Harness *)p; }
+
+void dda_load(void *p, const uint8_t *sel, const uint8_t *addr, const uint64_t *data, int n) {
+    Harness *h = (Harness *)p;
+    Vtop *t = h->top;
+    t->run = 0;
+    for (int i = 0; i < n; i++) {
+        t->load_en = 1; t->load_sel = sel[i]; t->load_addr = addr[i]; t->load_data = data[i];
+        h->tick();
+    }
+    t->load_en = 0;
+}
+
+void dda_set_ad(void *p, const int64_t *clock, const uint8_t *channel, const uint32_t *value,
+                int n) {
+    Harness *h = (Harness *)p;
+    h->ad_clock.assign(clock, clock + n);
+    h->ad_channel.assign(channel, channel + n);
+    h->ad_value.assign(value, value + n);
+    h->ad_next = 0;
+}
+
+void dda_set_reload(void *p, const uint8_t *reload, int n) {
+    ((Harness *)p)->reload.assign(reload, reload + n);
+}
+
+void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
+    Harness *h = (Harness *)p;
+    Vtop *t = h->top;
+    int nr = 0, nd = 0;
+    t->run = 1;
+    for (int k = 0; k < cycles; k++) {
+        uint64_t next = h->cycle + 1;
+        t->reload = next < h->reload.size() ? h->reload[next] != 0 : 0;
+        for (int u = 0; u < UNITS; u++) {
+            // A/D words with last_io < clock <= now (golden.ADSchedule.due)
+            int64_t now = (int64_t)h->clock;
+            while (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= h->last_io)
+                h->ad_next++;
+            if (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= now) {
+                t->run = 0;
+                while (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= now) {
+                    h->write_ad(h->ad_channel[h->ad_next], h->ad_value[h->ad_next]);
+                    h->ad_next++;
+                }
+                t->run = 1;
+            }
+            h->last_io = now;
+            for (int i = 0; i < BIT_TIMES; i++) h->tick();
+            h->clock += BIT_TIMES;
+            if (keep) h->record(&rec[nr++]);
+        }
+        for (int j = 0; j < DA_CHANNELS; j++) da[nd++] = (int32_t)h->read_da(j);
+        h->cycle++;
+    }
+}
+
+void dda_state(void *p, uint64_t *clock, uint32_t *y, uint32_t *r, uint32_t *w, uint8_t *inc,
+               uint32_t *da, int *alarm) {
+    Harness *h = (Harness *)p;
+    Vtop *t = h->top;
+    *clock = h->clock;
+    for (int u = 0; u < UNITS; u++) {
+        y[u] = word_of(t->y_contents, u);
+        r[u] = word_of(t->r_contents, u);
+    }
+    for (int c = 0; c < CHANNELS; c++) w[c] = word_of(t->w_contents, c);
+    for (int a = 0; a < INC_ADDRS; a++) { t->peek_addr = a; t->eval(); inc[a] = t->peek_inc; }
+    for (int j = 0; j < DA_CHANNELS; j++) da[j] = h->read_da(j);
+    *alarm = t->alarm;
+}
+
+}
