@@ -2,7 +2,9 @@
 
 Each module in ``_COMMAND_MODULES`` defines ``register(subparsers)``, adding its subcommands with
 ``parser.set_defaults(func=handler)``; a handler takes the parsed arguments and returns an exit
-status. A :class:`alpha69.errors.UserError` becomes one line on stderr and exit status 1.
+status. A :class:`alpha69.errors.UserError` becomes one line on stderr and exit status 1; so does
+a usage error (argparse's own status would be 2; the README promises 1 for every input error).
+Ctrl-C at any point, even while the subcommands are still being imported, is one line and 130.
 """
 
 from __future__ import annotations
@@ -23,8 +25,16 @@ _COMMAND_MODULES = [
 ]
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with the project's exit status for a usage error (1, README "Command line")."""
+
+    def error(self, message: str):
+        # one line, like every other input error; the usage is one --help away
+        self.exit(1, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="alpha69",
         description="Cycle-accurate simulator of the 1969 angle-of-attack computers "
                     "(AFFDL-TR-69-93).")
@@ -42,13 +52,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        parser.print_help()
-        return 2
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if not getattr(args, "func", None):
+            parser.print_help(sys.stderr)
+            return 1
         return int(args.func(args) or 0)
+    except SystemExit as exc:            # argparse: --help (0) or a usage error (1)
+        return exc.code if isinstance(exc.code, int) else int(exc.code is not None)
     except UserError as exc:
         print(f"alpha69: {exc}", file=sys.stderr)
         return 1

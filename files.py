@@ -292,6 +292,12 @@ class _Deferred(Output):
     def resolve_now(self) -> None:
         self.target, self.special = self._check()
 
+    def stage(self) -> Path:
+        if not self.folder.is_dir():                 # staged before the set's commit
+            _make_folder(self.folder)
+        self.resolve_now()
+        return super().stage()
+
 
 # --- the one-call forms -------------------------------------------------------------------------
 

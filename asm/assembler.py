@@ -13,6 +13,8 @@ import math
 import os
 from dataclasses import dataclass, field
 
+from alpha69.errors import UserError
+from alpha69.files import decode_utf8, describe_number, read_bytes
 from alpha69.isa.tables import (BY_MNEMONIC, EXTENDED, INDEX_ADDR, ROM_ADDR_BITS, ROM_WORDS,
                                 SCRATCH_WORDS, WORD_BITS, OperandKind, OrderInfo, encode)
 
@@ -127,12 +129,10 @@ class _Assembler:
         try:
             with open(path, "rb") as f:
                 data = f.read()
-            text = data.decode("utf-8")
-        except UnicodeDecodeError:
-            raise err(f"include file {name!r} is not UTF-8 text") from None
         except (OSError, ValueError) as exc:
             reason = getattr(exc, "strerror", None) or str(exc)
             raise err(f"cannot read include file {name!r}: {reason}") from None
+        text = _decode(data, path)                  # a bad byte: named by its own file and line
         self.read(text, path, stack + (real,))
 
     def parse_line(self, raw: str, filename: str, lineno: int, sline: SourceLine) -> _Stmt | None:
@@ -384,7 +384,9 @@ class _Assembler:
     def put(self, st: _Stmt, addr: int, word: int, info: WordInfo) -> None:
         old = self.image.words[addr]
         if old is not None:
-            raise AsmError(f"ROM word {addr} (0o{addr:03o}) already holds a {old.role} from "
+            role = old.role.replace("-", " ")
+            article = "an" if role[0] in "aeiou" else "a"
+            raise AsmError(f"ROM word {addr} (0o{addr:03o}) already holds {article} {role} from "
                            f"{old.loc} (overlapping .org)", file=st.loc.file, line=st.loc.line,
                            column=st.loc.column)
         self.image.rom[addr] = word
@@ -432,8 +434,15 @@ class _Assembler:
             ve, fe = st.args
             frac = self.integer(fe, loc, 0, 2 * WORD_BITS, "fraction bits")
             v = self.value(ve, loc).value
-            q = fix_quantize(v, frac)
             lo, hi = -(1 << (WORD_BITS - 1)), (1 << (WORD_BITS - 1)) - 1
+            if isinstance(v, float) and not math.isfinite(v):
+                raise self.err(st, ve, f".fix value {v!r} is not a finite number (too large "
+                                       "for a double?)")
+            if abs(v) * (1 << frac) > 1 << 40:        # far out: no point printing the digits
+                raise self.err(st, ve, f"{describe_number(v)} at {frac} fraction bits is far "
+                                       f"outside the 16-bit two's complement range {lo}..{hi} "
+                                       f"({lo / (1 << frac):g} to {hi / (1 << frac):g})")
+            q = fix_quantize(v, frac)
             if not lo <= q <= hi:
                 raise self.err(st, ve, f"{v!r} at {frac} fraction bits is {q}, outside the 16-bit "
                                        f"two's complement range {lo}..{hi} "
@@ -507,14 +516,23 @@ def assemble_text(text: str, filename: str = "<input>") -> Image:
                        line=loc.line) from None
 
 
+def _decode(data: bytes, path: str) -> str:
+    try:
+        return decode_utf8(data, path)
+    except UserError as exc:
+        raise AsmError(exc.message, file=exc.file, line=exc.line, column=exc.column) from None
+
+
 def assemble_file(path: str | os.PathLike) -> Image:
-    """Assemble a source file (UTF-8)."""
+    """Assemble a source file (UTF-8, a byte order mark allowed). A file that places nothing in
+    the ROM (empty, or only comments) is an error: there is no program to write."""
     path = os.fspath(path)
     try:
-        with open(path, "rb") as f:
-            text = f.read().decode("utf-8")
-    except UnicodeDecodeError:
-        raise AsmError("not UTF-8 text", file=path) from None
-    except OSError as exc:
-        raise AsmError(f"cannot read: {exc.strerror or exc}", file=path) from None
-    return assemble_text(text, path)
+        data = read_bytes(path, "source")
+    except UserError as exc:
+        raise AsmError(exc.message, file=path) from None
+    image = assemble_text(_decode(data, path), path)
+    if not any(w is not None for w in image.words):
+        raise AsmError("nothing to assemble: no instruction or data in the file", file=path,
+                       line=1)
+    return image

@@ -6,6 +6,10 @@ from the comment lines the symbol table (``// @sym NAME KIND VALUE WORDS USE``),
 followed by one letter per word: i instruction, a address word, h/l constant high/low word,
 w raw word, - unused; ``// @frac ADDR BITS`` gives a constant's scale). ``@addr`` lines (hex)
 move the load address, as in ``$readmemh``.
+
+``// @words N`` says how many word lines the file holds; :func:`parse_hex` requires it and
+counts them, so a truncated or empty file is an error instead of a ROM of no-ops (a plain
+``$readmemh`` file from elsewhere needs that one line added).
 """
 
 from __future__ import annotations
@@ -14,7 +18,8 @@ import math
 import os
 import re
 
-from alpha69.files import write_text_atomic
+from alpha69.errors import UserError
+from alpha69.files import decode_utf8, read_bytes, write_text_atomic
 from alpha69.isa.tables import ROM_WORDS, SCRATCH_WORDS
 
 from .assembler import join_constant
@@ -37,7 +42,7 @@ _USES = ("var", "reg", "input", "output", "-")
 def format_hex(image: Image, comments: dict[int, str] | None = None) -> str:
     """The ROM file text. ``comments`` (address -> text) annotate word lines."""
     out = [f"// alpha69 whole-number computer ROM: {ROM_WORDS} words x 10 bits, $readmemh format",
-           f"// {image.usage()}"]
+           f"// {image.usage()}", f"// @words {len(image.rom)}"]
     for s in image.symbols.values():
         value = repr(s.value) if isinstance(s.value, float) else str(s.value)
         out.append(f"// @sym {s.name} {s.kind} {value} {s.words} {s.io or '-'}")
@@ -64,13 +69,15 @@ def write_hex(image: Image, path: str | os.PathLike, comments: dict[int, str] | 
 def read_hex(path: str | os.PathLike) -> Image:
     path = os.fspath(path)
     try:
-        with open(path, "rb") as f:
-            data = f.read()
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        raise AsmError("not a text file", file=path) from None
-    except OSError as exc:
-        raise AsmError(f"cannot read: {exc.strerror or exc}", file=path) from None
+        data = read_bytes(path, "ROM file")
+    except UserError as exc:
+        raise AsmError(exc.message, file=path) from None
+    if b"\0" in data:
+        raise AsmError("not a text file", file=path)
+    try:
+        text = decode_utf8(data, path)
+    except UserError as exc:
+        raise AsmError("not a text file: " + exc.message, file=path, line=exc.line) from None
     return parse_hex(text, path)
 
 
@@ -79,7 +86,10 @@ def parse_hex(text: str, filename: str = "<rom>") -> Image:
     roles: str | None = None
     fracs: dict[int, int] = {}
     written = [False] * ROM_WORDS
+    declared: list[tuple[int, int]] = []           # (count, line) of the @words line
+    given = 0
     addr = 0
+    lineno = 1
     for lineno, raw in enumerate(text.split("\n"), start=1):
         def err(msg: str) -> AsmError:
             return AsmError(msg, file=filename, line=lineno)
@@ -87,7 +97,12 @@ def parse_hex(text: str, filename: str = "<rom>") -> Image:
         line = raw.strip()
         if line.startswith("//"):
             parts = line[2:].split()
-            if parts and parts[0].startswith("@"):
+            if parts and parts[0] == "@words":
+                if len(parts) != 2 or not _DEC.match(parts[1]) \
+                        or not 1 <= int(parts[1]) <= ROM_WORDS or declared:
+                    raise err(f"bad @words line (expected one '// @words N', N = 1..{ROM_WORDS})")
+                declared.append((int(parts[1]), lineno))
+            elif parts and parts[0].startswith("@"):
                 roles = _directive(parts, img, fracs, err) or roles
             continue
         if "//" in line:
@@ -107,6 +122,15 @@ def parse_hex(text: str, filename: str = "<rom>") -> Image:
             img.rom[addr] = int(tok, 16)
             written[addr] = True
             addr += 1
+            given += 1
+    if not declared:
+        raise AsmError("no '// @words N' line: cannot tell a complete ROM file from a truncated "
+                       "one" + (" (the file is empty)" if not text.strip() else ""),
+                       file=filename, line=1)
+    if given != declared[0][0]:
+        raise AsmError(f"{given} words, but the @words line (line {declared[0][1]}) says "
+                       f"{declared[0][0]}: truncated or edited file", file=filename,
+                       line=lineno)
     if roles is not None:
         for a, letter in enumerate(roles):
             role = _LETTER_ROLE.get(letter)

@@ -9,17 +9,11 @@ errors, A/D words) -> sim.trace.write_trace (docs/trace-format.md). Bad options 
 
 from __future__ import annotations
 
-import argparse
+import time
 from pathlib import Path
 
+from alpha69 import argtypes
 from alpha69.errors import UserError
-
-
-def _fc(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"flight condition must be a number, got '{text}'")
 
 
 def register(subparsers) -> None:
@@ -28,11 +22,16 @@ def register(subparsers) -> None:
         description="Simulate a flight of the Appendix aircraft at a Table IV flight condition, "
                     "measure it with the sensor models and write the A/D samples as a "
                     "sensor-trace CSV (docs/trace-format.md).")
-    p.add_argument("--fc", type=_fc, required=True, help="flight condition (1, 3, 7, 8, 10, 11)")
-    p.add_argument("--maneuver", default="steady", help="maneuver (default: steady)")
-    p.add_argument("--turbulence", default="none", help="turbulence level (default: none)")
-    p.add_argument("--seconds", type=float, default=10.0, help="flight time (default: 10)")
-    p.add_argument("--seed", type=int, default=0, help="seed of pilot, turbulence and noise")
+    p.add_argument("--fc", type=argtypes.flight_condition, required=True,
+                   help="flight condition (1, 3, 7, 8, 10, 11)")
+    p.add_argument("--maneuver", default="steady", choices=argtypes.MANEUVER_NAMES,
+                   help="maneuver: %(choices)s (default: steady)", metavar="NAME")
+    p.add_argument("--turbulence", default="none", choices=argtypes.TURBULENCE_NAMES,
+                   help="turbulence level: %(choices)s (default: none)", metavar="LEVEL")
+    p.add_argument("--seconds", type=argtypes.seconds, default=10.0,
+                   help="flight time, at most 3600 (default: 10)")
+    p.add_argument("--seed", type=argtypes.seed, default=0,
+                   help="seed of pilot, turbulence and noise, 0 or more (default: 0)")
     p.add_argument("--sensor-errors", metavar="FILE", default=None,
                    help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
     p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
@@ -65,45 +64,47 @@ def _check_choices(args) -> None:
     if args.turbulence not in INTENSITY_FPS:
         raise UserError(f"unknown turbulence '{args.turbulence}' (choose from "
                         f"{', '.join(INTENSITY_FPS)})")
-    if not (args.seconds > 0) or args.seconds > 3600:
-        raise UserError(f"--seconds must be in (0, 3600], got {args.seconds}")
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"--plot must name a .png file, got '{args.plot}'")
 
 
 def _fly(args) -> int:
+    from alpha69.files import OutputSet
+    from alpha69.progress import progress
     from alpha69.sim.world import sensors, trace
     from alpha69.sim.world.flight import fly
     _check_choices(args)
-    out = Path(args.output)
-    if out.is_dir():
-        raise UserError("output is a directory", file=str(out))
-    if not out.parent.exists():
-        raise UserError("output directory does not exist", file=str(out))
+    outputs = OutputSet()                        # every output checked before the flight
+    csv_out = outputs.add(args.output)
+    png_out = outputs.add(args.plot, ".png") if args.plot else None
     config = sensors.load_sensor_config(args.sensor_errors)   # before the flight: fail fast
-    try:
-        rec = fly(args.fc, maneuver=args.maneuver, seconds=args.seconds,
-                  turbulence=args.turbulence, seed=args.seed)
-    except RuntimeError as exc:      # the maneuver left the envelope: the user's choice of inputs
-        raise UserError(str(exc)) from None
-    measured = sensors.measure(rec, config, seed=args.seed)
-    measured.meta.pop("extra", None)
-    trace.write_trace(measured, out)
-    print(f"wrote {out} ({len(measured)} samples, FC-{args.fc} {args.maneuver}, "
+    with progress(f"flying FC-{args.fc} {args.maneuver}") as bar:
+        try:
+            rec = fly(args.fc, maneuver=args.maneuver, seconds=args.seconds,
+                      turbulence=args.turbulence, seed=args.seed)
+        except RuntimeError as exc:   # the maneuver left the envelope: the user's choice of inputs
+            raise UserError(str(exc)) from None
+        bar.describe("measuring")
+        measured = sensors.measure(rec, config, seed=args.seed)
+        measured.meta.pop("extra", None)
+        with outputs:                            # the trace and the plot together, or neither
+            trace.write_trace(measured, csv_out.stage(), name=args.output)
+            if png_out is not None:
+                from alpha69.sim.world.reproduce import plot_response
+                bar.describe("plotting")
+                plot_response(rec, f"FC-{args.fc} {args.maneuver}, turbulence {args.turbulence}",
+                              png_out)
+    print(f"wrote {args.output} ({len(measured)} samples, FC-{args.fc} {args.maneuver}, "
           f"turbulence {args.turbulence}, sensors {config.source})")
     if args.plot:
-        from alpha69.sim.world.reproduce import plot_response
-        plot_response(rec, f"FC-{args.fc} {args.maneuver}, turbulence {args.turbulence}",
-                      Path(args.plot))
         print(f"wrote {args.plot}")
     return 0
 
 
 def _reproduce(args) -> int:
     from alpha69.sim.world.reproduce import run
-    out = Path(args.output)
-    if out.is_dir():
-        raise UserError("output is a directory", file=str(out))
-    run(output=out, plots=args.plots, progress=True)
-    print(f"wrote {out}" + (f" and plots in {args.plots}" if args.plots else ""))
+    t0 = time.perf_counter()
+    run(output=args.output, plots=args.plots, progress=True)
+    print(f"wrote {args.output}" + (f" and plots in {args.plots}" if args.plots else "")
+          + f" ({time.perf_counter() - t0:.0f} s)")
     return 0

@@ -51,7 +51,7 @@ def test_round_trip_words_symbols_roles(tmp_path):
 
 
 def test_plain_readmemh_and_at_lines():
-    img = parse_hex("// a comment\n@10\n3FF 001 // trailing\n\n@0\n 2a\n@0000FF\n1\n")
+    img = parse_hex("// a comment\n// @words 4\n@10\n3FF 001 // trailing\n\n@0\n 2a\n@0000FF\n1\n")
     assert img.rom[0x10:0x12] == [0x3FF, 1] and img.rom[0] == 0x2A and img.rom[255] == 1
     assert img.words[0x10].role == "word" and img.words[1] is None
     assert img.rom_used == 4
@@ -78,6 +78,27 @@ def test_bad_lines(text, line, frag):
         parse_hex(text, "f.hex")
     assert frag in ei.value.message
     assert str(ei.value).startswith(f"f.hex:{line}: error: ")
+
+
+@pytest.mark.parametrize("text,frag", [
+    ("", "no '// @words N' line"),
+    ("000\n001\n", "no '// @words N' line"),
+    ("// @words 3\n000\n001\n", r"2 words, but the @words line \(line 1\) says 3"),
+    ("// @words 0\n", "bad @words line"),
+    ("// @words 1\n// @words 1\n000\n", "bad @words line"),
+])
+def test_word_count_required(text, frag):
+    """A truncated or empty ROM file was once a ROM of no-ops (issue 12)."""
+    with pytest.raises(AsmError, match=frag):
+        parse_hex(text, "f.hex")
+
+
+def test_truncated_written_file_is_refused(tmp_path):
+    img = assemble_text("LOAD 1\nADD 2\n")
+    text = format_hex(img)
+    assert parse_hex(text).rom == img.rom
+    with pytest.raises(AsmError, match="truncated"):
+        parse_hex(text[: len(text) // 2].rsplit("\n", 1)[0] + "\n", "t.hex")
 
 
 def test_read_errors(tmp_path):

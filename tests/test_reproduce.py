@@ -93,8 +93,8 @@ def test_cli_fly_writes_trace(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, words", [
     (["--fc", "2"], "unknown flight condition 2"),
-    (["--fc", "3", "--maneuver", "loop"], "unknown maneuver 'loop'"),
-    (["--fc", "3", "--turbulence", "awful"], "unknown turbulence 'awful'"),
+    (["--fc", "3", "--maneuver", "loop"], "invalid choice: 'loop'"),
+    (["--fc", "3", "--turbulence", "awful"], "invalid choice: 'awful'"),
     (["--fc", "3", "--seconds", "-1"], "--seconds"),
     (["--fc", "3", "--sensor-errors", "/nonexistent.toml"], "cannot read"),
 ])
@@ -107,9 +107,9 @@ def test_cli_fly_bad_options_one_line(tmp_path, capsys, args, words):
 
 
 def test_cli_fly_bad_fc_text_is_usage_error(capsys):
-    with pytest.raises(SystemExit) as exc:
-        cli.main(["fly", "--fc", "x", "-o", "t.csv"])
-    assert exc.value.code == 2 and "flight condition must be a number" in capsys.readouterr().err
+    rc = cli.main(["fly", "--fc", "x", "-o", "t.csv"])
+    err = capsys.readouterr().err
+    assert rc == 1 and "flight condition must be a number" in err and len(err.splitlines()) == 1
 
 
 def test_build_report_short(tmp_path):

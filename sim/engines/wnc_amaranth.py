@@ -9,18 +9,24 @@ due (machine held one clock per word); then run one word time (16 clocks).
 
 ``vcd=`` writes the whole run (``vcd_window`` is not supported here: runs are short) with the phase
 and instruction names decoded; any internal signal of the design can be added to ``traces``.
+The bench clock is the machine's (500 ns); ``vcd.py`` makes the names readable.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 import time
 
 from amaranth.sim import Simulator
 
+from alpha69.files import check_writable
 from alpha69.isa.golden import IOSchedule, TraceRecord
-from alpha69.isa.tables import BIT_TIMES, FRAME_CLOCKS, SCRATCH_WORDS
+from alpha69.isa.tables import BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS, SCRATCH_WORDS
 
 from .common import RunResult, busy_frames, busy_from_trace, check_image, stop_clock
+from .vcd import rewrite_vcd
 
 __all__ = ["AmaranthEngine", "record_of"]
 
@@ -113,13 +119,20 @@ class AmaranthEngine:
             ctx.set(dut.io_write_en, 0)
 
         sim = Simulator(dut)
-        sim.add_clock(1e-6)
+        sim.add_clock(1 / CLOCK_HZ)                 # the machine's 2 MHz: 500 ns a clock
         sim.add_testbench(bench)
         t0 = time.perf_counter()
         if vcd:
-            with sim.write_vcd(vcd, traces=[dut.phase, dut.bit_count, dut.accumulator, dut.mq,
-                                            dut.program_counter, dut.retire.valid]):
-                sim.run()
+            check_writable(vcd)                     # before the run, not after it
+            rawdir = tempfile.mkdtemp(prefix="alpha69-vcd.")
+            raw = os.path.join(rawdir, "raw.vcd")
+            try:
+                with sim.write_vcd(raw, traces=[dut.phase, dut.bit_count, dut.accumulator,
+                                                dut.mq, dut.program_counter, dut.retire.valid]):
+                    sim.run()
+                rewrite_vcd(raw, vcd)
+            finally:
+                shutil.rmtree(rawdir, ignore_errors=True)
         else:
             sim.run()
         dt = time.perf_counter() - t0

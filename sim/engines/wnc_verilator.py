@@ -3,7 +3,8 @@ driven from Python through ctypes: the fast engine (tens of millions of clocks p
 
 The exported Verilog and the C++ harness (``sim/engines/harness/wnc.cpp``) are built into a shared
 library by the project's one build-and-cache mechanism (``sim/engines/build.py``). The ``trace``
-variant (VCD of a clock window) is a separate build, made only when asked.
+variant (VCD of a clock window) is a separate build, made only when asked; its raw VCD is
+rewritten to real time (500 ns a clock) and readable names by ``vcd.py``.
 """
 
 from __future__ import annotations
@@ -11,14 +12,19 @@ from __future__ import annotations
 import ctypes
 import functools
 import gc
+import os
+import shutil
+import tempfile
 import time
 from pathlib import Path
 
+from alpha69.files import check_writable
 from alpha69.isa.golden import IOSchedule, TraceRecord
-from alpha69.isa.tables import FRAME_CLOCKS, SCRATCH_WORDS
+from alpha69.isa.tables import CLOCK_HZ, FRAME_CLOCKS, SCRATCH_WORDS
 
 from .build import build as _build
 from .common import RunResult, busy_frames, check_image, stop_clock
+from .vcd import rewrite_vcd
 
 __all__ = ["VerilatorEngine", "build"]
 
@@ -27,6 +33,12 @@ def build(*, trace: bool = False, fault: str | None = None, verbose: bool = Fals
           progress=None) -> Path:
     """The WNC's shared library, through the one build-and-cache mechanism (``build.py``)."""
     return _build("wnc", trace=trace, fault=fault, verbose=verbose, progress=progress)
+
+
+def phase_names() -> dict[int, str]:
+    """The sequencer's phase values and the names the waveform shows for them."""
+    from alpha69.isa.tables import Phase
+    return {p.value: p.name for p in Phase}
 
 
 class Record(ctypes.Structure):
@@ -78,9 +90,12 @@ class VerilatorEngine:
         rom, scratch = check_image(rom, scratch)
         lib = _load(str(build(trace=bool(vcd) or self.trace_build, fault=self.fault)))
         window = vcd_window or (0, 2**63)
+        raw = None
         if vcd:
-            _write_phase_filter(vcd + ".phases.txt")
-        h = lib.wnc_create(vcd.encode() if vcd else None, window[0], window[1])
+            check_writable(vcd)                 # before the run, not after it
+            rawdir = tempfile.mkdtemp(prefix="alpha69-vcd.")
+            raw = os.path.join(rawdir, "raw.vcd")
+        h = lib.wnc_create(raw.encode() if raw else None, window[0], window[1])
         try:
             lib.wnc_load(h, _array(ctypes.c_uint16, rom), len(rom),
                          _array(ctypes.c_uint16, scratch), len(scratch))
@@ -125,20 +140,21 @@ class VerilatorEngine:
             bbuf = (ctypes.c_uint32 * nbusy)()
             nb = lib.wnc_busy(h, bbuf, nbusy)
             busy = [None if v == 0xFFFFFFFF else v for v in bbuf[:nb]]
+        except BaseException:
+            if raw:
+                shutil.rmtree(os.path.dirname(raw), ignore_errors=True)
+            raise
         finally:
-            lib.wnc_destroy(h)
+            lib.wnc_destroy(h)              # closes the raw VCD
+        if raw:
+            try:            # the harness steps time once per half clock
+                rewrite_vcd(raw, vcd, tick_s=0.5 / CLOCK_HZ, phase_names=phase_names())
+            finally:
+                shutil.rmtree(os.path.dirname(raw), ignore_errors=True)
         state = {"clock": clock.value, "pc": pc.value, "a": a.value, "mq": mq.value,
                  "mem": list(mem)}
         return RunResult(out, state, got, clock.value / dt if dt > 0 else 0.0, self.name,
                          busy_frames(busy, watch_pc, clock.value))
-
-
-def _write_phase_filter(path: str) -> None:
-    """A GTKWave translate-filter file for the ``phase`` signal (Verilog VCDs carry no enum
-    names): Data Format > Translate Filter File > this file."""
-    from alpha69.isa.tables import Phase
-    with open(path, "w") as f:
-        f.writelines(f"{p.value:02X} {p.name}\n" for p in Phase)
 
 
 def _records(recs, n: int) -> list[TraceRecord]:

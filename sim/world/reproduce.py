@@ -20,7 +20,7 @@ methods); nothing is fitted to the report here. ``build_report()`` returns the M
 from __future__ import annotations
 
 import math
-import time
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -419,6 +419,17 @@ def sensor_error_study(fc: int, maneuver: str, seconds: float = 10.0, error: flo
 
 # --- plots ------------------------------------------------------------------------------------
 
+def save_figure(fig, path, dpi: int = 100) -> None:
+    """A PNG through alpha69.files: ``path`` is a file name or an :class:`~alpha69.files.Output`
+    of an output set (staged now, committed with the command's other files)."""
+    from alpha69.files import Output, atomic_path
+    if isinstance(path, Output):
+        fig.savefig(path.stage(), dpi=dpi, format="png")
+        return
+    with atomic_path(path, ".png") as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+
+
 def _plt():
     import matplotlib
     matplotlib.use("Agg")
@@ -449,7 +460,7 @@ def plot_response(rec: FlightRecord, title: str, path: Path) -> Path:
         a.legend(loc="upper right", fontsize=8)
     axs[0].set_title(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
     return path
 
@@ -466,26 +477,40 @@ def plot_study(study: dict, method: str, title: str, path: Path) -> Path:
     np.atleast_1d(axs)[0].set_title(title)
     np.atleast_1d(axs)[-1].set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
     return path
 
 
 def make_plots(directory, studies: dict | None = None, maneuver: str | None = None,
-               aircraft=None) -> list[Path]:
+               aircraft=None, outputs=None) -> list[Path]:
+    """Figures 11-18 as PNGs in ``directory``; with ``outputs`` (an OutputSet) they are staged
+    and appear when the set commits."""
+    from alpha69.files import OutputSet
     d = Path(directory)
-    d.mkdir(parents=True, exist_ok=True)
+    own = outputs is None
+    outputs = OutputSet() if own else outputs
     out = []
+    place = lambda name: outputs.add(d / name, ".png", folder=d)
+    with (outputs if own else nullcontext()):
+        _make_plots(d, studies, maneuver, aircraft, place, out)
+    return out
+
+
+def _make_plots(d, studies, maneuver, aircraft, place, out) -> None:
     for fc, figs in ((1, (11, 12, 13, 14)), (3, (15, 16, 17, 18))):
         man = maneuver or _study_maneuver(fc)
         st = (studies or {}).get(fc) or sensor_error_study(fc, man, aircraft=aircraft)
         man = st["record"].meta.get("maneuver", man)
-        out.append(plot_response(st["record"], f"Figure {figs[0]}: aircraft response, FC-{fc} "
-                                 f"({man})", d / f"fig{figs[0]}_response_fc{fc}.png"))
+        name = f"fig{figs[0]}_response_fc{fc}.png"
+        plot_response(st["record"], f"Figure {figs[0]}: aircraft response, FC-{fc} ({man})",
+                      place(name))
+        out.append(d / name)
         for method, n in zip(("I", "II", "III"), figs[1:]):
-            out.append(plot_study(st, method, f"Figure {n}: sensor errors (5 %), FC-{fc}, "
-                                  f"Method {method}", d / f"fig{n}_errors_fc{fc}_m{method}.png"))
-    return out
+            name = f"fig{n}_errors_fc{fc}_m{method}.png"
+            plot_study(st, method, f"Figure {n}: sensor errors (5 %), FC-{fc}, Method {method}",
+                       place(name))
+            out.append(d / name)
 
 
 # --- the report page --------------------------------------------------------------------------
@@ -588,26 +613,18 @@ def _fmt_rel(rel: float) -> str:
 
 
 def build_report(progress: bool = True, plots: str | Path | None = None,
-                 seconds: float = 10.0, turbulence_seconds: float = 60.0) -> str:
-    """Run everything and return the Markdown of docs/reproduction.md."""
-    from contextlib import nullcontext
-    prog = None
-    if progress:
-        try:
-            from rich.progress import Progress
-            prog = Progress(transient=True)
-        except ImportError:
-            prog = None
-    started = time.time()
+                 seconds: float = 10.0, turbulence_seconds: float = 60.0, outputs=None) -> str:
+    """Run everything and return the Markdown of docs/reproduction.md (the plots, if asked for,
+    staged in ``outputs``). ``progress``: a bar on a terminal (alpha69.progress)."""
+    from alpha69.progress import progress as bar_of
     lines: list[str] = []
     w = lines.append
     checks: list[tuple[str, bool]] = []
-    with (prog or nullcontext()):
-        task = prog.add_task("reproduce", total=6) if prog else None
+    with bar_of("reproduce: Table I", total=6, enabled=None if progress else False) as bar:
 
         def step(desc):
-            if prog:
-                prog.update(task, advance=1, description=desc)
+            bar.advance()
+            bar.describe(f"reproduce: {desc}")
 
         # Table I
         ours = table_i()
@@ -624,7 +641,7 @@ def build_report(progress: bool = True, plots: str | Path | None = None,
         study_man = {fc: _study_maneuver(fc) for fc in (1, 3)}
         studies = {fc: sensor_error_study(fc, study_man[fc], seconds=seconds) for fc in (1, 3)}
         step("sensor-error study")
-        plot_paths = make_plots(plots, studies) if plots else []
+        plot_paths = make_plots(plots, studies, outputs=outputs) if plots else []
         step("plots")
 
     w("# Reproduction of AFFDL-TR-69-93's results")
@@ -849,7 +866,7 @@ def build_report(progress: bool = True, plots: str | Path | None = None,
     # --- summary at the top
     head = ["## Acceptance checks", ""]
     head += [f"- [{'x' if ok else ' '}] {name}" for name, ok in checks]
-    head += ["", f"(run time {time.time() - started:.0f} s)", ""]
+    head += [""]          # no run time here: the tracked page changes only when a result does
     i = lines.index("## Table I: alpha error at trim from a 5 % sensor error (degrees)")
     lines[i:i] = head
     return "\n".join(lines) + "\n"
@@ -857,11 +874,15 @@ def build_report(progress: bool = True, plots: str | Path | None = None,
 
 def run(output: str | Path | None = "docs/reproduction.md", plots: str | Path | None = None,
         progress: bool = True) -> str:
-    text = build_report(progress=progress, plots=plots)
-    if output:
-        out = Path(output)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_name(f".{out.name}.tmp")
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(out)
+    """Build the page and write it (and the plots) together, every path checked first."""
+    from alpha69.files import OutputSet, check_folder
+    outputs = OutputSet()
+    page = outputs.add(output) if output else None
+    if plots:
+        check_folder(plots)
+    with outputs:
+        text = build_report(progress=progress, plots=plots, outputs=outputs)
+        if page is not None:
+            with open(page.stage(), "w", encoding="utf-8", newline="\n") as f:
+                f.write(text)
     return text

@@ -19,15 +19,19 @@ temporary file and renames it, so a failed write never leaves a partial trace be
 from __future__ import annotations
 
 import math
+import os
+import sys
+from array import array
 from pathlib import Path
 
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.files import write_text_atomic
+from alpha69.files import describe_number, write_text_atomic
 from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 
-__all__ = ["REQUIRED", "FORMAT", "LIMITS", "write_trace", "read_trace", "columns_of"]
+__all__ = ["REQUIRED", "FORMAT", "LIMITS", "write_trace", "read_trace", "columns_of",
+           "plausibility"]
 
 FORMAT = "alpha69 sensor trace v1"
 REQUIRED = ("t", "ax", "ay", "az", "theta", "phi", "vt", "hdot", "mach", "rho", "qbar", "de",
@@ -72,13 +76,15 @@ def _meta_lines(meta: dict, prefix: str = "") -> list[str]:
     return lines
 
 
-def write_trace(record: FlightRecord, path: str | Path) -> Path:
-    """Write ``record`` as a sensor-trace CSV (atomically: temp file + rename)."""
+def write_trace(record: FlightRecord, path: str | Path, name: str | None = None) -> Path:
+    """Write ``record`` as a sensor-trace CSV (atomically: temp file + rename). ``name``: the
+    path the user gave, for messages, when ``path`` is a staged temporary file."""
     path = Path(path)
+    shown = name or str(path)
     missing = [n for n in REQUIRED if n not in record.data]
     if missing:
         raise UserError("cannot write a trace without channels " + ", ".join(missing),
-                        file=str(path))
+                        file=shown)
     names = columns_of(record)
     n = len(record)
     cols = []
@@ -86,7 +92,7 @@ def write_trace(record: FlightRecord, path: str | Path) -> Path:
         arr = np.asarray(record[name], dtype=float)
         if arr.shape != (n,):
             raise UserError(f"channel '{name}' has {arr.shape} samples, expected {n}",
-                            file=str(path))
+                            file=shown)
         cols.append(arr * CHANNELS[name].csv_scale)
     meta = {k: v for k, v in record.meta.items() if k not in ("format", "lsb")}
     sens = dict(meta.pop("sensors", {}) or {})
@@ -113,41 +119,122 @@ def _parse_meta_value(text: str):
     return text
 
 
-def read_trace(path: str | Path) -> FlightRecord:
+def read_trace(path: str | Path, progress=None, warn=None) -> FlightRecord:
     """Read a sensor-trace CSV into a :class:`FlightRecord` in Python units.
 
     Every problem is a :class:`UserError` with file, line (1-based) and column (1-based; the
-    message names the column).
+    message names the column). The file is streamed, row by row into a flat array of doubles
+    (8 bytes a value), never held whole. ``progress``: a :class:`alpha69.progress.Bar` advanced
+    in bytes. ``warn``: called with a one-line message for a trace that parses but is implausible
+    (default: printed to stderr).
     """
     file = str(path)
     try:
-        with open(path, encoding="utf-8", newline="") as fh:
-            lines = fh.read().splitlines()
+        fh = open(path, "rb")
+        size = os.fstat(fh.fileno()).st_size
+    except IsADirectoryError:
+        raise UserError("cannot read trace: is a directory", file=file) from None
     except OSError as exc:
         raise UserError(f"cannot read trace: {exc.strerror}", file=file) from None
-    except UnicodeDecodeError:
-        raise UserError("not a text file", file=file) from None
+    with fh:
+        if progress is not None:
+            progress.total(size or None)
+        return _read(fh, file, progress, warn or _stderr_warning)
+
+
+def _stderr_warning(message: str) -> None:
+    print(f"alpha69: {message}", file=sys.stderr)
+
+
+def _lines(fh, file: str, progress):
+    """(line number, text) of each line, decoded, BOM dropped."""
+    done = 0
+    for lineno, raw in enumerate(fh, start=1):
+        done += len(raw)
+        if progress is not None and lineno % 4096 == 0:
+            progress.set(done)
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError:
+            raise UserError("not UTF-8 text", file=file, line=lineno) from None
+        if lineno == 1:
+            text = text.removeprefix("\ufeff")
+        if "\0" in text:
+            raise UserError("not a text file (NUL byte)", file=file, line=lineno)
+        yield lineno, text.rstrip("\r\n")
+
+
+def _read(fh, file: str, progress, warn) -> FlightRecord:
     meta: dict = {}
-    i = 0
-    while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
-        body = lines[i].lstrip("#").strip()
-        if ":" in body:
-            k, v = body.split(":", 1)
-            k, v = k.strip(), v.strip()
-            if k == "lsb":   # "az_g=0.00048828125 ..." -> {"az": ft/s^2 per count}
-                lsb = {}
-                for item in v.split():
-                    col, _, val = item.partition("=")
-                    if col in _BY_COLUMN and isinstance(_parse_meta_value(val), float):
-                        lsb[_BY_COLUMN[col]] = float(val) / CHANNELS[_BY_COLUMN[col]].csv_scale
-                meta["lsb"] = lsb
-            else:
-                meta[k] = _parse_meta_value(v)
-        i += 1
-    if i >= len(lines):
-        raise UserError("empty trace: no header row", file=file, line=max(len(lines), 1))
-    header_line = i + 1
-    header = [h.strip() for h in lines[i].split(",")]
+    lines = _lines(fh, file, progress)
+    header_line, header_text = None, None
+    last = 0
+    for lineno, text in lines:
+        last = lineno
+        if text.startswith("#") or not text.strip():
+            _meta_line(text, meta)
+            continue
+        header_line, header_text = lineno, text
+        break
+    if header_line is None:
+        raise UserError("empty trace: no header row", file=file, line=max(last, 1))
+    header = [h.strip() for h in header_text.split(",")]
+    names = _header_names(header, file, header_line)
+    flat = array("d")
+    line_nos = array("q")
+    ncol = len(header)
+    for lineno, text in lines:
+        if not text.strip() or text.startswith("#"):
+            continue
+        fields = text.split(",")
+        if len(fields) != ncol:
+            raise UserError(f"{len(fields)} fields, expected {ncol} (one per column)",
+                            file=file, line=lineno)
+        for j, f in enumerate(fields, start=1):
+            try:
+                v = float(f)
+            except ValueError:
+                v = math.nan
+            if not math.isfinite(v):
+                raise UserError(f"column '{header[j - 1]}': '{_short(f.strip())}' is not a "
+                                "number", file=file, line=lineno, column=j)
+            flat.append(v)
+        line_nos.append(lineno)
+    if not line_nos:
+        raise UserError("empty trace: no data rows", file=file, line=header_line)
+    table = np.frombuffer(flat, dtype=float).reshape(len(line_nos), ncol)
+    data: dict[str, np.ndarray] = {}
+    for j, name in enumerate(names):
+        data[name] = table[:, j] / CHANNELS[name].csv_scale
+    _check_values(data, table, names, line_nos, file)
+    record = FlightRecord(data, meta)
+    for message in plausibility(record):
+        warn(f"{file}: warning: {message}")
+    return record
+
+
+def _short(text: str, n: int = 40) -> str:
+    return text if len(text) <= n else text[:n] + "..."
+
+
+def _meta_line(text: str, meta: dict) -> None:
+    body = text.lstrip("#").strip()
+    if ":" not in body:
+        return
+    k, v = body.split(":", 1)
+    k, v = k.strip(), v.strip()
+    if k == "lsb":   # "az_g=0.00048828125 ..." -> {"az": ft/s^2 per count}
+        lsb = {}
+        for item in v.split():
+            col, _, val = item.partition("=")
+            if col in _BY_COLUMN and isinstance(_parse_meta_value(val), float):
+                lsb[_BY_COLUMN[col]] = float(val) / CHANNELS[_BY_COLUMN[col]].csv_scale
+        meta["lsb"] = lsb
+    else:
+        meta[k] = _parse_meta_value(v)
+
+
+def _header_names(header: list[str], file: str, header_line: int) -> list[str]:
     names: list[str] = []
     for j, col in enumerate(header, start=1):
         if col in _BY_COLUMN:
@@ -156,10 +243,12 @@ def read_trace(path: str | Path) -> FlightRecord:
             stem = next((n for n in sorted(CHANNELS, key=len, reverse=True)
                          if col.startswith(n + "_")), None)
             if stem is not None:
-                raise UserError(f"column '{col}': unknown unit '{col[len(stem) + 1:]}' for "
-                                f"{stem} (expected '{CHANNELS[stem].column}')",
-                                file=file, line=header_line, column=j)
-            raise UserError(f"unknown column '{col}'", file=file, line=header_line, column=j)
+                raise UserError(f"column '{_short(col)}': unknown unit "
+                                f"'{_short(col[len(stem) + 1:])}' for {stem} (expected "
+                                f"'{CHANNELS[stem].column}')", file=file, line=header_line,
+                                column=j)
+            raise UserError(f"unknown column '{_short(col)}'", file=file, line=header_line,
+                            column=j)
         if name in names:
             raise UserError(f"column '{col}' appears twice", file=file, line=header_line,
                             column=j)
@@ -168,57 +257,58 @@ def read_trace(path: str | Path) -> FlightRecord:
     if missing:
         raise UserError("missing required column(s) " + ", ".join(missing), file=file,
                         line=header_line)
-    rows: list[list[float]] = []
-    line_nos: list[int] = []
-    for k in range(i + 1, len(lines)):
-        text = lines[k]
-        if not text.strip() or text.startswith("#"):
-            continue
-        fields = text.split(",")
-        if len(fields) != len(header):
-            raise UserError(f"{len(fields)} fields, expected {len(header)} (one per column)",
-                            file=file, line=k + 1)
-        row = []
-        for j, (f, name) in enumerate(zip(fields, names), start=1):
-            try:
-                v = float(f)
-            except ValueError:
-                v = math.nan
-            if not math.isfinite(v):
-                raise UserError(f"column '{header[j - 1]}': '{f.strip()}' is not a number",
-                                file=file, line=k + 1, column=j)
-            row.append(v)
-        rows.append(row)
-        line_nos.append(k + 1)
-    if not rows:
-        raise UserError("empty trace: no data rows", file=file, line=header_line)
-    table = np.array(rows, dtype=float)
-    data: dict[str, np.ndarray] = {}
-    for j, name in enumerate(names):
-        data[name] = table[:, j] / CHANNELS[name].csv_scale
-    # time strictly increasing
+    return names
+
+
+def _check_values(data, table, names, line_nos, file) -> None:
+    """Time strictly increasing; every channel inside its physical range."""
     bad = np.nonzero(np.diff(data["t"]) <= 0)[0]
     if bad.size:
-        r = bad[0] + 1
-        raise UserError(f"column '{CHANNELS['t'].column}': time {table[r, names.index('t')]!r} "
-                        "is not after the previous row's", file=file, line=line_nos[r],
+        r = int(bad[0]) + 1
+        raise UserError(f"column '{CHANNELS['t'].column}': time "
+                        f"{describe_number(table[r, names.index('t')])} is not after the "
+                        "previous row's", file=file, line=int(line_nos[r]),
                         column=names.index("t") + 1)
     for j, name in enumerate(names):
         lo, hi = LIMITS.get(name, (None, None))
         v = data[name]
-        low_bad = (v <= lo) if name in _EXCLUSIVE_LOW else (v < lo) if lo is not None else None
         ok = np.ones(len(v), dtype=bool)
         if lo is not None:
-            ok &= ~low_bad
+            ok &= (v > lo) if name in _EXCLUSIVE_LOW else (v >= lo)
         if hi is not None:
             ok &= v <= hi
         if not ok.all():
             r = int(np.nonzero(~ok)[0][0])
             ch = CHANNELS[name]
-            lo_s = "-inf" if lo is None else f"{lo * ch.csv_scale:g}"
-            hi_s = "inf" if hi is None else f"{hi * ch.csv_scale:g}"
+            lo_s = "-inf" if lo is None else describe_number(lo * ch.csv_scale)
+            hi_s = "inf" if hi is None else describe_number(hi * ch.csv_scale)
             op = "<" if name in _EXCLUSIVE_LOW else "<="
-            raise UserError(f"column '{ch.column}': value {table[r, j]!r} out of range "
-                            f"({lo_s} {op} {name} <= {hi_s} {ch.csv_unit})",
-                            file=file, line=line_nos[r], column=j + 1)
-    return FlightRecord(data, meta)
+            unit = f" {ch.csv_unit}" if ch.csv_unit and ch.csv_unit != "1" else ""
+            raise UserError(f"column '{ch.column}': value {describe_number(table[r, j])} out of "
+                            f"range ({lo_s} {op} {ch.column} <= {hi_s}{unit})",
+                            file=file, line=int(line_nos[r]), column=j + 1)
+
+
+# a 20 ms frame: the rate the machine samples at; traces far from it are probably mislabelled
+_MAX_PLAUSIBLE_S = 3600.0
+
+
+def plausibility(record: FlightRecord) -> list[str]:
+    """Warnings for a trace that parses but looks wrong: times that span more than an hour
+    (milliseconds in the seconds column?), or a sample spacing far from the declared A/D rate."""
+    t = record["t"]
+    out = []
+    span = float(t[-1] - t[0])
+    if span > _MAX_PLAUSIBLE_S:
+        out.append(f"the trace spans {span:.0f} s ({span / 3600:.1f} h) of flight: are the "
+                   "times in seconds (column t_s), not milliseconds?")
+    if len(t) >= 2:
+        dt = float(np.median(np.diff(t)))
+        rate = record.meta.get("sensors.sample_rate_hz", record.meta.get("sample_rate_hz"))
+        if isinstance(rate, (int, float)) and rate > 0 and dt > 0:
+            ratio = dt * rate
+            if not 0.5 <= ratio <= 2.0:
+                out.append(f"samples are {dt * 1000:.4g} ms apart, but the trace declares "
+                           f"{describe_number(rate)} Hz ({1000 / rate:.4g} ms): {ratio:.3g} "
+                           "times the declared spacing")
+    return out
