@@ -1,0 +1,179 @@
+"""The golden model of the digital differential analyzer (report Section V.3, Figures 25-28):
+bit-exact, cycle by cycle and unit by unit. It is the specification the RTL (``rtl/dda/``) is
+checked against; the arithmetic of one unit time is ``tables.integrator_step`` /
+``servo_step`` / ``generator_step``, and this module only sequences it.
+
+Timing (D6, D10): reset releases at clock 0. Cycle 0 (clocks 0-959) is the power-up load cycle
+(3.3: "fixed constant numbers are stored in the machine so that when power is initially applied
+these numbers are automatically set into the registers"); cycles 1, 2, ... compute. Unit ``u``
+of cycle ``k`` occupies clocks ``960k + 20u`` to ``960k + 20u + 19``. A/D words due at a clock
+are written at the first word boundary at or after it, before that word's first clock (the
+harness holds the machine meanwhile, as for the whole-number computer), so the channel being
+served in that word already sees them. A cycle listed in ``reload`` is a load cycle too (the
+periodic reset of 3.3's second correction method).
+
+Every word time yields a :class:`UnitRecord`, load cycles included: what the RTL's check port
+shows at the end of the unit's 20 clocks.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+from typing import Iterable, NamedTuple
+
+from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, DA_NONE,
+                     DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram, decode_input, generator_step,
+                     integrator_step, is_servo, servo_step, wrap, TRAP_BIT)
+
+__all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program"]
+
+
+class UnitRecord(NamedTuple):
+    cycle: int
+    unit: int
+    y: int                  # Y' (signed)
+    r: int                  # R'
+    dz: int                 # the unit's output increment
+    y_overflow: bool
+    lost: bool
+    w: int                  # channel ``unit``'s whole word after the word time (unit < 15), else 0
+    ch_dz: int              # channel ``unit``'s increment (unit < 15), else 0
+    load: bool              # a load cycle
+
+
+class ADSchedule:
+    """A/D words ``(clock, channel, value)``; :meth:`due` gives those with ``after < clock <=
+    now`` in clock order (ties in the given order)."""
+
+    def __init__(self, events: Iterable[tuple[int, int, int]] = ()):
+        self.events = sorted(((int(c), int(ch), int(v)) for c, ch, v in events),
+                             key=lambda e: e[0])
+        self._clocks = [e[0] for e in self.events]
+        for _, ch, v in self.events:
+            if not 0 <= ch < CHANNELS:
+                raise ValueError(f"A/D channel {ch} out of range 0..{CHANNELS - 1}")
+            if wrap(v) != v:
+                raise ValueError(f"A/D word {v} does not fit a signed 20-bit word")
+
+    def due(self, after: int, now: int) -> list[tuple[int, int, int]]:
+        lo = bisect.bisect_right(self._clocks, after)
+        hi = bisect.bisect_right(self._clocks, now)
+        return self.events[lo:hi]
+
+
+def decode_program(program: DDAProgram) -> list[tuple]:
+    """Per unit: ``(inputs, trapezoidal)`` with ``inputs`` four ``(addr, sign)`` or None."""
+    out = []
+    for word in program.program:
+        ins = []
+        for f in INPUTS:
+            d = decode_input(word >> f.lsb & 0xFF)
+            ins.append(None if d is None else (d[0], -1 if d[1] else 1))
+        out.append((tuple(ins), bool(word >> TRAP_BIT & 1)))
+    return out
+
+
+@dataclass
+class DDAState:
+    clock: int
+    cycle: int
+    y: list[int]
+    r: list[int]
+    w: list[int]
+    inc: list[int]
+    da: list[int]
+    alarm: bool
+
+
+class DDA:
+    """One DDA. ``run(cycles)`` continues from where the last run stopped (a new object starts
+    at reset)."""
+
+    def __init__(self, program: DDAProgram):
+        self.program = program.check()
+        self._decoded = decode_program(program)
+        self.y = [0] * UNITS
+        self.r = [0] * UNITS
+        self.w = [0] * CHANNELS
+        self.ad = [0] * CHANNELS
+        self.inc = [0] * INC_ADDRS
+        self.inc[DT_ADDR] = 1
+        self.da = [0] * DA_CHANNELS
+        self.alarm = False
+        self.cycle = 0              # the next cycle to run
+        self._last_io = -1
+        self._da_of = {}
+        for j, u in enumerate(program.da_map):
+            if u != DA_NONE:
+                self._da_of.setdefault(u, []).append(j)
+
+    @property
+    def clock(self) -> int:
+        return self.cycle * CYCLE_CLOCKS
+
+    def state(self) -> dict:
+        return {"clock": self.clock, "cycle": self.cycle, "y": list(self.y), "r": list(self.r),
+                "w": list(self.w), "inc": list(self.inc), "da": list(self.da),
+                "alarm": self.alarm}
+
+    def run(self, cycles: int, ad: ADSchedule | None = None, reload: Iterable[int] = (),
+            records: bool = True, on_cycle=None) -> list[UnitRecord]:
+        """Run ``cycles`` more cycles (the first call's first cycle is the power-up load cycle,
+        so ``DDA(p).run(n + 1)`` is power-up plus ``n`` computing cycles). ``on_cycle(dda)`` is
+        called at every cycle end (D/A readout)."""
+        reload = set(reload)
+        out: list[UnitRecord] = []
+        for _ in range(cycles):
+            k = self.cycle
+            load = k == 0 or k in reload
+            for u in range(UNITS):
+                if ad is not None:
+                    now = k * CYCLE_CLOCKS + u * BIT_TIMES
+                    for _, ch, v in ad.due(self._last_io, now):
+                        self.ad[ch] = v
+                    self._last_io = now
+                rec = self._load_word(k, u) if load else self._word(k, u)
+                if records:
+                    out.append(rec)
+            if load:
+                for a in range(INC_ADDRS):
+                    self.inc[a] = 0
+                self.inc[DT_ADDR] = 1
+            self.cycle += 1
+            if on_cycle is not None:
+                on_cycle(self)
+        return out
+
+    def _load_word(self, k: int, u: int) -> UnitRecord:
+        p = self.program
+        self.y[u], self.r[u] = p.y0[u], p.r0[u]
+        w = 0
+        if u < CHANNELS:
+            self.w[u] = w = p.w0[u]
+        for j in self._da_of.get(u, ()):
+            self.da[j] = self.y[u]
+        return UnitRecord(k, u, self.y[u], self.r[u], 0, False, False, w, 0, True)
+
+    def _word(self, k: int, u: int) -> UnitRecord:
+        inc = self.inc
+        ins, trap = self._decoded[u]
+        # the inputs as the increment memory holds them at the start of the word time
+        vals = [0 if i is None else inc[i[0]] * i[1] for i in ins]
+        q = self.program.scale[u]
+        if is_servo(u):
+            res = servo_step(self.y[u], self.r[u], q, None if ins[0] is None else vals[0],
+                             vals[1], vals[2], vals[3])
+        else:
+            res = integrator_step(self.y[u], self.r[u], q, vals[0], vals[1], vals[2], trap)
+        w = ch = 0
+        if u < CHANNELS:             # the increment generator serves channel u beside unit u
+            w, ch = generator_step(self.w[u], inc[CHANNEL_BASE + u], self.ad[u])
+            self.w[u] = w
+            inc[CHANNEL_BASE + u] = ch
+        self.y[u], self.r[u] = res.y, res.r
+        inc[u] = res.dz
+        self.alarm = self.alarm or res.y_overflow or res.lost
+        for j in self._da_of.get(u, ()):
+            self.da[j] = res.y
+        return UnitRecord(k, u, res.y, res.r, res.dz, res.y_overflow, res.lost, w, ch, False)

@@ -1,0 +1,140 @@
+"""Many independent DDAs at once (report Section V.3), vectorised with numpy: the golden model's
+twin for sweeps (many initial values, scale constants or inputs in one run). Each machine may
+have its own program. Bit-exact with ``golden.DDA`` (``tests/test_dda_golden.py`` checks it unit
+by unit) for A/D words that change at cycle boundaries: ``ad[k]`` is written before cycle
+``k + first`` starts, for every machine and channel.
+
+The arithmetic is ``tables.integrator_step`` / ``servo_step`` / ``generator_step`` written
+over arrays: the same wraps, overflow directions and flags, term for term.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .golden import decode_program
+from .tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DA_NONE, DT_ADDR, INC_ADDRS,
+                     INTEGRATORS, UNITS, WORD_MASK, WORD_MAX, WORD_MIN, DDAProgram)
+
+__all__ = ["DDAVector"]
+
+
+def _wrap(v):
+    return ((v - WORD_MIN) & WORD_MASK) + WORD_MIN
+
+
+def _out(v):
+    return (v < WORD_MIN) | (v > WORD_MAX)
+
+
+def _direction(v):
+    return (v > WORD_MAX).astype(np.int64) - (v < WORD_MIN).astype(np.int64)
+
+
+class DDAVector:
+    """``n`` DDAs (``programs``: a list of DDAProgram), all at reset. ``run(cycles, ad=...)``
+    advances them together; the state is in the arrays ``y``, ``r`` (n x 48), ``w`` (n x 15),
+    ``inc`` (n x 64), ``da`` (n x 8), ``alarm`` (n)."""
+
+    def __init__(self, programs: list[DDAProgram]):
+        n = len(programs)
+        self.n = n
+        self.addr = np.zeros((n, UNITS, 4), np.int64)
+        self.sign = np.zeros((n, UNITS, 4), np.int64)     # 0: not connected
+        self.trap = np.zeros((n, UNITS), bool)
+        self.dx_gate = np.zeros((n, UNITS), bool)         # servo dx connected
+        for i, p in enumerate(programs):
+            for u, (ins, trap) in enumerate(decode_program(p.check())):
+                for j, src in enumerate(ins):
+                    if src is not None:
+                        self.addr[i, u, j], self.sign[i, u, j] = src
+                self.trap[i, u] = trap
+                self.dx_gate[i, u] = ins[0] is not None
+        self.q = np.array([p.scale for p in programs], np.int64).reshape(n, UNITS)
+        self.y0 = np.array([p.y0 for p in programs], np.int64).reshape(n, UNITS)
+        self.r0 = np.array([p.r0 for p in programs], np.int64).reshape(n, UNITS)
+        self.w0 = np.array([p.w0 for p in programs], np.int64).reshape(n, CHANNELS)
+        self.da_map = np.array([p.da_map for p in programs], np.int64).reshape(n, DA_CHANNELS)
+        self.y = np.zeros((n, UNITS), np.int64)
+        self.r = np.zeros((n, UNITS), np.int64)
+        self.w = np.zeros((n, CHANNELS), np.int64)
+        self.ad = np.zeros((n, CHANNELS), np.int64)
+        self.inc = np.zeros((n, INC_ADDRS), np.int64)
+        self.inc[:, DT_ADDR] = 1
+        self.da = np.zeros((n, DA_CHANNELS), np.int64)
+        self.alarm = np.zeros(n, bool)
+        self.cycle = 0
+        self._rows = np.arange(n)
+
+    def run(self, cycles: int, ad: np.ndarray | None = None, reload=(), on_cycle=None) -> None:
+        """``ad``: None, or an array (cycles, n, 15) of A/D words, row k written before the
+        k-th of these cycles. ``on_cycle(self)`` is called at every cycle end."""
+        reload = set(reload)
+        for k in range(cycles):
+            if ad is not None:
+                self.ad[:] = ad[k]
+            if self.cycle == 0 or self.cycle in reload:
+                self._load()
+            else:
+                self._compute()
+            self.cycle += 1
+            if on_cycle is not None:
+                on_cycle(self)
+
+    def _load(self) -> None:
+        self.y[:] = self.y0
+        self.r[:] = self.r0
+        self.w[:] = self.w0
+        self.inc[:] = 0
+        self.inc[:, DT_ADDR] = 1
+        self._latch_da(range(UNITS))
+
+    def _latch_da(self, units) -> None:
+        for j in range(DA_CHANNELS):
+            m = self.da_map[:, j]
+            on = m != DA_NONE
+            if on.any():
+                sel = np.where(on, m, 0)
+                self.da[:, j] = np.where(on, self.y[self._rows, sel], self.da[:, j])
+
+    def _compute(self) -> None:
+        rows, inc = self._rows, self.inc
+        for u in range(UNITS):
+            vals = inc[rows[:, None], self.addr[:, u, :]] * self.sign[:, u, :]
+            dx, dy1, dy2, dy3 = vals.T
+            y, r, q = self.y[:, u], self.r[:, u], self.q[:, u]
+            y1 = y + dy1 * q
+            v = _out(y1)
+            y1 = _wrap(y1)
+            y2 = y1 + dy2 * q
+            v |= _out(y2)
+            y2 = _wrap(y2)
+            if u < INTEGRATORS:
+                t = r + dx * y
+                k3 = _direction(t)
+                t = _wrap(t)
+                r2 = t + np.where(self.trap[:, u], dx * (dy1 + dy2) * (q >> 1), 0)
+                k4 = _direction(r2)
+                r2 = _wrap(r2)
+                k = k3 + k4
+                dz = np.clip(k, -1, 1)
+                lost = np.abs(k) == 2
+                new_y, new_r = y2, r2
+            else:
+                y3 = y2 + dy3 * q
+                v |= _out(y3)
+                y3 = _wrap(y3)
+                sgn = np.sign(y3)
+                dz = np.where(self.dx_gate[:, u], sgn * dx, sgn)
+                lost = np.zeros(self.n, bool)
+                new_y, new_r = y3, r
+            if u < CHANNELS:
+                w = _wrap(self.w[:, u] + inc[:, CHANNEL_BASE + u])
+                self.w[:, u] = w
+                inc[:, CHANNEL_BASE + u] = np.sign(self.ad[:, u] - w)
+            self.y[:, u], self.r[:, u] = new_y, new_r
+            inc[:, u] = dz
+            self.alarm |= v | lost
+            hit = self.da_map == u
+            if hit.any():
+                self.da[hit] = np.broadcast_to(new_y[:, None], hit.shape)[hit]
