@@ -7,7 +7,9 @@ import sys
 
 from .assembler import assemble_file
 from .disasm import disassemble
-from .hexfile import read_hex, write_hex, write_text_atomic
+from alpha69.files import OutputSet, check_writable
+
+from .hexfile import format_hex, read_hex
 from .listing import describe_word, listing
 from .patch import assemble_patch_file
 from .patch_image import write_image
@@ -17,13 +19,16 @@ __all__ = ["register"]
 
 
 def _asm(args: argparse.Namespace) -> int:
+    outputs = OutputSet()                  # both checked first; both written, or neither
+    rom = outputs.add(args.output)
+    lst = outputs.add(args.listing) if args.listing else None
     image = assemble_file(args.source)
     comments = {a: describe_word(image, a).strip() for a in range(len(image.rom))
                 if image.words[a] is not None}
-    # write the listing first: either file failing leaves no partial file behind
-    if args.listing:
-        write_text_atomic(args.listing, listing(image))
-    write_hex(image, args.output, comments)
+    with outputs:
+        _stage_text(rom, format_hex(image, comments))
+        if lst is not None:
+            _stage_text(lst, listing(image))
     print(f"{args.output}: {image.usage()}")
     if args.verbose:
         for note in image.notes:
@@ -31,12 +36,18 @@ def _asm(args: argparse.Namespace) -> int:
     return 0
 
 
+def _stage_text(out, text: str) -> None:
+    with open(out.stage(), "w", encoding="utf-8", newline="\n") as f:
+        f.write(text)
+
+
 def _disasm(args: argparse.Namespace) -> int:
+    out = check_writable(args.output) if args.output else None
     image = read_hex(args.rom)
     text = disassemble(image, hints=not args.no_hints, title=f"disassembled by alpha69 from "
                                                            f"{args.rom}")
-    if args.output:
-        write_text_atomic(args.output, text)
+    if out is not None:
+        out.write_text(text)
     else:
         sys.stdout.write(text)
     return 0

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from alpha69 import argtypes
 from alpha69.errors import UserError
 
 from . import fixed
@@ -20,14 +21,18 @@ def register(sub) -> None:
                                    "from reset and print the final state.")
     p.add_argument("rom", help="ROM image (.hex)")
     lim = p.add_mutually_exclusive_group()
-    lim.add_argument("--clocks", type=int, help="clocks to run (default: one 20 ms frame)")
-    lim.add_argument("--frames", type=int, help="20 ms frames to run")
-    lim.add_argument("--instructions", type=int, help="instructions to retire")
-    p.add_argument("--engine", choices=ENGINES, default="golden")
+    lim.add_argument("--clocks", type=argtypes.count,
+                     help="clocks to run, at least 1 (default: one 20 ms frame)")
+    lim.add_argument("--frames", type=argtypes.count, help="20 ms frames to run, at least 1")
+    lim.add_argument("--instructions", type=argtypes.count,
+                     help="instructions to retire, at least 1")
+    p.add_argument("--engine", choices=ENGINES, default="golden",
+                   help=argtypes.ENGINE_HELP + " (default: golden)")
     p.add_argument("--trace", action="store_true", help="print every retired instruction")
     p.add_argument("--set", action="append", default=[], metavar="WORD=VALUE",
                    help="initial scratchpad word (address or symbol) = integer; repeatable")
-    p.add_argument("--vcd", help="write a waveform (RTL engines only)")
+    p.add_argument("--vcd", metavar="FILE.vcd",
+                   help="write a waveform (RTL engines only; 500 ns a clock, report names)")
     p.set_defaults(func=cmd_exec)
 
     p = sub.add_parser("demo", help="assemble and run the embedded example program",
@@ -35,12 +40,17 @@ def register(sub) -> None:
                                    "poly.s), print its listing, run it for one 20 ms frame on "
                                    "the golden model and print the final state and clocks.")
     p.add_argument("--example", default="poly.s", help="example file name (default poly.s)")
-    p.add_argument("--engine", choices=ENGINES, default="golden")
+    p.add_argument("--engine", choices=ENGINES, default="golden",
+                   help=argtypes.ENGINE_HELP + " (default: golden)")
     p.add_argument("--set", action="append", default=None, metavar="WORD=VALUE",
                    help="initial scratchpad word (default for poly.s: ALPHA=0.5 in Q15)")
     p.set_defaults(func=cmd_demo)
 
-    p = sub.add_parser("docs", help="regenerate the generated tables in docs/")
+    p = sub.add_parser("docs", help="regenerate the generated tables in docs/",
+                       description="Regenerate the tables of docs/isa.md that are generated from "
+                                   "isa/tables.py (instruction fields, orders and clocks, phases), "
+                                   "between their BEGIN/END markers; the text around them is "
+                                   "left alone.")
     p.add_argument("--root", default=".", help="repository root (default: current directory)")
     p.set_defaults(func=cmd_docs)
 
@@ -88,11 +98,13 @@ def _run(engine: str, rom, scratch, limits: dict, vcd: str | None):
 
 def cmd_exec(args: argparse.Namespace) -> int:
     from alpha69.asm.hexfile import read_hex
+    if args.vcd and args.engine == "golden":
+        raise UserError("--vcd needs an RTL engine (--engine amaranth or verilator)")
+    if args.vcd:
+        from alpha69.files import check_writable
+        check_writable(args.vcd)                # before the run
     image = read_hex(args.rom)
     scratch = _initial_scratch(image, args.set)
-    if args.clocks is not None and args.clocks < 0 or args.frames is not None and args.frames < 0 \
-            or args.instructions is not None and args.instructions < 0:
-        raise UserError("run limits must not be negative")
     limits = {"clocks": args.clocks, "frames": args.frames, "instructions": args.instructions}
     limits = {k: v for k, v in limits.items() if v is not None} or {"clocks": FRAME_CLOCKS}
     trace, state = _run(args.engine, image.rom, scratch, limits, args.vcd)

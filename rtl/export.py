@@ -37,6 +37,6 @@ def write_verilog(directory: str, fault: str | None = None, machine: str = "wnc"
     os.makedirs(directory, exist_ok=True)
     path = os.path.join(directory, f"{machine}.v" if fault is None
                         else f"{machine}_fault_{fault}.v")
-    with open(path, "w") as f:
-        f.write(verilog_text(machine, fault))
+    from alpha69.files import write_text_atomic
+    write_text_atomic(path, verilog_text(machine, fault))     # all or nothing, any output path
     return path

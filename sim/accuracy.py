@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from alpha69.files import write_text_atomic
+from alpha69.files import Output
 
 from . import run as runmod
 
@@ -160,8 +160,9 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
 
 
 def run(engine_name: str, output, seconds: float | None = None) -> str:
-    from rich.progress import Progress
+    """Measure everything and write the page to ``output`` (a path or an Output)."""
     from alpha69.firmware.fit import fit
+    from alpha69.progress import progress
     from alpha69.firmware.interface import build
     from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.engines import get_engine
@@ -172,9 +173,8 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
     cases = [("turbulence (slight at FC-1, very heavy at FC-3)", None, None),
              ("1 % sensor errors (sensors_1pct.toml)", "none", "sensors_1pct")]
     total = len(specs) + 1 + 2 * len(disturbed_specs)
-    with Progress(transient=True) as bar:
-        task = bar.add_task("accuracy", total=total)
-        adv = lambda: bar.advance(task)
+    with progress("accuracy", total=total) as bar:
+        adv = bar.advance
         still = measure_segments(prog, engine, specs, progress=adv)
         rec = runmod.fly_segment(8, "steady", 4.0, "none", None, 1, None)
         seg = runmod.Segment(8, "steady", rec, prog.input_words(rec))
@@ -191,6 +191,6 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
         rows = measure_segments(prog, engine, disturbed_specs, sensor_errors=pct, progress=adv)
         dist.append((cases[1][0], rows))
     text = render(still, noise, dist, fit(AeroModel()).report, engine_name)
-    if output:
-        write_text_atomic(output, text)
+    if output:                  # a path or an alpha69.files.Output checked before the work
+        (output if isinstance(output, Output) else Output(output)).write_text(text)
     return text

@@ -32,8 +32,10 @@ def register(subparsers) -> None:
 
 
 def _verilog(args) -> int:
+    from alpha69.files import check_folder
     from alpha69.rtl.export import write_verilog
     t0 = time.perf_counter()
+    check_folder(args.output)                   # before the export's seconds of work
     path = write_verilog(args.output)
     print(f"wrote {path} ({time.perf_counter() - t0:.1f} s)")
     return 0
@@ -43,8 +45,10 @@ def _build(args) -> int:
     from alpha69.errors import UserError
     from alpha69.sim.engines.wnc_verilator import build
     t0 = time.perf_counter()
+    from alpha69.progress import progress
     try:
-        lib = build(trace=args.trace, verbose=args.verbose)
+        with progress("Verilator build") as bar:
+            lib = build(trace=args.trace, verbose=args.verbose, progress=bar.line)
     except RuntimeError as exc:
         raise UserError(str(exc)) from exc
     print(f"{lib} ({time.perf_counter() - t0:.1f} s)")

@@ -10,8 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from alpha69 import argtypes
 from alpha69.errors import UserError
-from alpha69.files import atomic_path, write_text_atomic
+from alpha69.files import OutputSet, check_folder, check_writable
+from alpha69.progress import progress
 
 from . import run as runmod
 
@@ -21,18 +23,31 @@ def register(sub) -> None:
                        description="Fly the aircraft, feed every 20 ms frame's sensor words to the "
                                    "simulated whole-number computer running firmware/alpha.s, and "
                                    "compare its alpha with true alpha and with the float twin.")
-    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator")
-    p.add_argument("--fc", type=int, help="one flight condition (1, 3, 7, 8, 10, 11)")
-    p.add_argument("--maneuver", help="with --fc: the maneuver (default: steady)")
-    p.add_argument("--seconds", type=float, help="seconds per segment (default: per segment)")
-    p.add_argument("--turbulence", default="none", help="none, slight, moderate, heavy, very-heavy")
+    p.add_argument("--engine", choices=argtypes.ENGINES, default="verilator",
+                   help=argtypes.ENGINE_HELP + " (default: verilator)")
+    p.add_argument("--fc", type=argtypes.flight_condition,
+                   help="one flight condition (1, 3, 7, 8, 10, 11)")
+    p.add_argument("--maneuver", choices=argtypes.MANEUVER_NAMES, metavar="NAME",
+                   help="with --fc: the maneuver, one of %(choices)s (default: steady)")
+    p.add_argument("--seconds", type=argtypes.seconds,
+                   help="seconds per segment, at most 3600 (default: per segment)")
+    p.add_argument("--turbulence", default="none", choices=argtypes.TURBULENCE_NAMES,
+                   metavar="LEVEL", help="turbulence: %(choices)s (default: none)")
     p.add_argument("--sensor-errors", help="sensor configuration TOML (default: perfect sensors)")
-    p.add_argument("--input", help="a sensor-trace CSV to use instead of the built-in flight")
+    p.add_argument("--input", help="a sensor-trace CSV to fly instead of the built-in flights "
+                                   "(not with --fc, --maneuver, --seconds, --turbulence, "
+                                   "--sensor-errors: the trace is the flight)")
     p.add_argument("--aircraft", help="an aircraft TOML: refit C_z and rebuild the firmware")
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--vcd", help="waveform of a frame window (RTL engines), see --vcd-frames")
+    p.add_argument("--seed", type=argtypes.seed, default=1,
+                   help="seed of pilot, turbulence and sensor noise, 0 or more (default: 1)")
+    p.add_argument("--vcd", metavar="FILE.vcd",
+                   help="waveform of a frame window (RTL engines; 500 ns a clock), see "
+                        "--vcd-frames")
     p.add_argument("--vcd-frames", default="0:1", help="frame window for --vcd, e.g. 10:12")
-    p.add_argument("-o", "--output", default="build/run", help="output folder (CSV, plot)")
+    p.add_argument("-o", "--output", default=None, metavar="DIR",
+                   help="output folder for frames.csv and alpha.png (default: build/run for "
+                        "the full run, build/run/fc<N>-<maneuver> for --fc, "
+                        "build/run/<trace name> for --input)")
     p.set_defaults(func=cmd_run)
 
     p = sub.add_parser("fit", help="fit C_z(alpha, Mach) and thrust for the firmware",
@@ -44,29 +59,62 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_fit)
     register_timing(sub)
 
+    # a description is %-formatted only for %(prog)s: a literal percent sign is "%%" here; the
+    # help text of an argument is formatted the same way
     p = sub.add_parser("accuracy", help="measure the alpha program against the report's targets",
                        description="Fly every flight condition (perfect sensors, still air; "
-                                   "turbulence; 1 %% sensor errors) on the simulated machine and "
-                                   "write docs/accuracy.md.")
-    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator")
-    p.add_argument("--seconds", type=float, help="seconds per flight (default: per flight)")
-    p.add_argument("-o", "--output", default="docs/accuracy.md")
+                                   "turbulence; 1 percent sensor errors) on the simulated machine "
+                                   "and write docs/accuracy.md.")
+    p.add_argument("--engine", choices=argtypes.ENGINES, default="verilator",
+                   help=argtypes.ENGINE_HELP + " (default: verilator)")
+    p.add_argument("--seconds", type=argtypes.seconds,
+                   help="seconds per flight, at least 1 (default: per flight)")
+    p.add_argument("-o", "--output", default="docs/accuracy.md", metavar="FILE.md",
+                   help="the Markdown report to write (default: docs/accuracy.md)")
     p.set_defaults(func=cmd_accuracy)
 
 
 # --- run ---------------------------------------------------------------------------------------
 
-def _segments(args):
+def _check_run_options(args) -> None:
+    """Options that cannot apply together are an error, never silently ignored."""
     if args.input:
-        from alpha69.sim.world.trace import read_trace
-        rec = runmod.frame_samples(read_trace(args.input))
-        return [(None, Path(args.input).name, rec)]
+        ignored = [opt for opt, given in (("--fc", args.fc is not None),
+                                          ("--maneuver", args.maneuver is not None),
+                                          ("--seconds", args.seconds is not None),
+                                          ("--turbulence", args.turbulence != "none"),
+                                          ("--sensor-errors", args.sensor_errors is not None))
+                   if given]
+        if ignored:
+            raise UserError(f"--input takes the flight from the trace; {', '.join(ignored)} "
+                            "would be ignored (leave them out)")
     if args.maneuver and args.fc is None:
         raise UserError("--maneuver needs --fc")
+    if args.vcd and args.engine == "golden":
+        raise UserError("--vcd needs an RTL engine (--engine amaranth or verilator)")
+
+
+def _default_output(args) -> str:
+    """One folder per kind of run, so a one-flight run never replaces the full run's files."""
+    if args.input:
+        return f"build/run/{Path(args.input).stem}"
     if args.fc is not None:
-        specs = [(args.fc, args.maneuver or "steady", args.seconds or 8.0)]
+        return f"build/run/fc{args.fc}-{args.maneuver or 'steady'}"
+    return "build/run"
+
+
+def _segments(args, bar=None):
+    if args.input:
+        from alpha69.sim.world.trace import read_trace
+        bar.describe(f"reading {args.input}")
+        rec = runmod.frame_samples(read_trace(args.input, progress=bar))
+        return [(None, Path(args.input).name, rec)]
+    if args.fc is not None:
+        specs = [(args.fc, args.maneuver or "steady",
+                  args.seconds if args.seconds is not None else 8.0)]
     else:
-        specs = [(fc, m, args.seconds or s) for fc, m, s in runmod.DEFAULT_SEGMENTS]
+        specs = [(fc, m, args.seconds if args.seconds is not None else s)
+                 for fc, m, s in runmod.DEFAULT_SEGMENTS]
     return specs
 
 
@@ -85,12 +133,24 @@ def _vcd_window(text):
     return a * runmod.FRAME_CLOCKS, b * runmod.FRAME_CLOCKS
 
 
-def cmd_run(args: argparse.Namespace) -> int:
+def _console():
+    """The summary's console: the terminal's width on a terminal; elsewhere wide enough that
+    no number is wrapped across lines (a log, a pipe)."""
     from rich.console import Console
-    from rich.progress import Progress
+    return Console(width=None if sys.stdout.isatty() else 160)
+
+
+def cmd_run(args: argparse.Namespace) -> int:
     from alpha69.firmware.interface import build
     from alpha69.sim.world.aircraft import load_aircraft
-    console = Console(width=None if sys.stdout.isatty() else 110)
+    console = _console()
+    _check_run_options(args)
+    window = _vcd_window(args.vcd_frames) if args.vcd else None
+    folder = check_folder(args.output or _default_output(args))    # all outputs before the work
+    outputs = OutputSet()
+    csv_out = outputs.add(folder / "frames.csv", folder=folder)
+    png_out = outputs.add(folder / "alpha.png", ".png", folder=folder)
+    vcd_out = outputs.add(args.vcd, ".vcd") if args.vcd else None
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
     prog, report = build(args.aircraft)
     console.print(f"alpha program: {prog.image.usage()}")
@@ -99,36 +159,53 @@ def cmd_run(args: argparse.Namespace) -> int:
                       f"{report['alpha_error_deg_rms']:.3f} deg, max "
                       f"{report['alpha_error_deg_max']:.3f} deg")
     engine = _engine(args.engine)
-    specs = _segments(args)
-    window = _vcd_window(args.vcd_frames) if args.vcd else None
     segs = []
-    with Progress(console=console, transient=True) as bar:
-        task = bar.add_task("flying", total=len(specs) * 2)
+    with progress("alpha69 run") as bar:
+        if args.engine == "verilator":             # the first build takes a while: say so
+            from alpha69.sim.engines.wnc_verilator import build as verilator_build
+            _build_engine(lambda: verilator_build(trace=bool(args.vcd), progress=bar.line))
+        specs = _segments(args, bar)
+        bar.set(0)
+        bar.total(len(specs) * 2)
         for spec in specs:
             if len(spec) == 3 and isinstance(spec[2], runmod.FlightRecord):
                 fc, name, rec = spec
             else:
                 fc, name, secs = spec
-                bar.update(task, description=f"flying FC-{fc} {name}")
-                rec = runmod.fly_segment(fc, name, secs, args.turbulence, args.sensor_errors,
-                                         args.seed, aircraft)
-            bar.advance(task)
+                bar.describe(f"flying FC-{fc} {name}")
+                rec = _fly(fc, name, secs, args, aircraft)
+            bar.advance()
             seg = runmod.Segment(fc, name, rec, prog.input_words(rec))
-            bar.update(task, description=f"{args.engine}: {seg.label}, {len(rec)} frames")
-            vcd = args.vcd if (args.vcd and not segs) else None
+            bar.describe(f"{args.engine}: {seg.label}, {len(rec)} frames")
+            vcd = str(vcd_out.stage()) if (vcd_out is not None and not segs) else None
             runmod.run_segment(prog, seg, engine, vcd=vcd, vcd_window=window)
-            bar.advance(task)
+            bar.advance()
             segs.append(seg)
-    out = Path(args.output)
-    out.mkdir(parents=True, exist_ok=True)
-    _write_csv(segs, out / "frames.csv")
-    _plot(segs, out / "alpha.png")
+        bar.describe("writing frames.csv and alpha.png")
+        with outputs:                               # the run's files together, or none
+            _write_csv(segs, csv_out.stage())
+            _plot(segs, png_out)
     console.print(summary_table(segs, args.engine))
-    console.print(f"wrote {out / 'frames.csv'} and {out / 'alpha.png'}")
+    console.print(f"wrote {folder / 'frames.csv'} and {folder / 'alpha.png'}")
     if args.vcd:
-        console.print(f"wrote {args.vcd} (frames {args.vcd_frames} of {segs[0].label}; phase "
-                      f"names: GTKWave translate filter {args.vcd}.phases.txt)")
+        console.print(f"wrote {args.vcd} (frames {args.vcd_frames} of {segs[0].label}, 500 ns a "
+                      "clock; phase names in the signal phase_name)")
     return 0
+
+
+def _build_engine(make) -> None:
+    try:
+        make()
+    except RuntimeError as exc:                      # Verilator missing or failing
+        raise UserError(str(exc)) from None
+
+
+def _fly(fc, name, secs, args, aircraft):
+    try:
+        return runmod.fly_segment(fc, name, secs, args.turbulence, args.sensor_errors,
+                                  args.seed, aircraft)
+    except RuntimeError as exc:    # the flight left the envelope, the trim failed: the inputs
+        raise UserError(f"FC-{fc} {name}: {exc}") from None
 
 
 def summary_table(segs, engine):
@@ -137,7 +214,7 @@ def summary_table(segs, engine):
     t.add_column("flight", no_wrap=True)
     for col in ("frames", "error vs true\nrms / peak", "target\n(IV.4)", "vs float twin\nrms / peak",
                 "clocks/frame\nworst / mean", "frame\nmargin"):
-        t.add_column(col, justify="right")
+        t.add_column(col, justify="right", no_wrap=True)       # a number never splits
     worst_all = 0
     for seg in segs:
         e = runmod.segment_errors(seg)
@@ -161,7 +238,7 @@ def summary_table(segs, engine):
 def _write_csv(segs, path: Path):
     cols = ["segment", "frame", "t_s", "alpha_true_deg", "alpha_deg", "alpha_float_deg",
             "alpha_i_deg", "weight_lb", "az_g", "busy_clocks"]
-    with atomic_path(path) as tmp, open(tmp, "w", newline="") as f:
+    with open(path, "w", newline="") as f:           # a staged file of the run's OutputSet
         w = csv.writer(f)
         w.writerow(cols)
         for seg in segs:
@@ -196,8 +273,9 @@ def _plot(segs, path: Path):
             ax.plot(t, np.degrees(o["ALPHA"] - r["alpha"]), "C0", lw=0.8, label="WNC - true")
         ax.plot(t, np.degrees(o["ALPHA"] - seg.float_outputs["ALPHA"]), "C3", lw=0.8,
                 label="WNC - float twin")
-        ax.axhline(0.2, color="grey", ls=":", lw=0.7)
-        ax.axhline(-0.2, color="grey", ls=":", lw=0.7)
+        target = runmod.target_deg(float(np.min(r["vt"])))     # this flight's, IV.4
+        ax.axhline(target, color="grey", ls=":", lw=0.7, label=f"target +-{target} deg (IV.4)")
+        ax.axhline(-target, color="grey", ls=":", lw=0.7)
         axes[2][j].plot(t, r["az"] / 32.174, "C2", lw=0.8)
         axes[3][j].plot(t, o["WT"], "C4", lw=0.8, label="estimate")
         if "mass" in r:
@@ -206,11 +284,12 @@ def _plot(segs, path: Path):
     for i, lab in enumerate(("alpha (deg)", "alpha error (deg)", "Az (g)", "weight (lb)")):
         axes[i][0].set_ylabel(lab)
     axes[0][0].legend(fontsize=7)
-    axes[1][0].legend(fontsize=7)
+    for ax in axes[1]:                 # each flight's own target (+-0.5 deg at FC-10)
+        ax.legend(fontsize=6)
     axes[3][0].legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(path, ".png") as tmp:
-        fig.savefig(tmp, dpi=90, format="png")
+    from alpha69.sim.world.reproduce import save_figure
+    save_figure(fig, path, dpi=90)
     plt.close(fig)
 
 
@@ -244,10 +323,16 @@ def register_timing(sub) -> None:
                                    "counts per frame beside the report's estimate (Section "
                                    "V.4.2), the static worst-case path and the worst frame "
                                    "observed in simulation.")
-    p.add_argument("--engine", choices=("verilator", "amaranth", "golden"), default="verilator",
-                   help="engine for the observed frames (default verilator)")
-    p.add_argument("--seconds", type=float, default=2.0, help="seconds of each observed segment")
-    p.add_argument("--json", help="also write the figures as JSON to this file")
+    p.add_argument("--engine", choices=argtypes.ENGINES, default="verilator",
+                   help="engine for the observed frames: " + argtypes.ENGINE_HELP
+                        + " (default: verilator)")
+    p.add_argument("--seconds", type=argtypes.seconds, default=2.0,
+                   help="seconds of each observed segment (default: 2)")
+    p.add_argument("--json", metavar="FILE.json",
+                   help="also write every figure as JSON: instructions (order, class, clocks, "
+                        "us), report_estimate, static_worst_case (counts, clocks, us, "
+                        "frames_per_second, fits_frame, margin_clocks), observed (per segment "
+                        "worst/mean clocks, max_executed_per_frame), requirement (pass/fail)")
     p.set_defaults(func=cmd_timing)
 
 
@@ -257,24 +342,28 @@ def cmd_timing(args: argparse.Namespace) -> int:
     from alpha69.firmware.timing import frame_counts, report
     from alpha69.isa.golden import IOSchedule
     from alpha69.sim.engines import get_engine
+    out = check_writable(args.json) if args.json else None      # before the work
     prog, _ = build()
     observed = {"engine": args.engine, "segments": {}}
     counts_all: list[Counter] = []
     busy_all = []
-    for fc, man, _ in runmod.DEFAULT_SEGMENTS:
-        rec = runmod.fly_segment(fc, man, args.seconds, "none", None, 1, None)
-        seg = runmod.Segment(fc, man, rec, prog.input_words(rec))
-        runmod.run_segment(prog, seg, get_engine(args.engine))
-        busy = [b for b in seg.busy if b is not None]
-        observed["segments"][seg.label] = {"frames": len(seg.busy), "worst_clocks": max(busy),
-                                           "mean_clocks": float(np.mean(busy)),
-                                           "missed_idle": len(seg.busy) - len(busy)}
-        busy_all += busy
-        # executed instruction classes per frame: the golden model's trace of the same frames
-        g = get_engine("golden").run(prog.image.rom, prog.initial_scratchpad(seg.words),
-                                     frames=min(len(rec), 10),
-                                     io=IOSchedule(prog.schedule(seg.words, runmod.FRAME_CLOCKS)))
-        counts_all += frame_counts(g.trace, prog.idle)
+    with progress("timing", total=len(runmod.DEFAULT_SEGMENTS)) as bar:
+        for fc, man, _ in runmod.DEFAULT_SEGMENTS:
+            bar.describe(f"timing: FC-{fc} {man}")
+            bar.advance()
+            rec = runmod.fly_segment(fc, man, args.seconds, "none", None, 1, None)
+            seg = runmod.Segment(fc, man, rec, prog.input_words(rec))
+            runmod.run_segment(prog, seg, get_engine(args.engine))
+            busy = [b for b in seg.busy if b is not None]
+            observed["segments"][seg.label] = {
+                "frames": len(seg.busy), "worst_clocks": max(busy),
+                "mean_clocks": float(np.mean(busy)), "missed_idle": len(seg.busy) - len(busy)}
+            busy_all += busy
+            # executed instruction classes per frame: the golden model's trace of the same frames
+            io = IOSchedule(prog.schedule(seg.words, runmod.FRAME_CLOCKS))
+            g = get_engine("golden").run(prog.image.rom, prog.initial_scratchpad(seg.words),
+                                         frames=min(len(rec), 10), io=io)
+            counts_all += frame_counts(g.trace, prog.idle)
     observed["worst_clocks"] = max(busy_all)
     observed["mean_clocks"] = float(np.mean(busy_all))
     observed["frames_per_second"] = 2e6 / max(busy_all)
@@ -282,12 +371,25 @@ def cmd_timing(args: argparse.Namespace) -> int:
                                                        "jump")}
     observed["max_executed_per_frame"] = per
     rep = report(prog.image, prog.idle, observed)
+    rep["requirement"] = requirement(rep)
     _print_timing(rep)
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(args.json, json.dumps(rep, indent=2))
+    if out is not None:
+        out.write_text(json.dumps(rep, indent=2))
         print(f"wrote {args.json}")
     return 0
+
+
+REQUIRED_FPS = 50            # the report's frame: 20 ms, 50 computations a second (V.4)
+
+
+def requirement(rep: dict) -> dict:
+    """The report's requirement as a verdict: every frame's work inside 20 ms (40,000 clocks),
+    i.e. at least 50 frames/s, on the static worst-case path and in every observed frame."""
+    wc, obs = rep["static_worst_case"], rep.get("observed", {})
+    worst = max([wc["clocks"]] + ([obs["worst_clocks"]] if obs else []))
+    fps = runmod.CLOCK_HZ / worst if worst else float("inf")
+    return {"frames_per_second_required": REQUIRED_FPS, "frame_ms": 1000 / REQUIRED_FPS,
+            "worst_clocks": worst, "frames_per_second": fps, "pass": fps >= REQUIRED_FPS}
 
 
 def _print_timing(rep: dict) -> None:
@@ -305,32 +407,44 @@ def _print_timing(rep: dict) -> None:
                   rep_us.get(i["class"], "-"))
     con.print(t)
     wc, est, obs = rep["static_worst_case"], rep["report_estimate"], rep.get("observed", {})
-    t = Table(title="One frame of the alpha program")
-    for c in ("", "adds (LOAD/STORE/ADD/SUB)", "multiplies", "divides", "clocks", "us",
-              "frames/s"):
+    t = Table(title="One frame of the alpha program (instructions by class)")
+    classes = ("add", "multiply", "divide", "shift", "jump")
+    for c in ("", "adds (LOAD/STORE/ADD/SUB)", "multiplies", "divides", "shifts", "jumps",
+              "clocks", "us", "frames/s"):
         t.add_column(c, justify="right")
-    t.add_row("report estimate (4.2)", *[str(est["counts"][k]) for k in ("add", "multiply",
-                                                                         "divide")],
+    count = lambda counts, k: str(counts[k]) if k in counts else "-"
+    t.add_row("report estimate (4.2)", *[count(est["counts"], k) for k in classes],
               f"{est['us'] * 2:.0f}", f"{est['us']:.0f}", f"{est['frames_per_second']:.0f}")
-    t.add_row("static worst-case path", *[str(wc["counts"].get(k, 0)) for k in
-                                          ("add", "multiply", "divide")],
+    t.add_row("static worst-case path", *[str(wc["counts"].get(k, 0)) for k in classes],
               str(wc["clocks"]), f"{wc['us']:.0f}", f"{wc['frames_per_second']:.0f}")
     if obs:
         m = obs["max_executed_per_frame"]
-        t.add_row(f"observed ({obs['engine']}), worst frame",
-                  *[str(m[k]) for k in ("add", "multiply", "divide")],
+        t.add_row(f"observed ({obs['engine']}), most per frame",
+                  *[str(m.get(k, 0)) for k in classes],
                   str(obs["worst_clocks"]), f"{obs['worst_clocks'] / 2:.0f}",
                   f"{obs['frames_per_second']:.0f}")
+    t.caption = ("static row: the worst path's instructions, which add up to its clocks; "
+                 "observed row: the most of each class in any frame and the worst frame's clocks")
     con.print(t)
     fits = "inside" if wc["fits_frame"] else "OUTSIDE"
     con.print(f"static worst case {wc['clocks']} clocks: {fits} the 40,000-clock frame, margin "
               f"{wc['margin_clocks']} clocks ({100 * wc['margin_clocks'] / 40000:.0f}%), "
               f"{wc['frames_per_second']:.0f} frames/s against the report's estimate of "
               f"{est['frames_per_second']:.0f}/s ({est['us']:.0f} us a frame).")
+    req = rep.get("requirement")
+    if req:
+        con.print(f"requirement (report V.4: one computation every 20 ms, >= 50 frames/s): "
+                  f"{'PASS' if req['pass'] else 'FAIL'}, worst {req['worst_clocks']} clocks = "
+                  f"{req['worst_clocks'] / 2000:.2f} ms, {req['frames_per_second']:.0f} frames/s")
 
 
 def cmd_accuracy(args: argparse.Namespace) -> int:
     from .accuracy import run
-    run(args.engine, args.output, args.seconds)
+    if args.seconds is not None and args.seconds < 1.0:
+        # the first 0.5 s of every flight is excluded from the statistics (run.SETTLE_S)
+        raise UserError(f"--seconds {args.seconds:g}: a flight must last at least 1 s (its "
+                        f"first {runmod.SETTLE_S} s are not counted)")
+    out = check_writable(args.output)             # before the minute of work
+    run(args.engine, out, args.seconds)
     print(f"wrote {args.output}")
     return 0
