@@ -272,7 +272,7 @@ class _Compiler:
                     if target else None
                 raise self.err(f"{s.name!r} is {what}, not a source (a unit, an input or dt)"
                                if what else f"undefined source {s.name!r}", s.line, s.col)
-            out.append(Conn(src, d.name, f, s.required, start + len(out), s.line, s.col))
+            out.append(Conn(src, d.name, f, s.required, start + len(out), s.line, s.col, s.name))
         if any(f in d.inputs for f in _DY) and "q" not in d.values:
             raise self.err(f"{d.kind} {d.name!r} has dy inputs but no q= (the Y increment)",
                            d.line, d.col)

@@ -50,6 +50,7 @@ class Conn:
     index: int             # declaration order
     line: int
     col: int
+    name: str = ""         # the source as written (an input's name for a channel)
     same: bool = False     # result: same-cycle
     reason: str = ""       # result: why delayed, or what kind of same-cycle
 
@@ -95,14 +96,11 @@ def assign_slots(nodes: list[Node], conns: list[Conn], file: str) -> dict[str, i
     for c in conns:
         _explain(c, slots, by_name)
         if c.required and not c.same:
-            what = f"channel {c.src}" if isinstance(c.src, int) else repr(c.src)
-            raise err(c, f"{_src_text(c)}! cannot be same-cycle: {what} is served after "
-                         f"{c.dst!r} (slot {slots[c.dst]}; a pinned slot decides it)")
+            what = (f"channel {c.src} is served in word time {c.src}" if isinstance(c.src, int)
+                    else f"{c.src!r} runs in slot {slots[c.src]}")
+            raise err(c, f"{c.name or c.src}! cannot be same-cycle: {what}, not before "
+                         f"{c.dst!r} (slot {slots[c.dst]}; pinned slots decide it)")
     return slots
-
-
-def _src_text(c: Conn) -> str:
-    return f"ad{c.src}" if isinstance(c.src, int) else str(c.src)
 
 
 def _required_loops(conns: list[Conn], by_name: dict[str, Node], err) -> None:

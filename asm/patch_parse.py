@@ -210,9 +210,10 @@ def _field(p: Parser, d: Decl) -> None:
             limit = 2 if d.kind == "integrator" else 3
             if len(sources) > limit:
                 s = sources[limit]
-                raise AsmError(f"{d.kind} {d.name!r} has {len(sources)} dy inputs; an "
-                               f"{d.kind} has {limit}" + (" (dy1, dy2)" if limit == 2 else
-                                                          " (dy1, dy2, dy3)"),
+                fields = "dy1, dy2" + (", dy3" if limit == 3 else "")
+                raise AsmError(f"{d.kind} {d.name!r} has {len(sources)} dy inputs; the program "
+                               f"word gives {'an' if limit == 2 else 'a'} {d.kind} {limit} "
+                               f"({fields})",
                                file=p.file, line=p.line, column=s.col)
             for i, s in enumerate(sources, start=1):
                 d.inputs[f"dy{i}"] = s
