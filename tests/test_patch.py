@@ -19,10 +19,10 @@ from alpha69.asm.patch_image import format_image, parse_image, read_image, write
 from alpha69.asm.patch_listing import patch_listing
 from alpha69.cli import main
 from alpha69.errors import UserError
-from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DT_ADDR, INC_ADDRS,
+from alpha69.isa.dda.golden import DDA, ADSchedule
+from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, DT_ADDR, INC_ADDRS,
                                     UNITS, WORD_MAX, WORD_MIN, DDAProgram, decode_program_word,
-                                    encode_program_word, generator_step, integrator_step,
-                                    is_servo, servo_step)
+                                    encode_program_word, is_servo)
 
 PATCHES = Path(__file__).resolve().parent.parent / "firmware" / "dda"
 EXAMPLES = ("circle", "multiply", "exp", "divide", "ramp")
@@ -34,29 +34,14 @@ def compile_example(name: str):
 
 
 def run(prog: DDAProgram, cycles: int, ad: dict[int, dict[int, int]] | None = None):
-    """Y of every unit after each cycle: tables.py's unit steps in slot order (D6), the
-    generator serving channel u in word time u. A check of the patches' arithmetic only: the
-    golden model (isa/dda/golden.py) is the specification."""
-    y, r, w, a = list(prog.y0), list(prog.r0), list(prog.w0), list(prog.w0)
-    inc = [0] * INC_ADDRS
-    inc[DT_ADDR] = 1
-    words = [decode_program_word(p) for p in prog.program]
-    out = []
-    for n in range(cycles):
-        for c, v in (ad or {}).get(n, {}).items():
-            a[c] = v
-        for u, d in enumerate(words):
-            if u < CHANNELS:
-                w[u], inc[CHANNEL_BASE + u] = generator_step(w[u], inc[CHANNEL_BASE + u], a[u])
-            get = {f: None if d[f] is None else inc[d[f][0]] * (-1 if d[f][1] else 1)
-                   for f in ("dx", "dy1", "dy2", "dy3")}
-            dy = [get[f] or 0 for f in ("dy1", "dy2", "dy3")]
-            res = (servo_step(y[u], r[u], prog.scale[u], get["dx"], *dy) if is_servo(u) else
-                   integrator_step(y[u], r[u], prog.scale[u], get["dx"] or 0, dy[0], dy[1],
-                                   d["trapezoidal"]))
-            y[u], r[u], inc[u] = res.y, res.r, res.dz
-        out.append(list(y))
-    return out
+    """Y of every unit after each of ``cycles`` computing cycles on the golden model; ``ad``:
+    {cycle: {channel: A/D word}}, due at the start of that computing cycle (0 = the first)."""
+    events = [((n + 1) * CYCLE_CLOCKS, c, v) for n, chans in (ad or {}).items()
+              for c, v in chans.items()]
+    out: list[list[int]] = []
+    DDA(prog).run(cycles + 1, ADSchedule(events), records=False,
+                  on_cycle=lambda d: out.append(list(d.y)))
+    return out[1:]                       # after the power-up load cycle
 
 
 def unit_y(cp, history, name):
