@@ -12,7 +12,7 @@ from alpha69.files import OutputSet, check_writable
 from .hexfile import format_hex, read_hex
 from .listing import describe_word, listing
 from .patch import assemble_patch_file
-from .patch_image import write_image
+from .patch_image import format_image
 from .patch_listing import patch_listing
 
 __all__ = ["register"]
@@ -54,10 +54,14 @@ def _disasm(args: argparse.Namespace) -> int:
 
 
 def _dda_asm(args: argparse.Namespace) -> int:
+    outputs = OutputSet()                  # both checked first; both written, or neither
+    img = outputs.add(args.output)
+    lst = outputs.add(args.listing) if args.listing else None
     compiled = assemble_patch_file(args.patch)
-    if args.listing:
-        write_text_atomic(args.listing, patch_listing(compiled))
-    write_image(compiled.program, args.output)
+    with outputs:
+        _stage_text(img, format_image(compiled.program))
+        if lst is not None:
+            _stage_text(lst, patch_listing(compiled))
     print(f"{args.output}: {compiled.usage()}")
     return 0
 
