@@ -324,7 +324,7 @@ def read_bytes(path: str | os.PathLike, what: str = "file") -> bytes:
     except IsADirectoryError:
         raise UserError(f"cannot read {what}: is a directory", file=file) from None
     except FileNotFoundError:
-        raise UserError(f"cannot read {what}: no such file", file=file) from None
+        raise UserError(f"cannot read {what}: not found", file=file) from None
     except OSError as exc:
         raise UserError(f"cannot read {what}: {_reason(exc)}", file=file) from None
 

@@ -10,7 +10,6 @@ A bad file raises :class:`alpha69.errors.UserError` naming the file and the key.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -177,13 +176,8 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     """Read an aircraft file (default: the packaged Appendix aircraft)."""
     p = Path(path) if path is not None else DEFAULT_PATH
     ps = str(p)
-    try:
-        with open(p, "rb") as f:
-            top = tomllib.load(f)
-    except FileNotFoundError:
-        raise UserError("aircraft file not found", file=ps) from None
-    except tomllib.TOMLDecodeError as e:
-        raise UserError(f"not valid TOML: {e}", file=ps) from None
+    from alpha69.files import read_toml
+    top = read_toml(p, "aircraft file")     # missing, a folder, not UTF-8, not TOML: one line
     r = _Reader(ps, top)
     if top.get("format") != 1:
         raise r._err("format", "expected format = 1")

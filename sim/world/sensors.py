@@ -26,7 +26,7 @@ except quantization; ``sim/world/data/sensors_1pct.toml``: the report's 1-percen
 
 from __future__ import annotations
 
-import tomllib
+import math
 import zlib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.files import describe_number, read_toml
 from alpha69.sim.world.channels import CHANNELS, FlightRecord
 
 __all__ = [
@@ -116,12 +117,17 @@ def _num(value, file: str, key: str, *, positive=False, nonneg=False, integer=Fa
         raise UserError(f"key '{key}': expected a number, got {value!r}", file=file)
     if integer and not isinstance(value, int):
         raise UserError(f"key '{key}': expected a whole number, got {value!r}", file=file)
-    if not np.isfinite(value):
-        raise UserError(f"key '{key}': expected a finite number, got {value!r}", file=file)
+    try:
+        finite = math.isfinite(value) and abs(value) < 1e300
+    except OverflowError:                         # an integer too large for a double
+        finite = False
+    if not finite:
+        raise UserError(f"key '{key}': expected a finite number of sensible size, got "
+                        f"{describe_number(value)}", file=file)
     if positive and value <= 0:
-        raise UserError(f"key '{key}': must be > 0, got {value!r}", file=file)
+        raise UserError(f"key '{key}': must be > 0, got {describe_number(value)}", file=file)
     if nonneg and value < 0:
-        raise UserError(f"key '{key}': must be >= 0, got {value!r}", file=file)
+        raise UserError(f"key '{key}': must be >= 0, got {describe_number(value)}", file=file)
     return value
 
 
@@ -171,14 +177,7 @@ def load_sensor_config(path: str | Path | None = None) -> SensorConfig:
     """
     path = Path(path) if path is not None else DEFAULT_CONFIG
     file = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise UserError(f"cannot read sensor configuration: {exc.strerror}", file=file) from None
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"not valid TOML: {exc}", file=file) from None
+    doc = read_toml(path, "sensor configuration")    # every unreadable file: one line
     for key in doc:
         if key not in _TOP_KEYS:
             raise UserError(f"unknown key '{key}' (known: {', '.join(sorted(_TOP_KEYS))})",

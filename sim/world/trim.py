@@ -85,7 +85,12 @@ def _newton(fun, x, steps: int = 40) -> np.ndarray:
             dx = np.zeros(3)
             dx[j] = 1e-7
             jac[:, j] = (fun(x + dx) - fun(x - dx)) / 2e-7
-        x = x - np.linalg.solve(jac, f0)
+        try:
+            x = x - np.linalg.solve(jac, f0)
+        except np.linalg.LinAlgError:
+            # a singular Jacobian: the balance does not depend on some unknown (an aircraft
+            # so heavy, or so small, that no control moves it); the caller reports no trim
+            return np.full(3, np.nan)
     return x
 
 
@@ -98,9 +103,11 @@ def trim(fc: int, aircraft: Aircraft | None = None, va: float | None = None,
     h = f.h if h is None else h
     df = f.df if df is None else df
     am = AeroModel(ac, f)
-    x = _newton(lambda x: _balance(am, va, h, df, x), np.array([f.alpha0, f.de0, 0.3]))
-    res = float(np.max(np.abs(_balance(am, va, h, df, x))))
-    if not np.all(np.isfinite(x)) or res > 1e-6:
+    with np.errstate(all="ignore"):             # overflow in a hopeless case: no trim, below
+        x = _newton(lambda x: _balance(am, va, h, df, x), np.array([f.alpha0, f.de0, 0.3]))
+        res = float(np.max(np.abs(_balance(am, va, h, df, x)))) if np.all(np.isfinite(x)) \
+            else float("inf")
+    if not np.all(np.isfinite(x)) or not res <= 1e-6:
         raise UserError(f"flight condition {fc}: no level-flight trim at {va:.1f} ft/s, "
                         f"{h:.0f} ft", file=ac.path)
     alpha, de, thr = (float(v) for v in x)
