@@ -93,8 +93,8 @@ def test_circle_trapezoidal_drifts_less_than_rectangular(circles):
 def test_reversing_the_independent_variable(rule):
     """Section 3.2: 'a DDA computing system will exhibit systematic error when the polarity of
     the independent variable is reversed'. Drive the circle by an A/D channel ramping up 1500
-    counts and back down: the trapezoidal rule comes back exactly to the start (this patch's
-    integrators see x in the same cycle, so nothing is delayed), the rectangular one does not."""
+    counts and back down: the trapezoidal rule comes back exactly to the start (measured: with
+    the loop's one delayed connection too), the rectangular one does not."""
     text = (PATCHES / "circle.dda").read_text().replace(".rule trapezoidal", f".rule {rule}")
     text = text.replace("dx=dt", "dx=x!") + "\ninput x ad=0 w=0\n"
     cp = assemble_patch(text, "circle-reversed.dda")
