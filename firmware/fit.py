@@ -33,11 +33,30 @@ from alpha69.files import write_text_atomic
 
 MACH_DEGREE = 4          # c0, c1, cde: quartic in the Mach variable u (5 coefficients each)
 MACH_FS = 4.0            # firmware scale of the MACH input word (docs/firmware.md)
-ALPHA_FS = 0.5           # rad: scale of alpha words
-CZ_FS = 8.0              # scale of C_z words
-ZT_FS = float(2 ** 18)   # lb: scale of the thrust term
-W_FS = 32768.0           # lb: scale of the weight (mass) words
+ALPHA_FS = 0.5           # rad: scale of alpha words (s per 0.5 rad in the s polynomial)
+S_UNIT = 0.5             # rad: B1 multiplies s per 0.5 rad
+CZ_SAT = 2.0             # the measured |C_z| the quotient of alpha.s must carry unsaturated
+W_HEADROOM = 2.5         # the weight scale is at least 2.5 x the initial weight (growth room)
+CZ_FS_MAX = 256.0        # beyond this the C_z words' step (CZ_FS / 2^15) is too coarse
+ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
+ACCEPT = {"weight": (5000.0, 100000.0), "wing area": (100.0, 2000.0), "Mach": (0.1, 3.0)}
 ROWS = ("c0", "c1", "cde")
+
+
+@dataclass
+class Scales:
+    """The scales `alpha69 fit` chooses for one aircraft (recorded in the include)."""
+    wt_fs: float          # lb: full scale of the weight word (a power of two)
+    df_fs: float          # rad: full scale of the flap word (the aircraft's flap travel)
+    cz_fs: float          # full scale of every C_z word (a power of two)
+    q_shift: int          # extra right shift of q S C_z before the division by q
+
+    @property
+    def c_qs(self) -> float:
+        # (W Az - Z_T)/(8 WT_FS) >> (4 + Q_SHIFT), over q/4096, times C_QS = C_z/CZ_FS
+        return self.wt_fs * 2 ** self.q_shift / (32.0 * self._s * self.cz_fs)
+
+    _s: float = 1.0
 
 
 @dataclass
@@ -56,10 +75,13 @@ class Fit:
     mach_center: float
     mach_half_range: float
     report: dict = field(default_factory=dict)
+    path: str | None = None                   # the aircraft file, for messages
+    df_fs: float = 1.0                        # rad: the flap word's full scale (flap travel)
+    scales: Scales | None = None
 
     def cz(self, alpha, mach, de=0.0, df=0.0):
         s = alpha + self.s2 * alpha ** 2 + self.s3 * alpha ** 3
-        u = (np.asarray(mach) - self.mach_center) / self.mach_half_range
+        u = np.clip((np.asarray(mach) - self.mach_center) / self.mach_half_range, -1, 1)
         poly = {k: np.polynomial.polynomial.polyval(u, v) for k, v in self.c.items()}
         return poly["c0"] + poly["cde"] * de + self.f0 * df + (poly["c1"] + self.f1 * df) * s
 
@@ -75,9 +97,52 @@ def _lstsq(cols, y, w=None):
 
 ENVELOPE_MACH = 0.10     # the envelope: Mach within +-10 % of each flight condition's ...
 LOAD_FACTORS = (-5.0, 8.0)   # ... and alpha between the -5 g and +8 g of the report (Section I)
+WEIGHTINGS = ("envelope", "uniform")
 
 
-def envelope(aero, alpha_range, n_mach=13, n_alpha=21) -> tuple[np.ndarray, np.ndarray]:
+def attached_range(aero, mach_range) -> tuple[float, float]:
+    """The attached-flow alpha range of the aircraft's C_z over ``mach_range``: from zero alpha
+    out to where the lift slope has fallen to half its value at zero (toward the stall), at the
+    worst Mach; for a table, never beyond its alpha breakpoints."""
+    spec = aero.ac.cz
+    if spec.model == "table":
+        lo_lim, hi_lim = spec.alpha[0], spec.alpha[-1]
+    else:
+        lo_lim, hi_lim = math.radians(-30), math.radians(40)
+    grid = np.linspace(lo_lim, hi_lim, 281)
+    lo, hi = lo_lim, hi_lim
+    for m in np.linspace(*mach_range, 9):
+        slope = np.array([aero.cz_basic(a, m)[1] for a in grid])
+        ref = slope[np.argmin(np.abs(grid))]
+        if ref == 0:
+            continue
+        ok = slope / ref > ATTACHED
+        i0 = int(np.argmin(np.abs(grid)))
+        j = i0
+        while j + 1 < len(grid) and ok[j + 1]:
+            j += 1
+        i = i0
+        while i - 1 >= 0 and ok[i - 1]:
+            i -= 1
+        lo, hi = max(lo, grid[i]), min(hi, grid[j])
+    if hi - lo < math.radians(2):
+        raise UserError("the C_z table has no attached-flow alpha range of at least 2 deg "
+                        f"(found {math.degrees(lo):.1f}..{math.degrees(hi):.1f} deg)",
+                        file=aero.ac.path)
+    return float(lo), float(hi)
+
+
+def default_mach_range(aero) -> tuple[float, float]:
+    ac = aero.ac
+    if ac.flight_conditions:
+        ms = [f.mach for f in ac.flight_conditions.values()]
+        lo, hi = min(ms) * (1 - ENVELOPE_MACH), max(ms) * (1 + ENVELOPE_MACH)
+    else:
+        lo, hi = ac.cz.mach[0], ac.cz.mach[-1]
+    return max(lo, ACCEPT["Mach"][0]), min(hi, ACCEPT["Mach"][1])
+
+
+def envelope(aero, alpha_range, mach_range=None, n_mach=13, n_alpha=21):
     """(alpha, Mach) sample points where the aircraft can fly: around each flight condition,
     Mach within 10 %, alpha from the -5 g to the +8 g lift at that condition's dynamic pressure
     (within ``alpha_range``): a fit weighted to where the alpha program has to be right."""
@@ -90,29 +155,83 @@ def envelope(aero, alpha_range, n_mach=13, n_alpha=21) -> tuple[np.ndarray, np.n
         hi = min(alpha_range[1], f.alpha0 + (LOAD_FACTORS[1] - 1) * per_g)
         if hi - lo < math.radians(4):                         # at least 4 deg around trim
             lo, hi = f.alpha0 - math.radians(2), f.alpha0 + math.radians(2)
-        A, M = np.meshgrid(np.linspace(lo, hi, n_alpha),
-                           np.linspace(f.mach * (1 - ENVELOPE_MACH), f.mach * (1 + ENVELOPE_MACH),
-                                       n_mach))
+        m_lo, m_hi = f.mach * (1 - ENVELOPE_MACH), f.mach * (1 + ENVELOPE_MACH)
+        if mach_range is not None:
+            m_lo, m_hi = max(m_lo, mach_range[0]), min(m_hi, mach_range[1])
+            if m_hi <= m_lo:
+                continue
+        A, M = np.meshgrid(np.linspace(lo, hi, n_alpha), np.linspace(m_lo, m_hi, n_mach))
         al.append(A.ravel())
         ms.append(M.ravel())
+    if not al:
+        return uniform(alpha_range, mach_range)
     return np.concatenate(al), np.concatenate(ms)
 
 
-def fit(aero, alpha_range=(math.radians(-6), math.radians(20))) -> Fit:
-    """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel) over
-    the aircraft's envelope (:func:`envelope`)."""
+def uniform(alpha_range, mach_range, n_mach=31, n_alpha=27):
+    A, M = np.meshgrid(np.linspace(*alpha_range, n_alpha), np.linspace(*mach_range, n_mach))
+    return A.ravel(), M.ravel()
+
+
+def flap_scale(ac) -> float:
+    """The flap word's full scale: the aircraft's flap travel (the A/D saturates at full flap),
+    so that the flap's lift terms are bounded by the flap the aircraft has."""
+    lim = getattr(ac, "limits", {}).get("df")
+    if not lim:
+        return 1.0
+    return max(abs(lim[0]), abs(lim[1]), math.radians(1.0))
+
+
+def _check_aircraft(ac) -> None:
+    for what, v in (("weight", ac.W), ("wing area", ac.S)):
+        lo, hi = ACCEPT[what]
+        unit = "lb" if what == "weight" else "ft^2"
+        if not lo <= v <= hi:
+            raise UserError(f"{what} {v:g} {unit} is outside the accepted {lo:g}..{hi:g} {unit}",
+                            file=ac.path)
+
+
+def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") -> Fit:
+    """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel), over
+    ``alpha_range`` (rad; default: the attached-flow range, :func:`attached_range`) and
+    ``mach_range`` (default: the flight conditions' +-10 %, or the table's), sampled where the
+    aircraft flies (:func:`envelope`) or on a uniform grid; then the scales (:func:`scales`)."""
     ac = aero.ac
-    A, M = envelope(aero, alpha_range)
-    mach_range = (float(M.min()), float(M.max()))
-    mg = np.linspace(*mach_range, 61)
+    _check_aircraft(ac)
+    mr_given = mach_range is not None
+    mach_range = tuple(mach_range) if mr_given else default_mach_range(aero)
+    lo, hi = ACCEPT["Mach"]
+    if not (lo <= mach_range[0] < mach_range[1] <= hi):
+        raise UserError(f"Mach range {mach_range[0]:g}..{mach_range[1]:g} is outside the "
+                        f"accepted {lo:g}..{hi:g} (or empty)", file=ac.path)
+    if alpha_range is None:
+        alpha_range = attached_range(aero, mach_range)
+    alpha_range = tuple(float(x) for x in alpha_range)
+    if not alpha_range[0] < 0 < alpha_range[1] or alpha_range[1] > math.radians(28):
+        raise UserError(f"alpha range {math.degrees(alpha_range[0]):g}.."
+                        f"{math.degrees(alpha_range[1]):g} deg: it must contain 0 and stay within "
+                        "-28..28 deg (the alpha word's full scale is 0.5 rad)", file=ac.path)
+    if weighting not in WEIGHTINGS:
+        raise UserError(f"weighting {weighting!r}: expected one of {', '.join(WEIGHTINGS)}")
+    if weighting == "envelope" and ac.flight_conditions:
+        A, M = envelope(aero, alpha_range, mach_range if mr_given else None)
+    else:
+        A, M = uniform(alpha_range, mach_range)
+    fit_mach = (float(M.min()), float(M.max()))
+    mg = np.linspace(*fit_mach, 61)
     al = np.linspace(*alpha_range, 53)
     cz = np.array([aero.cz_basic(a, m)[0] for a, m in zip(A, M)])
     slope = np.array([aero.cz_basic(a, m)[1] for a, m in zip(A, M)])
-    mc, mr = (mach_range[0] + mach_range[1]) / 2, (mach_range[1] - mach_range[0]) / 2
+    mc, mr = (fit_mach[0] + fit_mach[1]) / 2, (fit_mach[1] - fit_mach[0]) / 2
+    mr = max(mr, 1e-3)
     a, m, y = A.ravel(), (M.ravel() - mc) / mr, cz.ravel()
     pw = [m ** j for j in range(MACH_DEGREE + 1)]
     s2 = s3 = 0.0
-    w = 1.0 / np.maximum(np.abs(slope), 0.1)   # weight C_z errors as errors in alpha
+    # weight C_z errors as errors in alpha; a flat (stalled or clamped) point counts as a
+    # slope of 0.1 per rad, never a division by zero
+    floor = max(0.1, 0.05 * float(np.median(np.abs(slope))))
+    slope_safe = np.where(np.abs(slope) < floor, -floor, slope)
+    w = 1.0 / np.abs(slope_safe)
     for _ in range(40):                       # alternate: Mach polynomials, then the alpha shape
         s = a + s2 * a ** 2 + s3 * a ** 3
         coef = _lstsq(pw + [s * p for p in pw], y, w)
@@ -128,73 +247,167 @@ def fit(aero, alpha_range=(math.radians(-6), math.radians(20))) -> Fit:
     f0, f1 = _lstsq([np.ones_like(sa), sa], dflap)
     # Z thrust as a function of throttle only, fitted over the flight conditions' (M, rho)
     th = np.linspace(0, 1, 21)
-    zts = np.array([[aero.z_thrust(t, f.mach, f.rho) for t in th]
-                    for f in ac.flight_conditions.values()])
+    conds = ([(f.mach, f.rho) for f in ac.flight_conditions.values()]
+             or [(mc, 0.0023769)])
+    zts = np.array([[aero.z_thrust(t, mm, rho) for t in th] for mm, rho in conds])
     # through zero: no thrust, no thrust term
     t1, t2 = _lstsq([np.tile(th, len(zts)), np.tile(th, len(zts)) ** 2], zts.ravel())
     zt = (0.0, float(t1), float(t2))
-    f = Fit(ac.name, tuple(mach_range), tuple(alpha_range), {"c0": c0, "c1": c1, "cde": cde},
-            float(s2), float(s3), float(f0), float(f1), zt, ac.W, ac.S, mc, mr)
-    err = np.degrees((f.cz(A, M) - cz) / slope)
+    f = Fit(ac.name, fit_mach, alpha_range, {"c0": c0, "c1": c1, "cde": cde},
+            float(s2), float(s3), float(f0), float(f1), zt, ac.W, ac.S, mc, mr, path=ac.path,
+            df_fs=flap_scale(ac))
+    err = np.degrees((f.cz(A, M) - cz) / slope_safe)
     f.report = {
         "alpha_error_deg_max": float(np.abs(err).max()),
         "alpha_error_deg_rms": float(np.sqrt((err ** 2).mean())),
         "zt_error_lb_max": float(np.abs(np.polynomial.polynomial.polyval(th, zt) - zts).max()),
-        "per_fc": {},
+        "per_fc": {}, "weighting": weighting,
     }
     for fc in ac.flight_conditions.values():
         near = np.abs(M - fc.mach) <= ENVELOPE_MACH * fc.mach * 1.0001
         if near.any():
             e = err[near]
             f.report["per_fc"][fc.id] = (float(np.abs(e).max()), float(np.sqrt((e ** 2).mean())))
+    f.scales = scales(f)
+    f.report["scales"] = {"WT_FS": f.scales.wt_fs, "CZ_FS": f.scales.cz_fs, "DF_FS": f.df_fs,
+                          "Q_SHIFT": f.scales.q_shift}
     return f
 
 
-# --- fixed-point constants ------------------------------------------------------------------
+# --- scales and fixed-point constants --------------------------------------------------------
 
-def _q15(name: str, value: float) -> int:
+_U = np.linspace(-1.0, 1.0, 2001)     # the Mach variable, saturated to [-1, 1] by alpha.s
+LIMIT = 0.98                          # a bound checked on a grid keeps 2 % from the wrap
+
+
+def _pow2_at_least(x: float) -> float:
+    return float(2.0 ** math.ceil(math.log2(max(x, 1e-30))))
+
+
+def _horner_max(coefs_high_first) -> float:
+    """The largest |partial sum| of Horner's rule for |u| <= 1 (each one a stored A)."""
+    acc = np.zeros_like(_U)
+    worst = 0.0
+    for k, c in enumerate(coefs_high_first):
+        acc = acc * _U + c if k else np.full_like(_U, c)
+        worst = max(worst, float(np.abs(acc).max()), float(np.abs(acc * _U).max()))
+    return worst
+
+
+def _bounds(f: Fit, cz_fs: float) -> dict[str, tuple[float, float]]:
+    """(value, limit) of every quantity alpha.s adds or subtracts, at C_z scale ``cz_fs``."""
+    rows = {r: np.asarray(f.c[r]) * (S_UNIT if r == "c1" else 1.0) / cz_fs for r in ROWS}
+    out = {f"Horner sum of the {r} row": (_horner_max(rows[r][::-1]), LIMIT) for r in ROWS}
+    mx = {r: float(np.abs(np.polynomial.polynomial.polyval(_U, rows[r])).max()) for r in ROWS}
+    out["|B0| = |c0 + cde de + F0 df|"] = (mx["c0"] + mx["cde"] + abs(f.f0) * f.df_fs / cz_fs,
+                                           LIMIT / 2)
+    out["|B1| = |c1 + F1 df|"] = (mx["c1"] + abs(f.f1) * f.df_fs * S_UNIT / cz_fs, LIMIT / 2)
+    return out
+
+
+def _s_bounds(f: Fit) -> dict[str, tuple[float, float]]:
+    s2, s3 = f.s2 * ALPHA_FS, f.s3 * ALPHA_FS ** 2
+    a = np.linspace(-1, 1, 2001)
+    t = a * a * (s2 + s3 * a)
+    return {"|S2| + |S3| (s(alpha) shape)": (abs(s2) + abs(s3), LIMIT),
+            "|a^2 (S2 + S3 a)|": (float(np.abs(t).max()), LIMIT),
+            "|s(a)| for |a| <= 1": (float(np.abs(a + t).max()), LIMIT)}
+
+
+def scales(f: Fit) -> Scales:
+    """Choose the weight scale, the numerator shift and the C_z scale for ``f``'s aircraft, or
+    refuse, naming the quantity, its value and its limit.
+
+    - WT_FS: the power of two at least 2.5 x the initial weight (the estimate may grow until
+      it saturates at WT_FS/2).
+    - Q_SHIFT: the smallest right shift with which the quotient (W Az - Z_T)/(q S) carries
+      |C_z| up to CZ_SAT unsaturated.
+    - CZ_FS: the smallest power of two from 8 up at which every sum alpha.s forms stays in its
+      word (:func:`_bounds`) and C_QS < 1/2."""
+    wt_fs = _pow2_at_least(W_HEADROOM * f.weight)
+    df_fs = f.df_fs
+    q_shift = 0
+    while wt_fs * 2 ** q_shift / (32.0 * f.wing_area) < CZ_SAT and q_shift < 16:
+        q_shift += 1
+    for name, (v, lim) in _s_bounds(f).items():
+        if v >= lim:
+            raise UserError(f"fit: {name} = {v:.4g} is not below {lim:g}: the alpha shape "
+                            "of this C_z cannot be held; try a smaller --alpha-range",
+                            file=f.path)
+    cz_fs = 8.0
+    while True:
+        sc = Scales(wt_fs, df_fs, cz_fs, q_shift, f.wing_area)
+        bad = [(k, v, lim) for k, (v, lim) in _bounds(f, cz_fs).items() if v >= lim]
+        if sc.c_qs >= LIMIT / 2:
+            bad.append(("C_QS = WT_FS 2^Q_SHIFT / (32 S CZ_FS)", sc.c_qs, LIMIT / 2))
+        if not bad:
+            break
+        if cz_fs >= CZ_FS_MAX:
+            k, v, lim = bad[0]
+            raise UserError(f"fit: {k} = {v:.4g} at the largest C_z scale {cz_fs:g}, limit "
+                            f"{lim:g}: the program cannot represent this aircraft", file=f.path)
+        cz_fs *= 2
+    zmax = (abs(f.zt[1]) + abs(f.zt[2])) / (8.0 * wt_fs)
+    if zmax >= 0.24:
+        raise UserError(f"fit: Z thrust up to {zmax * 8 * wt_fs:.0f} lb is not below "
+                        f"{0.24 * 8 * wt_fs:.0f} lb (2 x the weight scale)", file=f.path)
+    return sc
+
+
+def _q15(name: str, value: float, path=None) -> int:
     n = round(value * 32768)
     if not -32768 <= n <= 32767:
-        raise UserError(f"coefficient {name} = {value:.6g} does not fit a 16-bit fraction at the "
-                        "firmware's scale; the aircraft is outside what alpha.s can represent")
+        raise UserError(f"fit: constant {name} = {value:.6g} is outside the 16-bit fraction's "
+                        "-1..1 at the scales chosen", file=path)
     return n
 
 
 def constants(f: Fit) -> dict[str, float]:
     """The firmware constants (real values at 15 fraction bits), by assembler symbol name."""
+    sc = f.scales or scales(f)
     out: dict[str, float] = {}
     for row in ROWS:
-        per_rad = {"c0": 1.0, "c1": ALPHA_FS, "cde": 1.0}[row]     # c1 multiplies s(alpha)/0.5
+        per_rad = {"c0": 1.0, "c1": S_UNIT, "cde": 1.0}[row]     # c1 multiplies s per radian
         for j, cj in enumerate(f.c[row]):
-            out[f"CZ_{row.upper()}_{j}"] = cj * per_rad / CZ_FS
+            out[f"CZ_{row.upper()}_{j}"] = cj * per_rad / sc.cz_fs
     out["CZ_S2"] = f.s2 * ALPHA_FS
     out["CZ_S3"] = f.s3 * ALPHA_FS ** 2
-    out["CZ_F0"] = f.f0 / CZ_FS
-    out["CZ_F1"] = f.f1 * ALPHA_FS / CZ_FS
+    out["CZ_F0"] = f.f0 * sc.df_fs / sc.cz_fs
+    out["CZ_F1"] = f.f1 * sc.df_fs * S_UNIT / sc.cz_fs
     for j in (1, 2):
-        out[f"ZT_{j}"] = f.zt[j] / ZT_FS
-    out["C_QS"] = 128.0 / f.wing_area
-    out["K_MC"] = f.mach_center / MACH_FS
-    out["K_MR"] = f.mach_half_range / MACH_FS
+        out[f"ZT_{j}"] = f.zt[j] / (8.0 * sc.wt_fs)
+    out["C_QS"] = sc.c_qs
+    out["K_MC"] = f.mach_center / (2 * MACH_FS)
+    out["K_MR"] = f.mach_half_range / (2 * MACH_FS)
+    out["K_CZMIN"] = -0.3 / sc.cz_fs
     for k, v in out.items():
-        _q15(k, v)
+        _q15(k, v, f.path)
     return out
 
 
 def include_text(f: Fit, source: str) -> str:
     c = constants(f)
+    sc = f.scales
     lines = [
         f"; Generated by `alpha69 fit {source}`: do not edit (rebuild with alpha69 fit).",
         f"; Aircraft: {f.aircraft}",
-        f"; C_z model fitted near the flight conditions (Mach +-10 %) within Mach "
+        f"; C_z model fitted ({f.report.get('weighting', 'envelope')} weighting) within Mach "
         f"{f.mach_range[0]:.3f}..{f.mach_range[1]:.3f}, alpha "
         f"{math.degrees(f.alpha_range[0]):.1f}..{math.degrees(f.alpha_range[1]):.1f} deg",
         f"; fit error in alpha: max {f.report['alpha_error_deg_max']:.3f} deg, "
         f"rms {f.report['alpha_error_deg_rms']:.3f} deg",
-        "; Scales: Mach/4, u = (M - Mc)/Mr, alpha/0.5 rad, C_z/8, Z thrust/2^18 lb, "
-        "weight/32768 lb (docs/firmware.md)",
+        f"; Scales chosen by the fit: weight/{sc.wt_fs:g} lb, C_z/{sc.cz_fs:g}, numerator shift "
+        f"{sc.q_shift}, flap/{math.degrees(sc.df_fs):.1f} deg; fixed: Mach/4, u = (M - Mc)/Mr, "
+        f"alpha/0.5 rad, Z thrust/"
+        f"(8 x {sc.wt_fs:g} lb) (docs/firmware.md)",
         "",
         f"        .equ    MACH_DEGREE, {MACH_DEGREE}",
+        f"        .equ    WT_FS, {sc.wt_fs:.1f}",
+        f"        .equ    CZ_FS, {sc.cz_fs:.1f}",
+        f"        .equ    Q_SHIFT, {sc.q_shift}",
+        f"        .equ    DF_FS, {sc.df_fs:.6f}   ; rad: flap word, full scale = flap travel",
+        f"        .equ    ALPHA_FIT_LO, {f.alpha_range[0]:.6f}   ; rad: the fitted alpha range",
+        f"        .equ    ALPHA_FIT_HI, {f.alpha_range[1]:.6f}",
         "",
         "; C_z coefficient table, column by Mach power (highest first), rows c0, c1, cde two",
         "; ROM words apart, so that `ADD CZ_Mj,X` with X = 0, 2, 4 reads row X/2 (alpha.s)",
@@ -204,7 +417,8 @@ def include_text(f: Fit, source: str) -> str:
             label = f"CZ_M{j}:" if i == 0 else ""
             name = f"CZ_{row.upper()}_{j}"
             lines.append(f"{label:<8}.fix    {c[name]: .9f}, 15    ; {name}")
-    for name in ("CZ_S2", "CZ_S3", "CZ_F0", "CZ_F1", "ZT_1", "ZT_2", "C_QS", "K_MC", "K_MR"):
+    for name in ("CZ_S2", "CZ_S3", "CZ_F0", "CZ_F1", "ZT_1", "ZT_2", "C_QS", "K_MC", "K_MR",
+                 "K_CZMIN"):
         lines.append(f"{name + ':':<8}.fix    {c[name]: .9f}, 15")
     lines.append(f"        .equ    W_INIT_LB, {f.weight:.1f}   ; initial weight (IV.4.8: an "
                  "initial condition input at power-up)")

@@ -83,7 +83,10 @@ class AlphaProgram:
         for name, (addr, _) in self.inputs.items():
             scratch[addr] = int(words[name][0])
         scratch[self.outputs["WT"][0]] = int(to_words(self.w_init, self.outputs["WT"][1]))
-        scratch[int(self.image.symbols["VP"].value)] = int(words["VT"][0])
+        # VP holds the last airspeed halved (alpha.s: V/2 - Vp/2 cannot wrap)
+        vt = int(words["VT"][0])
+        scratch[int(self.image.symbols["VP"].value)] = ((vt - 0x10000 if vt & 0x8000 else vt)
+                                                        >> 1) & 0xFFFF
         return scratch
 
     def schedule(self, words: dict[str, np.ndarray], frame_clocks: int) -> list[tuple]:
@@ -105,10 +108,11 @@ class AlphaProgram:
         return [addr for addr, _ in self.outputs.values()]
 
 
-def build(aircraft_file: str | None = None):
+def build(aircraft_file: str | None = None, **fit_options):
     """Assemble firmware/alpha.s; with ``aircraft_file``, first regenerate its C_z include from
-    that aircraft (alpha69 fit) in a scratch copy, so the packaged sources stay untouched.
-    Returns (AlphaProgram, fit report or None)."""
+    that aircraft (alpha69 fit, with ``fit_options``: alpha_range, mach_range, weighting) in a
+    scratch copy, so the packaged sources stay untouched. Returns (AlphaProgram, fit report or
+    None)."""
     from alpha69.asm.assembler import assemble_file
     if aircraft_file is None:
         return AlphaProgram.from_image(assemble_file(source("alpha.s"))), None
@@ -116,7 +120,7 @@ def build(aircraft_file: str | None = None):
     from alpha69.sim.world.aircraft import load_aircraft
     from .fit import fit, write_include
     ac = load_aircraft(aircraft_file)
-    f = fit(AeroModel(ac))
+    f = fit(AeroModel(ac), **fit_options)
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(source("alpha.s"), Path(tmp) / "alpha.s")
         (Path(tmp) / "generated").mkdir()

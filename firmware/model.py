@@ -3,80 +3,116 @@ arithmetic instead of the whole-number computer's 16-bit words.
 
 Fed the same A/D words as the machine, its alpha differs from the machine's only by fixed-point
 error (rounding of products and quotients, shifts dropping bits, the 16-bit state words): the
-issue-5 accuracy target "within 0.05 deg RMS of the float Method III fed the same sensor words"
-is measured against this model. It uses the program's own ROM constants (read from the image), so
-constant quantization is common to both and what remains is the arithmetic.
+target "within 0.05 deg RMS of the float Method III fed the same sensor words" is measured
+against this model. It uses the program's own ROM constants (read from the image), so constant
+quantization is common to both and what remains is the arithmetic.
+
+It mirrors every saturation of the program (alpha.s cannot wrap: its sums are bounded by its
+scales and by the bounds ``alpha69 fit`` checks), at the same place and level: every Divide
+(W8), the airspeed-rate input, alpha_i at +-1 rad, the weight below WT_FS/2, alpha at
++-0.5 rad, the holds (small |Az|, little lift, a model C_z of the wrong sign) and the
+multiply of -1 by -1 (W7). A twin that goes non-finite raises :class:`TwinError`.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from alpha69.isa.golden import rom_constant
+
 from .interface import AlphaProgram, from_words
+
+MAX = 32767 / 32768          # the largest fraction a word holds
+
+
+class TwinError(RuntimeError):
+    """The float twin produced a non-finite number: a bug in the twin, never a table entry."""
 
 
 def _constants(image) -> dict[str, float]:
+    """Every ROM label as the 16-bit fraction an extended operand there reads."""
     out = {}
     for name, s in image.symbols.items():
-        if s.kind != "rom":
-            continue
-        info = image.words[int(s.value)]
-        if info is not None and info.role == "constant-hi" and info.constant is not None:
-            out[name] = info.constant / 32768.0     # every word as the fraction the machine uses
+        if s.kind == "rom":
+            out[name] = _signed(rom_constant(image.rom, int(s.value))) / 32768.0
     return out
+
+
+def _signed(w: int) -> int:
+    return w - 0x10000 if w & 0x8000 else w
 
 
 def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Run the twin over every frame; returns alpha, alpha_i (rad) and the weight (lb) at the
     end of each frame, like the machine's D/A words."""
     c = _constants(prog.image)
+    sym = prog.image.symbols
     x = {n: from_words(words[n], 1.0) for n in words}      # fractions, as the program sees them
     n = len(x["AZ"])
-    degree = int(prog.image.symbols["MACH_DEGREE"].value)
+    degree = int(sym["MACH_DEGREE"].value)
+    q_shift = int(sym["Q_SHIFT"].value)
+    k_dv = round(c["K_DV"] * 32768) / 32768.0
     table = {j: [c[f"CZ_M{j}"], _next(prog.image, f"CZ_M{j}", 2), _next(prog.image, f"CZ_M{j}", 4)]
              for j in range(degree + 1)}
-    vp = x["VT"][0]
+    vp = x["VT"][0] / 2
     vd = 0.0
-    w = prog.w_init / 32768.0
+    w = min(prog.w_init / prog.outputs["WT"][1], 0.5 - 1 / 32768)
     ai = al = 0.0
     out = {"ALPHA": np.empty(n), "ALPHAI": np.empty(n), "WT": np.empty(n)}
     for k in range(n):
         az, ax, vt, hd = x["AZ"][k], x["AX"][k], x["VT"][k], x["HD"][k]
         ma, qb, de, df, th = x["MA"][k], x["QB"][k], x["DE"][k], x["DF"][k], x["TH"][k]
-        # 1. airspeed rate and K/2
-        vd = vd * c["K_LAG"] + _div(vt - vp, c["K_DV"])       # VD is kept at half scale
-        vp = vt
+        # 1. airspeed rate (input saturated, at 1/64) and K/2
+        vh = vt / 2
+        vd = vd * c["K_LAG"] + _div(vh - vp, k_dv) / 64
+        vp = vh
         kh = vd + _div(hd, vt) / 16
-        # 2. Mach polynomials
-        u = _div(ma - c["K_MC"], c["K_MR"])
+        # 2. Mach polynomials, u saturated at the ends of the fitted range
+        u = _div(ma / 2 - c["K_MC"], c["K_MR"])
         c0, c1, cde = (_horner([table[j][i] for j in range(degree, -1, -1)], u)
                        for i in range(3))
         b0 = c0 + cde * de + c["CZ_F0"] * df
         b1 = c1 + c["CZ_F1"] * df
-        # 3. W Az/(qS), Z_T/(qS)
+        # 3. C_z measured = (W Az - Z_T)/(q S), the two ranges of q
         zt = (c["ZT_2"] * th + c["ZT_1"]) * th
-        czw = _div(w * az / 16, qb) * c["C_QS"]
-        b0 = b0 + _div(zt / 16, qb) * c["C_QS"]              # Z_T/(q S) folded into B0
-        # 4. Method II and the weight
-        if not -c["K_AZLIM"] <= az < c["K_AZLIM"]:
+        low = qb - c["K_16TH"] < 0
+        den = qb * 16 if low else qb
+        shift = q_shift + (0 if low else 4)
+        czw = _div((w * az - zt) / 2 ** shift, den) * c["C_QS"]
+        # 4. Method II and the weight, unless |Az| < 0.5 g (Az^2; -1 x -1 reads -1, W7)
+        az2 = -1.0 if az == -1.0 else az * az
+        if az2 - c["K_AZ2"] >= 0:
             a2 = ai * ai
-            f2 = ax * (0.5 - a2 / 16) / 2 + az * ai * (0.25 - a2 / 96) - kh
-            ai = ai - 4 * _div(f2, az)
+            mf2 = ax * (a2 / 4 - 0.5) / 2 + az * ai * (a2 * c["K_12"] - 0.5) + kh   # -f/2
+            ai = _sat(2 * (ai / 2 + _div(mf2, az) / 2))
             if c["K_CZMIN"] - czw >= 0:                      # enough lift to observe the weight
-                s = ai + ai * ai * (c["CZ_S2"] + c["CZ_S3"] * ai)
+                a = _div(ai, 0.5)
+                s = a + a * a * (c["CZ_S2"] + c["CZ_S3"] * a)
                 ratio = _div((b0 + b1 * s) / 2, czw)
-                w = w + (ratio - 0.5) * w * c["K_MF"] / 128
-        # 5. Method III
+                if ratio >= 0:                               # a model C_z of the right sign
+                    w = w + (ratio - 0.5) * w * c["K_MF"] / 128
+                    w = min(w, 0.5 - 1 / 32768)              # DIV by 1/2, SR 1: below WT_FS/2
+        # 5. Method III, alpha saturated at +-0.5 rad
+        t1 = al * al * (c["CZ_S2"] + c["CZ_S3"] * al)
         st = _div(czw - b0, b1)
-        al = st - al * al * (c["CZ_S2"] + c["CZ_S3"] * al)
-        out["ALPHA"][k], out["ALPHAI"][k], out["WT"][k] = al * 0.5, ai * 0.5, w * 32768.0
+        al = _sat(2 * (st / 2 - t1 / 2))
+        out["ALPHA"][k], out["ALPHAI"][k] = al * prog.outputs["ALPHA"][1], ai * \
+            prog.outputs["ALPHAI"][1]
+        out["WT"][k] = w * prog.outputs["WT"][1]
+        if not (np.isfinite(al) and np.isfinite(ai) and np.isfinite(w)):
+            raise TwinError(f"the float twin of alpha.s went non-finite at frame {k}")
     return out
+
+
+def _sat(v: float) -> float:
+    """What a Divide leaves when the true quotient is outside [-1, 1) (W8)."""
+    return min(max(v, -1.0), MAX)
 
 
 def _div(a, d):
     """The machine's Divide saturates outside [-1, 1) (W8); the twin does the same."""
     if d == 0 or abs(a) >= abs(d):
-        return 1.0 if (a >= 0) == (d >= 0) else -1.0
+        return MAX if (a >= 0) == (d >= 0) else -1.0
     return a / d
 
 
@@ -90,4 +126,4 @@ def _horner(coefs, x):
 def _next(image, label: str, offset: int) -> float:
     """The constant ``offset`` ROM words after a label (the rows of the C_z table)."""
     addr = int(image.symbols[label].value) + offset
-    return image.words[addr].constant / 32768.0
+    return _signed(rom_constant(image.rom, addr)) / 32768.0
