@@ -32,7 +32,7 @@ from pathlib import Path
 from alpha69.errors import UserError
 
 __all__ = ["check_writable", "check_folder", "Output", "OutputSet", "atomic_path",
-           "write_text_atomic", "read_text", "read_toml", "describe_number"]
+           "write_text_atomic", "read_text", "read_toml", "describe_number", "clip"]
 
 
 def _umask() -> int:
@@ -369,6 +369,13 @@ def read_toml(path: str | os.PathLike, what: str = "TOML file") -> dict:
         raise UserError(f"not valid TOML: {msg}", file=file, line=line, column=col) from None
     except (ValueError, OverflowError, RecursionError) as exc:   # e.g. a 10^6-deep array
         raise UserError(f"not valid TOML: {exc.__class__.__name__}", file=file) from None
+
+
+def clip(text: str, n: int = 40) -> str:
+    """A user's text quoted in a message: at most ``n`` characters (a pasted megabyte stays
+    out of a one-line error)."""
+    text = str(text)
+    return text if len(text) <= n else text[: n - 3] + "..."
 
 
 def describe_number(v) -> str:

@@ -56,26 +56,30 @@ def register(sub) -> None:
 
 
 def _initial_scratch(image, settings: list[str]) -> list[int]:
+    from alpha69.files import clip, describe_number
     scratch = [0] * SCRATCH_WORDS
     symbols = {n: s for n, s in image.symbols.items() if s.kind == "scratch"}
     for item in settings:
         name, sep, value = item.partition("=")
+        shown = repr(clip(item))
         if not sep:
-            raise UserError(f"--set {item!r}: expected WORD=VALUE")
+            raise UserError(f"--set {shown}: expected WORD=VALUE")
         try:
             addr = int(name, 0)
         except ValueError:
             if name not in symbols:
-                raise UserError(f"--set {item!r}: no scratchpad symbol {name!r} in the image")
+                raise UserError(f"--set {shown}: no scratchpad symbol {clip(name)!r} in the "
+                                "image")
             addr = int(symbols[name].value)
         try:
             v = int(value, 0)
         except ValueError:
-            raise UserError(f"--set {item!r}: {value!r} is not an integer")
+            raise UserError(f"--set {shown}: {clip(value)!r} is not an integer")
         if not 0 <= addr < SCRATCH_WORDS:
-            raise UserError(f"--set {item!r}: address {addr} is not a scratchpad word (0..30)")
+            raise UserError(f"--set {shown}: address {describe_number(addr)} is not a "
+                            "scratchpad word (0..30)")
         if not fixed.MIN <= v <= fixed.MASK:
-            raise UserError(f"--set {item!r}: {v} does not fit in a 16-bit word")
+            raise UserError(f"--set {shown}: {describe_number(v)} does not fit in a 16-bit word")
         scratch[addr] = v & fixed.MASK
     return scratch
 
