@@ -33,7 +33,7 @@ def patch_listing(cp: CompiledPatch) -> str:
     out = [f"; alpha69 DDA patch listing of {cp.file}",
            f"; {cp.usage()}",
            f"; one cycle = 48 word times = {CYCLE_SECONDS * 1e6:g} us; a unit sees this cycle's "
-           f"increments of lower slots and channels, last cycle's of itself and higher slots",
+           f"increments", "; of lower slots and channels, last cycle's of itself and higher slots",
            ""]
     for u in cp.units:
         rule = (" trapezoidal" if u.trapezoidal else " rectangular") \
