@@ -6,72 +6,14 @@ the increment generator's rate limit (3.4)."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
 
-from alpha69.asm.patch import assemble_patch
-from alpha69.isa.dda.golden import DDA, ADSchedule
-from alpha69.isa.dda.tables import CYCLE_CLOCKS
-
-PATCHES = Path(__file__).resolve().parents[1] / "firmware" / "dda"
-
-
-def compiled(name: str, **replace):
-    text = (PATCHES / name).read_text()
-    for old, new in replace.items():
-        assert old in text
-        text = text.replace(old, new)
-    return assemble_patch(text, name)
-
-
-def slots(cp) -> dict[str, int]:
-    return {u.name: u.slot for u in cp.units}
-
-
-def powered(cp) -> DDA:
-    d = DDA(cp.program)
-    d.run(1, records=False)
-    return d
-
-
-def at_cycles(events):
-    """A/D words ``(cycle, channel, value)`` written at the start of that computing cycle."""
-    return ADSchedule([(k * CYCLE_CLOCKS, ch, v) for k, ch, v in events])
-
-
-# --- the circle test -----------------------------------------------------------------------------
-
-def circle_run(rule: str, revolutions: int):
-    """Radius (fraction of the initial one) and phase error (degrees) at each revolution's end,
-    the phase found from sin's zero crossing."""
-    cp = compiled("circle.dda", **{".rule trapezoidal": f".rule {rule}"})
-    s = slots(cp)
-    d = powered(cp)
-    a0, q = cp.program.y0[s["cos"]], cp.program.scale[s["cos"]]
-    period = 2 * math.pi * (1 << 20) / q
-    out = []
-    for rev in range(1, revolutions + 1):
-        target = rev * period
-        d.run(int(target) - 3 - (d.cycle - 1), records=False)
-        prev = d.y[s["sin"]]
-        while True:                                      # sin crossing upward through zero
-            n = d.cycle
-            d.run(1, records=False)
-            cur = d.y[s["sin"]]
-            if prev < 0 <= cur or (prev == 0 < cur and n > target - 3):
-                break
-            prev = cur
-            assert d.cycle < target + 50, "no zero crossing near the expected period"
-        crossing = n - 1 + (0 - prev) / (cur - prev) if cur != prev else n - 1
-        radius = math.hypot(d.y[s["sin"]], d.y[s["cos"]]) / a0
-        out.append((radius, 360.0 * (crossing - target) / period))
-    return out
-
+from alpha69.firmware.classic import at_cycles, circle, compiled, powered, reversal, slots
 
 @pytest.fixture(scope="module")
 def circles():
-    return {rule: circle_run(rule, 3) for rule in ("rectangular", "trapezoidal")}
+    return {rule: circle(rule, 3) for rule in ("rectangular", "trapezoidal")}
 
 
 def test_circle_keeps_amplitude_and_phase(circles):
@@ -95,21 +37,8 @@ def test_reversing_the_independent_variable(rule):
     the independent variable is reversed'. Drive the circle by an A/D channel ramping up 1500
     counts and back down: the trapezoidal rule comes back exactly to the start (measured: with
     the loop's one delayed connection too), the rectangular one does not."""
-    text = (PATCHES / "circle.dda").read_text().replace(".rule trapezoidal", f".rule {rule}")
-    text = text.replace("dx=dt", "dx=x!") + "\ninput x ad=0 w=0\n"
-    cp = assemble_patch(text, "circle-reversed.dda")
-    s = slots(cp)
-    d = powered(cp)
-    up, back = 1500, 1500
-    d.run(up + back + 4, ad=at_cycles([(1, 0, up), (up + 2, 0, 0)]), records=False)
-    err = math.hypot(d.y[s["sin"]] - cp.program.y0[s["sin"]],
-                     d.y[s["cos"]] - cp.program.y0[s["cos"]])
-    q = cp.program.scale[s["cos"]]
-    assert d.w[0] == 0
-    if rule == "trapezoidal":
-        assert err == 0
-    else:
-        assert err >= q
+    err = reversal(rule, 1500)
+    assert err == 0 if rule == "trapezoidal" else err >= 1
 
 
 # --- the other classic programs ------------------------------------------------------------------
