@@ -14,7 +14,8 @@ broken at the connection written last), so every delay is explainable by the loo
 Connections marked ``!`` are taken first and must all be same-cycle: a loop of them, or one the
 fixed order or a pinned slot makes impossible, is an error naming it. Slots are then filled in
 ascending order from the units whose same-cycle predecessors are placed (declaration order
-among them), a unit reading channel ``c`` held back to slot ``c + 1`` if it can be.
+among them), a unit reading channel ``c`` held back to slot ``c + 1`` while the slots left
+allow it.
 """
 
 from __future__ import annotations
@@ -175,13 +176,12 @@ def _place(kind: str, group: list[Node], inner: list[Conn], conns: list[Conn],
         soft[c.dst] = max(soft[c.dst], lo)
         if c.required:
             hard[c.dst] = max(hard[c.dst], lo)
-    for earliest in (soft, hard):
-        placed = _list_schedule(todo, free, preds, slots, earliest)
-        if placed is not None:
-            slots.update(placed)
-            return slots
-    n = max(todo, key=lambda n: hard[n.name])
-    raise _no_order(n, hard, kind, err)
+    placed = _list_schedule(todo, free, preds, slots, soft, hard)
+    if placed is None:
+        n = max(todo, key=lambda n: hard[n.name])
+        raise _no_order(n, hard, kind, err)
+    slots.update(placed)
+    return slots
 
 
 def _no_order(n: Node, hard: dict[str, int], kind: str, err) -> AsmError:
@@ -191,18 +191,25 @@ def _no_order(n: Node, hard: dict[str, int], kind: str, err) -> AsmError:
 
 
 def _list_schedule(todo: list[Node], free: list[int], preds: dict[str, set[str]],
-                   pinned: dict[str, int], earliest: dict[str, int]) -> dict[str, int] | None:
+                   pinned: dict[str, int], soft: dict[str, int],
+                   hard: dict[str, int]) -> dict[str, int] | None:
+    """Fill the free slots in ascending order: a unit is ready when its same-cycle
+    predecessors are placed and ``hard`` allows the slot; among the ready ones the first
+    (declaration order) that ``soft`` also allows, or, when the units left need every slot left,
+    the first ready one."""
     placed: dict[str, int] = {}
     left = list(todo)                       # declaration order
-    for s in free:
+    for i, s in enumerate(free):
         if not left:
             break
-        for n in left:
-            if earliest[n.name] <= s and all(p in placed or p in pinned
-                                             for p in preds[n.name]):
-                placed[n.name] = s
-                left.remove(n)
-                break
+        ready = [n for n in left if hard[n.name] <= s
+                 and all(p in placed or p in pinned for p in preds[n.name])]
+        pick = next((n for n in ready if soft[n.name] <= s), None)
+        if pick is None and ready and len(left) >= len(free) - i:
+            pick = ready[0]
+        if pick is not None:
+            placed[pick.name] = s
+            left.remove(pick)
     return placed if not left else None
 
 

@@ -236,6 +236,17 @@ def test_channel_readers_are_placed_after_their_channel():
     assert c.reason == "channel 9 is served in word time 9, after slot 3"
 
 
+def test_channel_readers_beyond_the_slots_above_the_channel():
+    many = "input x ad=14\n" + "\n".join(f"integrator i{k} dy=x q=#1" for k in range(20))
+    cp = assemble_patch(many, "t.dda")
+    assert [u.slot for u in cp.units] == list(range(12, 32))    # 17 above channel 14: 3 late
+    assert [u.name for u, _, _ in cp.delayed] == ["i0", "i1", "i2"]
+    required = many.replace("dy=x", "dy=x!").rsplit("\n", 2)[0]  # 18 need the 17 slots
+    with pytest.raises(UserError, match=r"t\.dda:2:12: error: no slot order meets the "
+                                        r"same-cycle requirements: 'i0' must run after slot 14"):
+        assemble_patch(required, "t.dda")
+
+
 def test_pins_and_servo_to_integrator_delay():
     cp = assemble_patch("integrator a @7 dx=s\nintegrator b dy=a q=#1\nservo s @40 dy=b q=#1",
                         "t.dda")
