@@ -22,7 +22,8 @@ a_bit : In(1)                             the channel's A/D word, bit t (I/O uni
 pending : In(2)                           the channel's last increment
 w0_bit : In(1)                            initial whole word bit (load cycles)
 channel_dz : Out(2)                       the channel's new increment (at bit 19)
-w_tail : Out(20); w_contents : Out(300)   whole-word memory taps (check port)
+w_tail : Out(20)                          whole-word memory tail (check port)
+peek_en, peek_addr : In; w_peek : Out(20) channel ``peek_addr``'s word (check port)
 """
 
 from amaranth import Cat, Module, Mux, Signal
@@ -47,7 +48,9 @@ class IncrementGenerator(wiring.Component):
     w0_bit: In(1)
     channel_dz: Out(2)
     w_tail: Out(WORD_BITS)
-    w_contents: Out(CHANNELS * WORD_BITS)
+    peek_en: In(1)
+    peek_addr: In(6)
+    w_peek: Out(WORD_BITS)
 
     def __init__(self, *, fault: str | None = None):
         self._fault = fault
@@ -73,6 +76,7 @@ class IncrementGenerator(wiring.Component):
             cmp.a.eq(self.a_bit), cmp.b.eq(add.sum), cmp.sub.eq(1), cmp.inc.eq(0),
             cmp.first.eq(self.first),
             self.channel_dz.eq(Mux(self.load, 0, Cat(diff_nz, diff_nz & diff_neg))),
-            self.w_tail.eq(mem.tail), self.w_contents.eq(mem.contents),
+            self.w_tail.eq(mem.tail), mem.peek_addr.eq(self.peek_addr), mem.peek_en.eq(self.peek_en),
+            self.w_peek.eq(mem.peek),
         ]
         return m

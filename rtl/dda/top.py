@@ -21,9 +21,10 @@ check : Out(CheckSignature); alarm : Out(1)
     (``isa.dda.golden.UnitRecord``); the sticky overflow / lost-increment alarm.
 word_count, bit_count : Out
     The timing counters.
-y_contents, r_contents : Out(960); w_contents : Out(300); peek_addr : In(6); peek_inc : Out(2)
-    Final-state readout (engines only, at a cycle boundary): the shift registers whole, one
-    increment-memory entry.
+peek_addr : In(6); peek_y, peek_r, peek_w : Out(20); peek_inc : Out(2)
+    Final-state readout (engines only, machine held at a cycle boundary): word ``peek_addr`` of
+    the Y, R and whole-word shift registers (unit or channel ``peek_addr``; 0 while running),
+    increment-memory entry ``peek_addr``.
 """
 
 from amaranth import Module
@@ -46,7 +47,6 @@ from .timing import Timing
 __all__ = ["DDA"]
 
 _Y_R_BITS = UNITS * WORD_BITS
-_W_BITS = CHANNELS * WORD_BITS
 
 
 class DDA(wiring.Component):
@@ -65,10 +65,10 @@ class DDA(wiring.Component):
     alarm: Out(1)
     word_count: Out(range(UNITS))
     bit_count: Out(range(BIT_TIMES))
-    y_contents: Out(_Y_R_BITS)
-    r_contents: Out(_Y_R_BITS)
-    w_contents: Out(_W_BITS)
     peek_addr: In(INC_ADDR_BITS)
+    peek_y: Out(WORD_BITS)
+    peek_r: Out(WORD_BITS)
+    peek_w: Out(WORD_BITS)
     peek_inc: Out(2)
 
     def __init__(self, *, fault: str | None = None):
@@ -124,8 +124,10 @@ class DDA(wiring.Component):
             ck.lost.eq(au.lost), ck.y_tail.eq(ym.tail), ck.r_tail.eq(rm.tail),
             ck.w_tail.eq(gen.w_tail),
             self.alarm.eq(ck.alarm), self.word_count.eq(tm.word), self.bit_count.eq(tm.bit),
-            self.y_contents.eq(ym.contents), self.r_contents.eq(rm.contents),
-            self.w_contents.eq(gen.w_contents),
+            ym.peek_addr.eq(self.peek_addr), rm.peek_addr.eq(self.peek_addr),
+            gen.peek_addr.eq(self.peek_addr), ym.peek_en.eq(~self.run), rm.peek_en.eq(~self.run),
+            gen.peek_en.eq(~self.run), self.peek_y.eq(ym.peek), self.peek_r.eq(rm.peek),
+            self.peek_w.eq(gen.w_peek),
         ]
         for name in CheckSignature.members:
             c += getattr(self.check, name).eq(getattr(ck.check, name))

@@ -20,7 +20,7 @@ from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS,
                                     INC_ADDRS, UNITS, decode_increment, signed)
 
 from .dda_common import (CYCLE_LOADS, DDARunResult, check_cycles, load_image, record_from_fields,
-                         schedule, words_of)
+                         schedule)
 
 __all__ = ["DDAAmaranthEngine"]
 
@@ -78,16 +78,16 @@ class DDAAmaranthEngine:
                 out["da"].append(read_da(ctx))
             if records and ctx.get(dut.check.valid):
                 out["records"].append(record(ctx, n - 1))
-            inc = []
+            ctx.set(dut.run, 0)             # the shift registers' words show while held
+            peek = {"y": [], "r": [], "w": [], "inc": []}
             for a in range(INC_ADDRS):
                 ctx.set(dut.peek_addr, a)
-                inc.append(decode_increment(ctx.get(dut.peek_inc)))
-            out["state"] = {
-                "clock": clock, "cycle": clock // CYCLE_CLOCKS,
-                "y": words_of(ctx.get(dut.y_contents), UNITS),
-                "r": words_of(ctx.get(dut.r_contents), UNITS),
-                "w": words_of(ctx.get(dut.w_contents), CHANNELS), "inc": inc,
-                "da": out["da"][-1], "alarm": bool(ctx.get(dut.alarm))}
+                peek["inc"].append(decode_increment(ctx.get(dut.peek_inc)))
+                for name, n_words in (("y", UNITS), ("r", UNITS), ("w", CHANNELS)):
+                    if a < n_words:
+                        peek[name].append(signed(ctx.get(getattr(dut, f"peek_{name}"))))
+            out["state"] = {"clock": clock, "cycle": clock // CYCLE_CLOCKS, **peek,
+                            "da": out["da"][-1], "alarm": bool(ctx.get(dut.alarm))}
 
         def read_da(ctx):
             words = []

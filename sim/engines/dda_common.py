@@ -72,12 +72,6 @@ def record_from_fields(cycle, unit, y, r, dz, y_overflow, lost, w, ch_dz, load) 
                       bool(lost), signed(w), decode_increment(ch_dz), bool(load))
 
 
-def words_of(contents: int, n: int) -> list[int]:
-    """The ``n`` signed 20-bit words of a shift register's contents at a cycle boundary."""
-    mask = (1 << WORD_BITS) - 1
-    return [signed(contents >> (WORD_BITS * k) & mask) for k in range(n)]
-
-
 def first_difference(expected: DDARunResult, got: DDARunResult) -> str | None:
     """None when records, final states and D/A words agree; else the first difference."""
     for i, (e, g) in enumerate(zip(expected.records, got.records)):

@@ -6,8 +6,11 @@
 #include "Vtop.h"
 #ifdef DDA_ONE_EVAL
 #include "Vtop___024root.h"
-// the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes)
+// the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes),
+// and its two phases after the input-combinational one (see Harness::clock_edge)
 void Vtop___024root___eval(Vtop___024root *vlSelf);
+bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
+bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
 #endif
 #include "verilated.h"
 #ifdef DDA_TRACE
@@ -20,7 +23,6 @@ void Vtop___024root___eval(Vtop___024root *vlSelf);
 
 static const int BIT_TIMES = 20, UNITS = 48, CHANNELS = 15, DA_CHANNELS = 8, INC_ADDRS = 64;
 static const uint64_t CYCLE_CLOCKS = 960;
-static const uint32_t WORD_MASK = 0xFFFFF;
 
 struct Harness {
     VerilatedContext ctx;
@@ -66,6 +68,21 @@ struct Harness {
         half(0); half(1);
 #endif
     }
+    // A clock edge with the inputs unchanged since the last evaluation (the clocks inside a word
+    // time): Verilator's input-combinational phase would recompute what is already there, so
+    // only the active and NBA phases run (Vtop___024root___eval without its first loop).
+    inline void clock_edge() {
+#if defined(DDA_ONE_EVAL) && !defined(DDA_TRACE)
+        top->clk = 1;
+        Vtop___024root *root = top->rootp;
+        root->__Vtrigprevexpr___TOP__clk__0 = 0;
+        do {
+            while (Vtop___024root___eval_phase__act(root)) {}
+        } while (Vtop___024root___eval_phase__nba(root));
+#else
+        tick();
+#endif
+    }
     void write_ad(int channel, uint32_t value) {     // machine held by the caller
         top->ad_write_en = 1; top->ad_write_addr = channel; top->ad_write_data = value;
         tick();
@@ -82,14 +99,6 @@ struct Harness {
     }
     uint32_t read_da(int j) { top->da_addr = j; top->eval(); return top->da_data; }
 };
-
-// word k (20 bits) of a Verilator wide signal (32-bit words, least significant first)
-template <typename W> static uint32_t word_of(const W &bits, int k) {
-    int lo = k * 20, i = lo / 32, s = lo % 32;
-    uint64_t v = bits[i] >> s;
-    if (s > 12) v |= (uint64_t)bits[i + 1] << (32 - s);
-    return (uint32_t)v & WORD_MASK;
-}
 
 extern "C" {
 
@@ -179,7 +188,8 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
                 t->run = 1;
             }
             h->last_io = now;
-            for (int i = 0; i < BIT_TIMES; i++) h->tick();
+            h->tick();                         // the inputs may have changed: a full evaluation
+            for (int i = 1; i < BIT_TIMES; i++) h->clock_edge();
             h->clock += BIT_TIMES;
             if (keep) h->record(&rec[nr++]);
         }
@@ -193,12 +203,14 @@ void dda_state(void *p, uint64_t *clock, uint32_t *y, uint32_t *r, uint32_t *w, 
     Harness *h = (Harness *)p;
     Vtop *t = h->top;
     *clock = h->clock;
-    for (int u = 0; u < UNITS; u++) {
-        y[u] = word_of(t->y_contents, u);
-        r[u] = word_of(t->r_contents, u);
+    t->run = 0;                               // the shift registers' words show while held
+    for (int a = 0; a < INC_ADDRS; a++) {
+        t->peek_addr = a;
+        t->eval();
+        inc[a] = t->peek_inc;
+        if (a < UNITS) { y[a] = t->peek_y; r[a] = t->peek_r; }
+        if (a < CHANNELS) w[a] = t->peek_w;
     }
-    for (int c = 0; c < CHANNELS; c++) w[c] = word_of(t->w_contents, c);
-    for (int a = 0; a < INC_ADDRS; a++) { t->peek_addr = a; t->eval(); inc[a] = t->peek_inc; }
     for (int j = 0; j < DA_CHANNELS; j++) da[j] = h->read_da(j);
     *alarm = t->alarm;
 }
