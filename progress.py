@@ -60,5 +60,7 @@ def progress(description: str, total: float | None = None, *, enabled: bool | No
     columns = [SpinnerColumn(), TextColumn("{task.description}"), BarColumn(),
                TextColumn("{task.percentage:>3.0f}%") if total else TextColumn(""),
                TimeElapsedColumn()]
-    with Progress(*columns, console=Console(stderr=True), transient=True) as p:
+    # stderr is a terminal here (or the caller said so): draw even if rich would guess otherwise
+    console = Console(stderr=True, force_terminal=True)
+    with Progress(*columns, console=console, transient=True) as p:
         yield Bar(p, p.add_task(description, total=total))

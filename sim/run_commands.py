@@ -152,6 +152,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     png_out = outputs.add(folder / "alpha.png", ".png", folder=folder)
     vcd_out = outputs.add(args.vcd, ".vcd") if args.vcd else None
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
+    if args.sensor_errors:
+        runmod.sensor_config(args.sensor_errors)      # a bad file fails now, not after a build
     prog, report = build(args.aircraft)
     console.print(f"alpha program: {prog.image.usage()}")
     if report:
