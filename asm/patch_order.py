@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from alpha69.isa.dda.tables import CHANNEL_BASE, DT_ADDR, INTEGRATORS, SERVOS, UNITS
+from alpha69.isa.dda.tables import CHANNEL_BASE, DT_ADDR, INTEGRATORS, UNITS
 
 from .lexer import AsmError
 
