@@ -55,6 +55,9 @@ LDFLAGS = "-shared -Wl,-Bsymbolic"
 
 # the generated internals the fast path uses (Verilator 5.0xx); see the module docstring
 _FAST_SYMBOLS = (r"__Vtrigprevexpr___TOP__clk__0\b", r"\bVtop___024root___eval\b")
+# and those a machine's harness uses besides (dda.cpp: the active and NBA phases alone)
+_FAST_SYMBOLS_OF = {"dda": (r"\bVtop___024root___eval_phase__act\b",
+                            r"\bVtop___024root___eval_phase__nba\b")}
 
 
 def verilator_command() -> str:
@@ -86,10 +89,11 @@ def _cpu() -> str:
         return platform.processor() or platform.machine()
 
 
-def fast_path_available(generated: str) -> bool:
+def fast_path_available(generated: str, machine: str = "wnc") -> bool:
     """Whether the generated C++ (the root header and the root eval source, concatenated) has
     every internal name the harness's fast path uses."""
-    return all(re.search(pat, generated) for pat in _FAST_SYMBOLS)
+    return all(re.search(pat, generated)
+               for pat in _FAST_SYMBOLS + _FAST_SYMBOLS_OF.get(machine, ()))
 
 
 def _harness_sources(machine: str) -> list[Path]:
@@ -132,7 +136,7 @@ def build(machine: str = "wnc", *, trace: bool = False, fault: str | None = None
         generated = "".join(p.read_text(errors="replace") for p in (work / "obj").glob(
             "Vtop___024root*.h")) + "".join(
             p.read_text(errors="replace") for p in (work / "obj").glob("Vtop___024root*.cpp"))
-        fast = fast_path and fast_path_available(generated)
+        fast = fast_path and fast_path_available(generated, machine)
         if fast:
             cflags += f" -D{macro}_ONE_EVAL"
         say(f"compiling the {machine.upper()} model and harness"
