@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from alpha69.files import read_text
 from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DT_ADDR, INTEGRATORS,
                                     SERVOS, UNITS, WORD_BITS, WORD_MAX, WORD_MIN, DDAProgram,
                                     encode_program_word)
@@ -314,18 +315,6 @@ def assemble_patch(text: str, filename: str = "<patch>") -> CompiledPatch:
 
 
 def assemble_patch_file(path: str | os.PathLike) -> CompiledPatch:
-    """Compile a patch file (UTF-8; a byte that is not is an error at its line and column)."""
-    path = os.fspath(path)
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except OSError as exc:
-        raise AsmError(f"cannot read: {exc.strerror or exc}", file=path) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise AsmError(f"not UTF-8 text (byte 0x{data[exc.start]:02x})", file=path, line=line,
-                       column=col) from None
-    return assemble_patch(text, path)
+    """Compile a patch file (UTF-8, a byte order mark allowed; a byte that is not UTF-8 is an
+    error at its line and column)."""
+    return assemble_patch(read_text(path, "patch"), os.fspath(path))

@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import re
 
-from alpha69.files import write_text_atomic
+from alpha69.files import read_text, write_text_atomic
 from alpha69.isa.dda.tables import (CHANNELS, DA_CHANNELS, DA_MAP_BITS, DA_NONE, INC_ADDR_BITS,
                                     PROG_BITS, UNITS, WORD_BITS, WORD_MASK, DDAProgram,
                                     decode_program_word, signed)
@@ -83,18 +83,7 @@ def write_image(prog: DDAProgram, path: str | os.PathLike) -> None:
 
 
 def read_image(path: str | os.PathLike) -> DDAProgram:
-    path = os.fspath(path)
-    try:
-        with open(path, "rb") as f:
-            data = f.read()
-    except OSError as exc:
-        raise AsmError(f"cannot read: {exc.strerror or exc}", file=path) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise AsmError("not a DDA image (not UTF-8 text)", file=path,
-                       line=data.count(b"\n", 0, exc.start) + 1) from None
-    return parse_image(text, path)
+    return parse_image(read_text(path, "DDA image"), os.fspath(path))
 
 
 def parse_image(text: str, filename: str = "<image>") -> DDAProgram:

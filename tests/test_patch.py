@@ -176,6 +176,12 @@ def test_errors_are_located(source, fragment, line, col):
     assert "\n" not in str(e.value)
 
 
+def test_byte_order_mark_is_allowed(tmp_path):
+    p = tmp_path / "bom.dda"
+    p.write_bytes(b"\xef\xbb\xbfintegrator a dx=dt\n")
+    assert assemble_patch_file(p).program.unit_names == {0: "a"}
+
+
 def test_non_utf8_is_located(tmp_path):
     p = tmp_path / "bad.dda"
     p.write_bytes(b"integrator a dx=dt\ninput b ad=\xff1\n")
