@@ -173,6 +173,18 @@ def uniform(alpha_range, mach_range, n_mach=31, n_alpha=27):
     return A.ravel(), M.ravel()
 
 
+def parse_range(text: str, option: str) -> tuple[float, float]:
+    """``"LO:HI"`` (or ``"LO,HI"``) as two finite numbers with LO < HI."""
+    parts = text.replace(",", ":").split(":")
+    try:
+        lo, hi = (float(x) for x in parts)
+    except ValueError:
+        raise UserError(f"{option} {text!r}: expected LO:HI, e.g. -6:18") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise UserError(f"{option} {text!r}: need finite LO < HI")
+    return lo, hi
+
+
 def flap_scale(ac) -> float:
     """The flap word's full scale: the aircraft's flap travel (the A/D saturates at full flap),
     so that the flap's lift terms are bounded by the flap the aircraft has."""

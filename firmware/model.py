@@ -25,6 +25,15 @@ from .interface import AlphaProgram, from_words
 MAX = 32767 / 32768          # the largest fraction a word holds
 
 
+# The range every state word of alpha.s stays in, for any A/D words (its comments give the
+# reasons): name -> (low, high) as fractions of the word. A wrap would leave it.
+STATE_BOUNDS = {
+    "VD": (-0.195, 0.195), "KH": (-0.26, 0.26), "U": (-1.0, MAX), "B0": (-0.5, 0.5),
+    "B1": (-0.5, 0.5), "CZW": (-0.5, 0.5), "ZT": (-0.25, 0.25), "WL": (-64 / 32768, 63 / 32768),
+    "WT": (-0.5, 0.5), "ALPHA": (-1.0, MAX), "ALPHAI": (-1.0, MAX),
+}
+
+
 class TwinError(RuntimeError):
     """The float twin produced a non-finite number: a bug in the twin, never a table entry."""
 
@@ -75,8 +84,7 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         b1 = c1 + c["CZ_F1"] * df
         # 3. C_z measured = (W Az - Z_T)/(q S), the two ranges of q
         zt = (c["ZT_2"] * th + c["ZT_1"]) * th
-        low = qb - c["K_16TH"] < 0
-        den = qb * 16 if low else qb
+        den, low = _den(int(words["QB"][k]), round(c["K_16TH"] * 32768))
         shift = q_shift + (0 if low else 4)
         czw = _div((w * az - zt) / 2 ** shift, den) * c["C_QS"]
         # 4. Method II and the weight, unless |Az| < 0.5 g (Az^2; -1 x -1 reads -1, W7)
@@ -102,6 +110,16 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         if not (np.isfinite(al) and np.isfinite(ai) and np.isfinite(w)):
             raise TwinError(f"the float twin of alpha.s went non-finite at frame {k}")
     return out
+
+
+def _den(qb: int, k16: int) -> tuple[float, bool]:
+    """The divisor of C_z and its range, on the words as alpha.s forms them: q - 1/16 (which
+    wraps only for q below -15/16), then q rotated left 4 places for q < 256 lb/ft^2 (exact for
+    the 0 <= q < 256 of flight; for an impossible negative q the rotation, as the machine)."""
+    low = ((qb - k16) & 0xFFFF) >= 0x8000
+    if low:
+        qb = ((qb << 4) | (qb >> 12)) & 0xFFFF
+    return _signed(qb) / 32768.0, low
 
 
 def _sat(v: float) -> float:

@@ -46,6 +46,7 @@ class Segment:
     float_outputs: dict = field(default_factory=dict)
     busy: list = field(default_factory=list)
     clocks_per_second: float = 0.0
+    limits: dict = field(default_factory=dict)     # the program's alpha limits (run_segment)
 
     @property
     def label(self) -> str:
@@ -98,6 +99,36 @@ def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None) -> None:
     seg.busy = list(res.busy[:n])
     seg.clocks_per_second = res.clocks_per_second
     seg.float_outputs = run_float(prog, seg.words)
+    seg.limits = program_limits(prog)
+
+
+def program_limits(prog) -> dict:
+    """Where the program's outputs saturate, and the alpha range its C_z was fitted over (rad,
+    lb): outside it the program's alpha is limited (at the word's full scale) or unreliable."""
+    sym = prog.image.symbols
+    fit_range = (float(sym["ALPHA_FIT_LO"].value), float(sym["ALPHA_FIT_HI"].value)) \
+        if "ALPHA_FIT_LO" in sym else (-math.inf, math.inf)
+    return {"alpha_fs": prog.outputs["ALPHA"][1], "alpha_i_fs": prog.outputs["ALPHAI"][1],
+            "weight_max": prog.outputs["WT"][1] * (0.5 - 1 / 32768), "alpha_fit": fit_range}
+
+
+def saturation_events(seg: Segment) -> dict:
+    """Frames (after the settling time) in which an output sits at a limit of alpha.s:
+    alpha at its full scale, alpha_i at +-1 rad, the weight at its clamp, alpha beyond the
+    alpha range of the fit (flagged: the C_z model is extrapolated there)."""
+    lim = seg.limits
+    k0 = int(round(SETTLE_S / FRAME_S))
+    if not lim:
+        return {}
+    a, ai, w = (seg.outputs[k][k0:] for k in ("ALPHA", "ALPHAI", "WT"))
+    lsb = lambda fs: fs / 32768 * 1.5
+    return {
+        "alpha_at_full_scale": int(np.sum(np.abs(a) >= lim["alpha_fs"] - lsb(lim["alpha_fs"]))),
+        "alpha_i_at_full_scale": int(np.sum(np.abs(ai) >= lim["alpha_i_fs"]
+                                            - lsb(lim["alpha_i_fs"]))),
+        "weight_at_clamp": int(np.sum(w >= lim["weight_max"] - 1e-6)),
+        "alpha_beyond_fit": int(np.sum((a < lim["alpha_fit"][0]) | (a > lim["alpha_fit"][1]))),
+    }
 
 
 def stats(err_deg: np.ndarray) -> tuple[float, float]:
@@ -117,4 +148,33 @@ def segment_errors(seg: Segment) -> dict:
     out["busy_max"] = max(busy) if busy else None
     out["busy_mean"] = float(np.mean(busy)) if busy else None
     out["missed"] = sum(b is None for b in seg.busy)
+    out["saturation"] = saturation_events(seg)
     return out
+
+
+def segment_summary(seg: Segment) -> dict:
+    """One flight's figures for `alpha69 run --json` (docs/run-json.md): errors in degrees."""
+    from alpha69.sim.accuracy import lag_s
+    e = segment_errors(seg)
+    row = {"flight": seg.label, "fc": seg.fc, "maneuver": seg.maneuver, "frames": e["frames"],
+           "worst_clocks": e["busy_max"], "mean_clocks": e["busy_mean"],
+           "missed_idle": e["missed"], "saturation_events": e["saturation"],
+           "twin_rms_deg": e["vs_float"][0], "twin_peak_deg": e["vs_float"][1]}
+    if "vs_true" in e:
+        target = target_deg(float(np.min(seg.record["vt"])))
+        rms, peak = e["vs_true"]
+        row.update({"rms_deg": rms, "peak_deg": peak, "target_deg": target,
+                    "verdict": "met" if peak <= target else "missed",
+                    "lag_s": lag_s(seg.record["t"], seg.outputs["ALPHA"], seg.record["alpha"])})
+    else:
+        row.update({"rms_deg": None, "peak_deg": None, "target_deg": None, "verdict": None,
+                    "lag_s": None})
+    return row
+
+
+def summary_json(segs, engine: str, usage: str = "") -> dict:
+    flights = [segment_summary(s) for s in segs]
+    worst = max((f["worst_clocks"] or 0) for f in flights) if flights else 0
+    return {"format": 1, "engine": engine, "program": usage, "settle_s": SETTLE_S,
+            "frame_clocks": FRAME_CLOCKS, "worst_clocks": worst,
+            "all_met": all(f["verdict"] in ("met", None) for f in flights), "flights": flights}

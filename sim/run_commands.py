@@ -38,6 +38,10 @@ def register(sub) -> None:
                                    "(not with --fc, --maneuver, --seconds, --turbulence, "
                                    "--sensor-errors: the trace is the flight)")
     p.add_argument("--aircraft", help="an aircraft TOML: refit C_z and rebuild the firmware")
+    _fit_options(p)
+    p.add_argument("--json", metavar="FILE.json",
+                   help="also write the summary (per flight: rms, peak, target, verdict, clocks, "
+                        "lag, saturation events) as JSON (docs/firmware.md, 'run --json')")
     p.add_argument("--seed", type=argtypes.seed, default=1,
                    help="seed of pilot, turbulence and sensor noise, 0 or more (default: 1)")
     p.add_argument("--vcd", metavar="FILE.vcd",
@@ -54,8 +58,10 @@ def register(sub) -> None:
                        description="Fit the alpha program's C_z and thrust polynomials to an "
                                    "aircraft file and write the assembler include.")
     p.add_argument("aircraft", nargs="?", help="aircraft TOML (default: the Appendix aircraft)")
+    _fit_options(p)
     p.add_argument("-o", "--output", default=None,
-                   help="include file to write (default: firmware/generated/appendix.inc)")
+                   help="include file to write (default: firmware/generated/appendix.inc for "
+                        "the Appendix aircraft, build/fit/<name>.inc for an aircraft file)")
     p.set_defaults(func=cmd_fit)
     register_timing(sub)
 
@@ -72,6 +78,30 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", default="docs/accuracy.md", metavar="FILE.md",
                    help="the Markdown report to write (default: docs/accuracy.md)")
     p.set_defaults(func=cmd_accuracy)
+
+
+def _fit_options(p) -> None:
+    p.add_argument("--alpha-range", metavar="LO:HI",
+                   help="alpha range of the C_z fit in degrees, e.g. -6:18 (default: the "
+                        "attached-flow range detected in the aircraft's C_z)")
+    p.add_argument("--mach-range", metavar="LO:HI",
+                   help="Mach range of the C_z fit, e.g. 0.2:0.95 (default: the flight "
+                        "conditions' +-10 %%, or the C_z table's Mach range)")
+    p.add_argument("--weighting", choices=("envelope", "uniform"), default="envelope",
+                   help="fit points: where the flight conditions fly (-5..+8 g, Mach +-10 %%), "
+                        "or a uniform alpha-Mach grid (default: envelope)")
+
+
+def fit_options(args) -> dict:
+    """The fit's keyword arguments from the options (ranges checked, degrees to radians)."""
+    from alpha69.firmware.fit import parse_range
+    out = {"weighting": args.weighting}
+    if args.alpha_range:
+        lo, hi = parse_range(args.alpha_range, "--alpha-range")
+        out["alpha_range"] = (np.radians(lo), np.radians(hi))
+    if args.mach_range:
+        out["mach_range"] = parse_range(args.mach_range, "--mach-range")
+    return out
 
 
 # --- run ---------------------------------------------------------------------------------------
@@ -151,10 +181,16 @@ def cmd_run(args: argparse.Namespace) -> int:
     csv_out = outputs.add(folder / "frames.csv", folder=folder)
     png_out = outputs.add(folder / "alpha.png", ".png", folder=folder)
     vcd_out = outputs.add(args.vcd, ".vcd") if args.vcd else None
+    json_out = outputs.add(args.json, ".json") if args.json else None
+    opts = fit_options(args)
+    if (args.alpha_range or args.mach_range or args.weighting != "envelope") and \
+            not args.aircraft:
+        raise UserError("--alpha-range, --mach-range and --weighting refit an aircraft: give "
+                        "--aircraft (or run alpha69 fit for the Appendix aircraft)")
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
     if args.sensor_errors:
         runmod.sensor_config(args.sensor_errors)      # a bad file fails now, not after a build
-    prog, report = build(args.aircraft)
+    prog, report = build(args.aircraft, **(opts if args.aircraft else {}))
     console.print(f"alpha program: {prog.image.usage()}")
     if report:
         console.print(f"C_z fit for {args.aircraft}: alpha error rms "
@@ -187,8 +223,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         with outputs:                               # the run's files together, or none
             _write_csv(segs, csv_out.stage())
             _plot(segs, png_out)
+            if json_out is not None:
+                summary = runmod.summary_json(segs, args.engine, prog.image.usage())
+                json_out.stage().write_text(json.dumps(_finite(summary), indent=2) + "\n")
     console.print(summary_table(segs, args.engine))
-    console.print(f"wrote {folder / 'frames.csv'} and {folder / 'alpha.png'}")
+    console.print(f"wrote {folder / 'frames.csv'} and {folder / 'alpha.png'}"
+                  + (f", {args.json}" if args.json else ""))
     if args.vcd:
         console.print(f"wrote {args.vcd} (frames {args.vcd_frames} of {segs[0].label}, 500 ns a "
                       "clock; phase names in the signal phase_name)")
@@ -210,12 +250,23 @@ def _fly(fc, name, secs, args, aircraft):
         raise UserError(f"FC-{fc} {name}: {exc}") from None
 
 
+def _finite(obj):
+    """JSON has no NaN: a figure that does not exist is null."""
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
 def summary_table(segs, engine):
     from rich.table import Table
     t = Table(title=f"alpha69 run: alpha on the whole-number computer ({engine})")
     t.add_column("flight", no_wrap=True)
     for col in ("frames", "error vs true\nrms / peak", "target\n(IV.4)", "vs float twin\nrms / peak",
-                "clocks/frame\nworst / mean", "frame\nmargin"):
+                "clocks/frame\nworst / mean", "frame\nmargin", "limited\nframes"):
         t.add_column(col, justify="right", no_wrap=True)       # a number never splits
     worst_all = 0
     for seg in segs:
@@ -227,9 +278,15 @@ def summary_table(segs, engine):
         target = runmod.target_deg(float(np.min(seg.record["vt"])))
         verdict = ("-" if np.isnan(vt[1]) else
                    f"+-{target} " + ("met" if vt[1] <= target else "missed"))
+        sat = e["saturation"]
+        flags = [f"{n} {what}" for what, n in (("beyond fit", sat.get("alpha_beyond_fit", 0)),
+                                               ("alpha FS", sat.get("alpha_at_full_scale", 0)),
+                                               ("alpha_i FS", sat.get("alpha_i_at_full_scale", 0)),
+                                               ("W clamp", sat.get("weight_at_clamp", 0))) if n]
         t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f} / {vt[1]:.3f}", verdict,
                   f"{e['vs_float'][0]:.4f} / {e['vs_float'][1]:.4f}",
-                  f"{worst} / {e['busy_mean']:.0f}" if worst else "-", margin)
+                  f"{worst} / {e['busy_mean']:.0f}" if worst else "-", margin,
+                  ", ".join(flags) or "-")
     t.caption = (f"errors in degrees, after the first {runmod.SETTLE_S} s of each flight; worst "
                  f"frame {worst_all} of {runmod.FRAME_CLOCKS} clocks ({worst_all / 2000:.2f} ms "
                  f"of 20 ms): {runmod.FRAME_CLOCKS / max(worst_all, 1) * 50:.0f} frames/s "
@@ -303,8 +360,14 @@ def cmd_fit(args: argparse.Namespace) -> int:
     from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.world.aircraft import load_aircraft
     ac = load_aircraft(args.aircraft)
-    f = fit(AeroModel(ac))
-    out = Path(args.output) if args.output else firmware.ROOT / "generated" / "appendix.inc"
+    f = fit(AeroModel(ac), **fit_options(args))
+    if args.output:
+        out = Path(args.output)
+    elif args.aircraft:             # never over the packaged include: a folder of its own
+        out = Path("build/fit") / f"{Path(args.aircraft).stem}.inc"
+    else:
+        out = firmware.ROOT / "generated" / "appendix.inc"
+    out.parent.mkdir(parents=True, exist_ok=True)
     write_include(f, out, args.aircraft or "(Appendix aircraft)")
     r = f.report
     print(f"{out}: C_z(alpha, Mach) fit over Mach {f.mach_range[0]:.3f}..{f.mach_range[1]:.3f}: "
@@ -314,6 +377,10 @@ def cmd_fit(args: argparse.Namespace) -> int:
         print(f"  near FC-{fc}: rms {rms:.3f} deg, max {mx:.3f} deg")
     print(f"  thrust polynomial: max Z-thrust error {r['zt_error_lb_max']:.0f} lb over the "
           "flight conditions (throttle only, V.1.3)")
+    sc = f.scales
+    print(f"  scales: weight/{sc.wt_fs:g} lb, C_z/{sc.cz_fs:g}, numerator shift {sc.q_shift}, "
+          f"flap/{np.degrees(sc.df_fs):.1f} deg; alpha fitted over "
+          f"{np.degrees(f.alpha_range[0]):.1f}..{np.degrees(f.alpha_range[1]):.1f} deg")
     return 0
 
 
