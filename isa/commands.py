@@ -142,12 +142,22 @@ def format_state(state: dict, image=None, retired: int | None = None) -> str:
     return "\n".join(lines)
 
 
+def doc_sections() -> dict:
+    """Each generated document and its sections: the machines' reference tables and the DDA's
+    measured classic programs."""
+    from alpha69.firmware.classic import measured_markdown
+    from .dda.docgen import SECTIONS as DDA_SECTIONS
+    from .docgen import SECTIONS
+    return {"isa.md": SECTIONS, "dda.md": {**DDA_SECTIONS, "dda_measured": measured_markdown}}
+
+
 def cmd_docs(args: argparse.Namespace) -> int:
     from .docgen import update
-    path = Path(args.root) / "docs" / "isa.md"
-    if not path.exists():
-        raise UserError(f"{path}: no such file (run from the repository root or give --root)")
-    print(f"{path}: {'updated' if update(path) else 'up to date'}")
+    for name, sections in doc_sections().items():
+        path = Path(args.root) / "docs" / name
+        if not path.exists():
+            raise UserError(f"{path}: no such file (run from the repository root or give --root)")
+        print(f"{path}: {'updated' if update(path, sections) else 'up to date'}")
     return 0
 
 

@@ -96,17 +96,20 @@ SECTIONS = {"fields": field_table, "instructions": instruction_table, "phases": 
 _MARK = re.compile(r"(<!-- BEGIN GENERATED: (\w+) -->\n)(.*?)(<!-- END GENERATED -->)", re.S)
 
 
-def render(text: str) -> str:
-    """Replace every generated section of a document with fresh tables."""
+def render(text: str, sections: dict | None = None) -> str:
+    """Replace every generated section of a document with fresh tables (``sections``: name ->
+    function giving the text; default the whole-number computer's)."""
+    sections = SECTIONS if sections is None else sections
+
     def sub(m):
-        return m.group(1) + SECTIONS[m.group(2)]() + "\n" + m.group(4)
+        return m.group(1) + sections[m.group(2)]() + "\n" + m.group(4)
     return _MARK.sub(sub, text)
 
 
-def update(path: Path) -> bool:
+def update(path: Path, sections: dict | None = None) -> bool:
     """Rewrite the generated sections of ``path``; return True if it changed."""
     old = path.read_text()
-    new = render(old)
+    new = render(old, sections)
     if new != old:
         write_text_atomic(path, new)
     return new != old

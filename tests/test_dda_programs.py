@@ -99,3 +99,17 @@ def test_increment_generator_tracks_a_ramp_up_to_one_count_per_cycle(counts_per_
         assert lag <= 1                       # tracked
     else:
         assert lag == int(counts_per_cycle * n) - n     # slews at exactly one count per cycle
+
+
+def test_docs_dda_is_current():
+    """docs/dda.md's generated tables and measured figures are what the code gives now."""
+    from pathlib import Path
+
+    from alpha69.isa import docgen
+    from alpha69.isa.commands import doc_sections
+    path = Path(__file__).resolve().parents[1] / "docs" / "dda.md"
+    text = path.read_text()
+    sections = doc_sections()["dda.md"]
+    for name in sections:
+        assert f"BEGIN GENERATED: {name}" in text
+    assert docgen.render(text, sections) == text, "docs/dda.md is stale: run `alpha69 docs`"

@@ -1,0 +1,63 @@
+"""Generates the reference tables of docs/dda.md from ``isa.dda.tables`` (report Section V.3), so
+the manual cannot drift from the machine; ``alpha69 docs`` rewrites the marked sections (with
+``isa.docgen.update``) and a test checks they are current."""
+
+from __future__ import annotations
+
+from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, CYCLE_SECONDS,
+                     DA_CHANNELS, DT_ADDR, DY_INPUTS, INC_ADDR_BITS, INC_ADDRS, INPUTS,
+                     INTEGRATORS,
+                     InputField, PROG_BITS, SERVOS, TRAP_BIT, UNITS, WORD_BITS)
+
+__all__ = ["SECTIONS"]
+
+
+def constants_table() -> str:
+    return "\n".join([
+        "| quantity | value | report (V.3.5-3.6) |", "|---|---|---|",
+        f"| clock | {CLOCK_HZ / 1e6:g} MHz | \"A clock rate of 5 MHz\" |",
+        f"| word | {WORD_BITS} bits, two's complement, LSB first | \"10 data bits, 1 sign bit, "
+        "and 9 bits for scale factor resolution\" |",
+        f"| unit time | {BIT_TIMES} clocks = {BIT_TIMES / CLOCK_HZ * 1e6:g} us | \"4 "
+        "microseconds\" per integration |",
+        f"| units | {INTEGRATORS} integrators (0-{INTEGRATORS - 1}), {SERVOS} servos "
+        f"({INTEGRATORS}-{UNITS - 1}) | \"a minimum of 32 integrators and 16 servos\" |",
+        f"| cycle | {UNITS} x {BIT_TIMES} = {CYCLE_CLOCKS} clocks = "
+        f"{CYCLE_SECONDS * 1e6:g} us | \"192 microseconds\" |",
+        f"| Y and R memories | 2 x {UNITS * WORD_BITS}-bit shift registers | \"a pair of long "
+        "shift registers\" |",
+        f"| A/D channels | {CHANNELS}, whole-word memory {CHANNELS * WORD_BITS}-bit shift "
+        "register | \"a minimum of eight inputs\" |",
+        f"| D/A channels | {DA_CHANNELS} | (not given) |",
+        f"| program word | {PROG_BITS} bits a unit | (not given) |",
+        f"| dy inputs | integrator {DY_INPUTS['integrator']}, servo {DY_INPUTS['servo']} | "
+        "\"incremented by each of several dy inputs\" |",
+    ])
+
+
+def program_word_table() -> str:
+    rows = ["| bits | field | meaning |", "|---|---|---|"]
+    for f in INPUTS:
+        lo = f.lsb
+        rows.append(f"| {lo + INC_ADDR_BITS - 1}..{lo} | {f.name} address | "
+                    "increment-memory address of the input |")
+        rows.append(f"| {lo + InputField.NEG} | {f.name} negate | use minus the increment |")
+        rows.append(f"| {lo + InputField.EN} | {f.name} connected | 0: the input is 0 |")
+    rows.append(f"| {TRAP_BIT} | trapezoidal | integrators: trapezoidal rule (D7) |")
+    return "\n".join(rows)
+
+
+def address_table() -> str:
+    return "\n".join([
+        "| increment address | holds |", "|---|---|",
+        f"| 0-{INTEGRATORS - 1} | integrator outputs dz |",
+        f"| {INTEGRATORS}-{UNITS - 1} | servo outputs |",
+        f"| {CHANNEL_BASE}-{CHANNEL_BASE + CHANNELS - 1} | increment generator, A/D channels "
+        f"0-{CHANNELS - 1} |",
+        f"| {DT_ADDR} | `dt`: +1 every cycle |",
+        f"| ({INC_ADDRS} entries of 2 bits: bit 0 nonzero, bit 1 negative) | |",
+    ])
+
+
+SECTIONS = {"dda_constants": constants_table, "dda_program_word": program_word_table,
+            "dda_addresses": address_table}
