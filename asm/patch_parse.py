@@ -8,7 +8,7 @@ A line is one statement (or a comment from ``;``)::
     integrator NAME [@slot] key=value ... keys dx dy dy1 dy2 q y r rule
     servo      NAME [@slot] key=value ... keys dx dy dy1 dy2 dy3 q y r
     input      NAME ad=CHANNEL [w=value]
-    output     NAME da=CHANNEL show=UNIT
+    output     NAME da=CHANNEL show=UNIT   (or: output daN = UNIT)
 
 Sources are ``[+|-]name[!]`` (``!``: must be same-cycle), ``dy=`` takes a comma list. Values are
 fractions of full scale (``0.25``) or raw words after ``#`` (``#-12``). This module only parses;
@@ -20,7 +20,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 
-from .expr import Expr, Parser, describe
+from .expr import Expr, Num, Parser, describe
 from .lexer import MAX_LINE, AsmError, Token, tokenize
 
 __all__ = ["Source", "Value", "Decl", "Equ", "PatchText", "parse_patch", "KEYS", "KINDS",
@@ -157,10 +157,25 @@ def parse_patch(text: str, file: str) -> PatchText:
             if kind not in ("integrator", "servo"):
                 raise p.error(f"an {kind} has no slot to pin (use ad= / da=)", at)
             d.pin, d.pin_col = p.expr(), at.col
+        if kind == "output" and p.at_op("="):
+            _short_output(p, d, n)
         while not p.at_end():
             _field(p, d)
         patch.decls.append(d)
     return patch
+
+
+def _short_output(p: Parser, d: Decl, n: Token) -> None:
+    """``output da3 = UNIT``: the name gives the D/A channel."""
+    m = re.fullmatch(r"da([0-9]{1,3})", n.text)
+    if m is None:
+        raise p.error(f"'output {n.text} = UNIT' needs a name daN (the D/A channel), or write "
+                      f"'output {n.text} da=N show=UNIT'")
+    p.pos += 1
+    t = _ident(p, "expected the unit the D/A channel shows")
+    d.ints["da"] = (Num(int(m.group(1)), n.col + 2), n.col + 2)
+    d.names["show"] = (t.text, t.col)
+    d.key_cols.update(da=n.col, show=t.col)
 
 
 def _ident(p: Parser, what: str) -> Token:

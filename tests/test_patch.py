@@ -206,6 +206,13 @@ def test_values_constants_and_rules():
     assert p.w0[4] == -7 and p.channel_names == {4: "x"}
 
 
+def test_short_output_form():
+    cp = assemble_patch("integrator sin dx=dt\noutput da3 = sin", "t.dda")
+    assert cp.program.da_map[3] == 0 and cp.program.da_names == {3: "da3"}
+    with pytest.raises(UserError, match=r"t\.dda:2:12: error: 'output foo = UNIT' needs a name"):
+        assemble_patch("integrator sin\noutput foo = sin", "t.dda")
+
+
 def test_rounding_ties_away_from_zero():
     cp = assemble_patch("integrator a y=1.5/524288 r=-1.5/524288 q=0.999998", "t.dda")
     assert (cp.program.y0[0], cp.program.r0[0], cp.program.scale[0]) == (2, -2, WORD_MAX)
