@@ -1,0 +1,157 @@
+"""Property test: random valid DDA programs run on the golden model (``isa.dda.golden``, the
+specification) and on the bit-serial RTL (``rtl.dda``) must give identical unit records (every
+unit, every cycle, load cycles included), final states and D/A words (report Section V.3).
+
+Programs are hypothesis data (so failures shrink): random wiring of the 32 integrators and 16
+servos (``dda_strategies.programs``), random negations and trapezoidal flags, scale constants
+and initial values with the extremes weighted in, D/A maps; now and then raw 33-bit program words
+(fields the unit does not use must not matter). A/D schedules are ramps, steps and random values
+(``dda_strategies.ad_schedules``) plus random walks and words written at any clock, including the
+power-up cycle and several at one word boundary; some runs have reload cycles. Most examples run
+on Verilator (one build per session), a few short ones on Amaranth's simulator;
+``test_fault_is_caught`` proves the property has teeth. A failure shows the program as patch text
+(``asm.patch_format.format_patch``), the schedule and the first differing record.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import Phase, example, given, settings, strategies as st
+
+from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DT_ADDR, INTEGRATORS, PROG_BITS,
+                                    UNITS, WORD_MAX, WORD_MIN, DDAProgram, encode_program_word)
+from alpha69.sim.engines import get_engine
+from alpha69.sim.engines.dda_common import first_difference
+
+from dda_strategies import ad_schedules, programs, words
+
+SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
+
+
+@pytest.fixture(scope="module")
+def dda_verilator():
+    from alpha69.sim.engines.dda_verilator import build
+    build()                      # build (or find) once, before any example's time counts
+    return get_engine("verilator", machine="dda")
+
+
+@st.composite
+def random_walks(draw, cycles: int):
+    """A/D words of one or two channels stepping -1/0/+1 a few times per cycle, at any clock."""
+    events = []
+    for ch in draw(st.sets(st.integers(0, CHANNELS - 1), min_size=1, max_size=2)):
+        v = draw(st.integers(-100, 100))
+        for _ in range(draw(st.integers(1, 3 * (cycles + 1)))):
+            v = max(WORD_MIN, min(WORD_MAX, v + draw(st.integers(-1, 1))))
+            events.append((draw(st.integers(0, (cycles + 1) * CYCLE_CLOCKS)), ch, v))
+    return events
+
+
+@st.composite
+def cases(draw, max_cycles: int = 30):
+    cycles = draw(st.one_of(st.integers(1, 6), st.integers(1, max_cycles)))
+    program = draw(programs())
+    if draw(st.integers(0, 4)) == 0:         # raw words: unused fields and bits set
+        for u in draw(st.sets(st.integers(0, UNITS - 1), max_size=8)):
+            program.program[u] = draw(st.integers(0, (1 << PROG_BITS) - 1))
+    ad = draw(ad_schedules(cycles))
+    ad += draw(random_walks(cycles)) if draw(st.booleans()) else []
+    ad += draw(st.lists(st.tuples(st.integers(0, (cycles + 1) * CYCLE_CLOCKS),
+                                  st.integers(0, CHANNELS - 1), words), max_size=4))
+    reload = draw(st.sets(st.integers(1, cycles), max_size=2)) if draw(st.booleans()) else set()
+    return {"program": program, "cycles": cycles, "ad": ad, "reload": reload}
+
+
+def listing(program: DDAProgram) -> str:
+    """The program as patch text, or as raw memories where the patch language cannot say it."""
+    try:
+        from alpha69.asm.patch_format import format_patch
+        return format_patch(program)
+    except (ImportError, ValueError):
+        pass
+    lines = [f"unit {u}: word 0x{w:09x} q {program.scale[u]} y0 {program.y0[u]} "
+             f"r0 {program.r0[u]}" for u, w in enumerate(program.program)
+             if w or program.scale[u] or program.y0[u] or program.r0[u]]
+    lines.append(f"w0 {program.w0}")
+    lines.append(f"da_map {program.da_map}")
+    return "\n".join(lines)
+
+
+def agree(engine, case):
+    args = dict(cycles=case["cycles"], ad=case["ad"], reload=case["reload"])
+    want = get_engine("golden", machine="dda").run(case["program"], **args)
+    got = engine.run(case["program"], **args)
+    assert len(want.records) == UNITS * (case["cycles"] + 1)
+    diff = first_difference(want, got)
+    if diff is not None:
+        raise AssertionError(f"{diff}\nprogram:\n{listing(case['program'])}\n"
+                             f"cycles: {case['cycles']}, reload: {sorted(case['reload'])}\n"
+                             f"ad: {case['ad']}")
+
+
+def _pinned() -> list[dict]:
+    """Corner programs: every R overflow direction and lost increments, Y wrapping both ways,
+    q at the extremes, trapezoidal with both dy inputs, servos gated by dx, a generator chasing
+    an extreme A/D word."""
+    out = []
+    p = DDAProgram()
+    dt = (DT_ADDR, False)
+    p.program[0] = encode_program_word(dt, [dt, dt], True)          # R + Y + 2*(q>>1) per cycle
+    p.scale[0], p.y0[0], p.r0[0] = WORD_MAX, WORD_MAX, WORD_MAX     # Y wraps, both R adders up
+    p.program[1] = encode_program_word((DT_ADDR, True), [(DT_ADDR, True), (0, False)], True)
+    p.scale[1], p.y0[1], p.r0[1] = WORD_MIN, WORD_MIN, WORD_MIN
+    p.program[2] = encode_program_word((0, False), [(1, True)], False)
+    p.scale[2], p.y0[2] = 3, -5
+    p.program[INTEGRATORS] = encode_program_word((48, True), [(0, False), (1, False), dt])
+    p.scale[INTEGRATORS], p.y0[INTEGRATORS] = -(1 << 19), 1
+    p.program[INTEGRATORS + 1] = encode_program_word(None, [(48, False)])
+    p.scale[INTEGRATORS + 1] = 1
+    p.w0[0] = WORD_MIN
+    p.da_map = [0, 1, 2, INTEGRATORS, INTEGRATORS + 1, 0, -1, -1]
+    out.append({"program": p, "cycles": 6, "ad": [(0, 0, WORD_MAX), (3000, 0, WORD_MIN)],
+                "reload": {4}})
+    # three A/D words due at one boundary, two for the same channel (the later wins)
+    out.append({"program": p, "cycles": 3, "ad": [(960, 0, 5), (961, 0, 7), (970, 1, -3)],
+                "reload": set()})
+    return out
+
+
+def _with_examples(test):
+    for case in _pinned():
+        test = example(case=case)(test)
+    return test
+
+
+@settings(max_examples=500 * SCALE)
+@_with_examples
+@given(case=cases())
+def test_verilator_matches_golden(dda_verilator, case):
+    agree(dda_verilator, case)
+
+
+@settings(max_examples=3 * SCALE)
+@_with_examples
+@given(case=cases(max_cycles=2))
+def test_amaranth_matches_golden(case):
+    agree(get_engine("amaranth", machine="dda"), {**case, "cycles": min(case["cycles"], 2)})
+
+
+@pytest.mark.parametrize("engine", ["verilator", "amaranth"])
+def test_fault_is_caught(engine):
+    """A test-only faulty RTL (the serial adders' carry not preset for subtraction) must fail the
+    property: on Verilator within a few random examples, on Amaranth on the pinned corners."""
+    faulty = get_engine(engine, machine="dda", fault="carry")
+    if engine == "amaranth":
+        with pytest.raises(AssertionError, match="differs"):
+            agree(faulty, {**_pinned()[0], "cycles": 2})
+        return
+
+    @settings(max_examples=50, derandomize=True, phases=[Phase.generate], database=None)
+    @given(case=cases(max_cycles=4))
+    def prop(case):
+        agree(faulty, case)
+
+    with pytest.raises(AssertionError, match="differs"):
+        prop()
