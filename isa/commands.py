@@ -96,6 +96,14 @@ def _run(engine: str, rom, scratch, limits: dict, vcd: str | None):
         from alpha69.sim.engines import get_engine
     except ImportError as exc:
         raise UserError(f"engine {engine!r} is not available: {exc}")
+    if engine == "verilator":              # the first build takes a while: show it
+        from alpha69.progress import progress
+        from alpha69.sim.engines.wnc_verilator import build
+        try:
+            with progress("Verilator build") as bar:
+                build(trace=vcd is not None, progress=bar.line)
+        except RuntimeError as exc:
+            raise UserError(str(exc)) from None
     result = get_engine(engine).run(rom, scratch, vcd=vcd, **limits)
     return result.trace, result.state
 

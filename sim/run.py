@@ -81,7 +81,9 @@ def fly_segment(fc, maneuver, seconds, turbulence, sensor_errors, seed, aircraft
     return frame_samples(rec)
 
 
-def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None) -> None:
+def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None, progress=None) -> None:
+    """Run one segment on ``engine``. ``progress``: called with frames done, where the engine
+    reports them (the Amaranth simulator: seconds a frame)."""
     from alpha69.firmware.model import run_float
     n = len(seg.record)
     scratch = prog.initial_scratchpad(seg.words)
@@ -89,6 +91,8 @@ def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None) -> None:
     kwargs = {}
     if vcd:
         kwargs = {"vcd": vcd, "vcd_window": vcd_window}
+    if progress is not None and getattr(engine, "name", "") == "amaranth":
+        kwargs["progress"] = progress
     # one frame more than there are samples: the D/A words of frame k are read at the boundary
     # that ends it, so the last sample's results are read at the start of frame n
     res = engine.run(prog.image.rom, scratch, frames=n + 1, io=io, readout=prog.readout,

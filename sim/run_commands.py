@@ -214,9 +214,11 @@ def cmd_run(args: argparse.Namespace) -> int:
                 rec = _fly(fc, name, secs, args, aircraft)
             bar.advance()
             seg = runmod.Segment(fc, name, rec, prog.input_words(rec))
-            bar.describe(f"{args.engine}: {seg.label}, {len(rec)} frames")
+            label = f"{args.engine}: {seg.label}, {len(rec)} frames"
+            bar.describe(label)
             vcd = str(vcd_out.stage()) if (vcd_out is not None and not segs) else None
-            runmod.run_segment(prog, seg, engine, vcd=vcd, vcd_window=window)
+            runmod.run_segment(prog, seg, engine, vcd=vcd, vcd_window=window,
+                               progress=lambda k, label=label: bar.describe(f"{label}: {k}"))
             bar.advance()
             segs.append(seg)
         bar.describe("writing frames.csv and alpha.png")

@@ -116,5 +116,6 @@ def test_build_report_short(tmp_path):
     text = R.build_report(progress=False, seconds=3.0, turbulence_seconds=4.0,
                           plots=tmp_path / "plots")
     assert "## Table I" in text and "[x] Table I Method I theta column" in text
+    assert "run time" not in text           # the tracked page changes only with a result
     assert "[x] Table I Method II Ax column" in text
     assert len(list((tmp_path / "plots").glob("fig1*_*.png"))) == 8

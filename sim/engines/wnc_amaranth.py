@@ -49,7 +49,9 @@ class AmaranthEngine:
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
-            vcd_window=None, watch_pc: int | None = None) -> RunResult:
+            vcd_window=None, watch_pc: int | None = None, progress=None) -> RunResult:
+        """``progress``: called with the number of frames done at every frame boundary (this
+        engine takes seconds a frame, so a caller can show it)."""
         from alpha69.rtl.wnc import WNC
         keep = trace
         trace = trace or watch_pc is not None       # the busy figures come from the trace
@@ -90,6 +92,8 @@ class AmaranthEngine:
                     last_end = clock
                 if clock % FRAME_CLOCKS == 0:
                     last_end = clock
+                    if progress is not None:
+                        progress(clock // FRAME_CLOCKS)
                     if clock > 0 and readout:
                         out["frames"].append([read_word(ctx, a) for a in readout])
                 if io is not None:
