@@ -159,7 +159,26 @@ def render(still, steady_noise, disturbed, fit_report, engine) -> str:
     return "\n".join(L)
 
 
-def run(engine_name: str, output, seconds: float | None = None) -> str:
+SWEEP_FILE = "build/accuracy/sensor_sweep.jsonl"
+
+
+def sensor_sweep(prog, engine_name: str, scheduler=None, sweep_file=SWEEP_FILE,
+                 mc_runs: int | None = None, workers: int = 2, progress=None) -> list[str]:
+    """The sensor-error study (sim.sensor_study) through the sweep runner; Markdown lines."""
+    import hashlib
+    from . import sensor_study as ss
+    from .sweep import run_sweep
+    mc = ss.MC_RUNS if mc_runs is None else mc_runs
+    tag = hashlib.sha1(bytes(w & 0xFF for w in prog.image.rom)
+                       + bytes(w >> 8 for w in prog.image.rom)).hexdigest()[:10]
+    tasks = ss.tasks(mc_runs=mc, engine=engine_name, prefix=f"{tag}/")
+    res = run_sweep(tasks, ss.run_task, sweep_file, scheduler=scheduler, workers=workers,
+                    progress=progress)
+    return ss.render(ss.table(res), mc)
+
+
+def run(engine_name: str, output, seconds: float | None = None, scheduler=None,
+        sweep_file=SWEEP_FILE) -> str:
     """Measure everything and write the page to ``output`` (a path or an Output)."""
     from alpha69.firmware.fit import fit
     from alpha69.progress import progress
@@ -190,7 +209,8 @@ def run(engine_name: str, output, seconds: float | None = None) -> str:
         dist.append((cases[0][0], rows))
         rows = measure_segments(prog, engine, disturbed_specs, sensor_errors=pct, progress=adv)
         dist.append((cases[1][0], rows))
-    text = render(still, noise, dist, fit(AeroModel()).report, engine_name)
+    study = sensor_sweep(prog, engine_name, scheduler=scheduler, sweep_file=sweep_file)
+    text = render(still, noise, dist, fit(AeroModel()).report, engine_name) + "\n".join(study)
     if output:                  # a path or an alpha69.files.Output checked before the work
         (output if isinstance(output, Output) else Output(output)).write_text(text)
     return text

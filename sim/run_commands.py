@@ -77,6 +77,13 @@ def register(sub) -> None:
                    help="seconds per flight, at least 1 (default: per flight)")
     p.add_argument("-o", "--output", default="docs/accuracy.md", metavar="FILE.md",
                    help="the Markdown report to write (default: docs/accuracy.md)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the sensor-error sweep on this Dask scheduler, e.g. "
+                        "tcp://host:8786 (default: two local processes)")
+    p.add_argument("--sweep-file", metavar="FILE.jsonl",
+                   default="build/accuracy/sensor_sweep.jsonl",
+                   help="the sweep's results, written as runs finish; an interrupted sweep "
+                        "resumes from it (default: build/accuracy/sensor_sweep.jsonl)")
     p.set_defaults(func=cmd_accuracy)
 
 
@@ -516,6 +523,6 @@ def cmd_accuracy(args: argparse.Namespace) -> int:
         raise UserError(f"--seconds {args.seconds:g}: a flight must last at least 1 s (its "
                         f"first {runmod.SETTLE_S} s are not counted)")
     out = check_writable(args.output)             # before the minute of work
-    run(args.engine, out, args.seconds)
+    run(args.engine, out, args.seconds, scheduler=args.scheduler, sweep_file=args.sweep_file)
     print(f"wrote {args.output}")
     return 0

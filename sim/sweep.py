@@ -1,0 +1,171 @@
+"""One sweep runner for many independent runs (the sensor-error study of Section IV.3.2 through
+the firmware, and later the fault campaigns): local processes by default, or the same tasks on
+a Dask distributed cluster (``scheduler="tcp://host:8786"``).
+
+    results = run_sweep(tasks, fn, out_path, scheduler=None, workers=2)
+
+- ``tasks``: ``(key, argument)`` pairs (or a dict), keys unique strings; ``fn(argument)`` is a
+  module-level (picklable) function returning a JSON-serialisable value.
+- ``out_path``: a JSON-lines file; every result is appended as ``{"key": ..., "result": ...}``
+  and flushed the moment its task finishes, so an interrupted sweep keeps its work; run again
+  with the same ``out_path`` it skips the keys already there (a torn last line is ignored) and
+  runs only the rest. A task that raises stops the sweep (after the finished ones are saved)
+  with :class:`SweepError` naming the key.
+- ``scheduler``: None runs ``workers`` local processes (``workers=1``: in this process, in
+  order); an address (or a ``distributed.Client``) submits the tasks to that Dask cluster.
+- Returns {key: result} for every task, resumed ones included, in the order of ``tasks``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping
+
+from alpha69.errors import UserError
+
+__all__ = ["run_sweep", "load_results", "SweepError"]
+
+
+class SweepError(RuntimeError):
+    """A task of the sweep raised; ``key`` names it, the cause is chained."""
+
+    def __init__(self, key: str, exc: BaseException):
+        super().__init__(f"sweep task {key!r} failed: {exc.__class__.__name__}: {exc}")
+        self.key = key
+
+
+def load_results(out_path) -> dict[str, Any]:
+    """The results already in ``out_path`` (missing file: none). A line that does not parse
+    (the one being written when a sweep was killed) is skipped."""
+    out: dict[str, Any] = {}
+    p = Path(out_path)
+    if not p.exists():
+        return out
+    with open(p, encoding="utf-8") as f:
+        for line in f:
+            try:
+                row = json.loads(line)
+                out[str(row["key"])] = row["result"]
+            except (ValueError, KeyError, TypeError):
+                continue
+    return out
+
+
+def _normalise(tasks) -> list[tuple[str, Any]]:
+    items = list(tasks.items()) if isinstance(tasks, Mapping) else [tuple(t) for t in tasks]
+    keys = [str(k) for k, _ in items]
+    if len(set(keys)) != len(keys):
+        raise ValueError("sweep task keys must be unique")
+    return [(str(k), a) for k, a in items]
+
+
+class _Log:
+    """The JSON-lines results file, one flushed and synced line per finished task."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._repair()
+        try:
+            self.f = open(self.path, "a", encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"cannot write: {exc.strerror or exc}", file=str(self.path)) from None
+
+    def _repair(self) -> None:
+        # a sweep killed mid-line leaves a line without its newline: end it, so the next
+        # result starts on a line of its own (load_results skips the torn one)
+        if self.path.exists() and self.path.stat().st_size:
+            with open(self.path, "rb+") as f:
+                f.seek(-1, os.SEEK_END)
+                if f.read(1) != b"\n":
+                    f.write(b"\n")
+
+    def write(self, key: str, result) -> None:
+        self.f.write(json.dumps({"key": key, "result": result}) + "\n")
+        self.f.flush()
+        os.fsync(self.f.fileno())
+
+    def close(self) -> None:
+        self.f.close()
+
+
+def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable[[Any], Any],
+              out_path, scheduler=None, workers: int = 2,
+              progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Run ``fn`` on every task not already in ``out_path``; see the module docstring."""
+    items = _normalise(tasks)
+    done = load_results(out_path)
+    todo = [(k, a) for k, a in items if k not in done]
+    log = _Log(out_path)
+    try:
+        if not todo:
+            pass
+        elif scheduler is not None:
+            _run_dask(todo, fn, scheduler, log, done, progress)
+        elif workers <= 1:
+            for k, a in todo:
+                try:
+                    r = fn(a)
+                except Exception as exc:
+                    raise SweepError(k, exc) from exc
+                log.write(k, r)
+                done[k] = r
+                if progress:
+                    progress(k)
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                futs = {pool.submit(fn, a): k for k, a in todo}
+                try:
+                    for fut in as_completed(futs):
+                        k = futs[fut]
+                        try:
+                            r = fut.result()
+                        except Exception as exc:
+                            raise SweepError(k, exc) from exc
+                        log.write(k, r)
+                        done[k] = r
+                        if progress:
+                            progress(k)
+                except BaseException:
+                    for f in futs:
+                        f.cancel()
+                    raise
+    finally:
+        log.close()
+    return {k: done[k] for k, _ in items}
+
+
+def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
+    try:
+        from distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise UserError("--scheduler needs Dask: pip install 'dask[distributed]' (or "
+                        "pip install -e '.[sweep]')") from None
+    own = not isinstance(scheduler, Client)
+    try:
+        client = Client(scheduler, timeout=30) if own else scheduler
+    except (OSError, TimeoutError) as exc:
+        raise UserError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from None
+    try:
+        # pure=False: every task runs, even two with equal arguments
+        futs = {client.submit(fn, a, key=f"alpha69-{k}", pure=False): k for k, a in todo}
+        try:
+            for fut in dask_completed(list(futs)):
+                k = futs[fut]
+                try:
+                    r = fut.result()
+                except Exception as exc:
+                    raise SweepError(k, exc) from exc
+                log.write(k, r)
+                done[k] = r
+                if progress:
+                    progress(k)
+        except BaseException:
+            client.cancel(list(futs))
+            raise
+    finally:
+        if own:
+            client.close()
