@@ -1,0 +1,155 @@
+"""The JSBSim subcommands (issue 13, docs/jsbsim.md): a JSBSim aircraft as the world the report's
+computers measure (Sections III-V).
+
+- ``alpha69 jsbsim-fly MODEL`` (also ``alpha69 fly --jsbsim MODEL``): trim, fly a maneuver,
+  measure with the sensor models, write the sensor trace (docs/trace-format.md);
+- ``alpha69 jsbsim-aircraft MODEL -o FILE``: the firmware's aircraft file extracted from a JSBSim
+  model (C_z table at zero rates, wing area, weight, elevator and flap terms, Z thrust);
+- ``alpha69 jsbsim-run MODEL``: the closed loop on the whole-number computer: extract the aircraft
+  file, fit the firmware to it, fly, run (``alpha69 run --aircraft FILE --input TRACE``).
+
+Without the optional extra (``pip install 'alpha69[jsbsim]'``) each says so in one line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+from pathlib import Path
+
+from alpha69 import argtypes
+from alpha69.errors import UserError
+
+
+def _float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got '{text}'")
+    return v
+
+
+def add_condition_options(p, with_fc_flag: bool = True) -> None:
+    """--fc / --altitude / --mach for a JSBSim flight (shared with ``fly --jsbsim``)."""
+    if with_fc_flag:
+        p.add_argument("--fc", type=argtypes.flight_condition,
+                       help="fly at a report flight condition's altitude and Mach (Table IV)")
+    p.add_argument("--altitude", type=_float, metavar="FT",
+                   help="trim altitude in feet (with --mach; default 20000)")
+    p.add_argument("--mach", type=_float, help="trim Mach number")
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "jsbsim-fly", help="fly a JSBSim aircraft and write the sensor trace (CSV)",
+        description="Trim a JSBSim aircraft (a model shipped with jsbsim, e.g. f16, or an "
+                    "aircraft XML file) in level flight, fly a maneuver by surface commands, "
+                    "measure it with the sensor models and write the sensor-trace CSV.")
+    p.add_argument("model", help="JSBSim model name (f16, f15, F4N, ...) or NAME.xml")
+    _flight_options(p)
+    p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
+    p.set_defaults(func=cmd_jsbsim_fly)
+
+    a = sub.add_parser(
+        "jsbsim-aircraft", help="extract the firmware's aircraft file from a JSBSim model",
+        description="Sample a JSBSim model's aerodynamics at zero rates (C_z(alpha, Mach) table, "
+                    "elevator and flap terms), its wing area, weight and Z thrust, and its trim "
+                    "at a few flight conditions; write an aircraft TOML that alpha69 fit and "
+                    "alpha69 run --aircraft take.")
+    a.add_argument("model", help="JSBSim model name or NAME.xml")
+    a.add_argument("-o", "--output", required=True, metavar="FILE.toml", help="file to write")
+    a.set_defaults(func=cmd_jsbsim_aircraft)
+
+    r = sub.add_parser(
+        "jsbsim-run", help="the alpha program on the whole-number computer, flying a JSBSim model",
+        description="Extract the model's aircraft file, fit the firmware to it, fly the model "
+                    "and run the program on the simulated machine (as alpha69 run --aircraft "
+                    "FILE --input TRACE).")
+    r.add_argument("model", help="JSBSim model name or NAME.xml")
+    _flight_options(r)
+    r.add_argument("--engine", choices=argtypes.ENGINES, default="golden",
+                   help=argtypes.ENGINE_HELP + " (default: golden)")
+    r.add_argument("-o", "--output", default=None, metavar="DIR",
+                   help="output folder (default: build/run/jsbsim-<model>-<maneuver>)")
+    r.set_defaults(func=cmd_jsbsim_run)
+
+
+def _flight_options(p) -> None:
+    add_condition_options(p)
+    p.add_argument("--maneuver", default="steady", choices=argtypes.MANEUVER_NAMES,
+                   metavar="NAME", help="maneuver: %(choices)s (default: steady)")
+    p.add_argument("--turbulence", default="none", choices=argtypes.TURBULENCE_NAMES,
+                   metavar="LEVEL", help="JSBSim MIL-F-8785C turbulence: %(choices)s "
+                                         "(default: none)")
+    p.add_argument("--seconds", type=argtypes.seconds, default=10.0,
+                   help="flight time, at most 3600 (default: 10)")
+    p.add_argument("--seed", type=argtypes.seed, default=0,
+                   help="seed of pilot, turbulence and noise (default: 0)")
+    p.add_argument("--sensor-errors", metavar="FILE", default=None,
+                   help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
+
+
+def fly_to_trace(args, output: str, config=None) -> str:
+    """Fly ``args.model`` (args: fc, altitude, mach, maneuver, turbulence, seconds, seed,
+    sensor_errors) and write the measured trace to ``output``; returns a summary line."""
+    from alpha69.files import OutputSet
+    from alpha69.progress import progress
+    from alpha69.sim.world import sensors, trace
+    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim, require_jsbsim
+    require_jsbsim()
+    h, mach = condition(args.fc, args.altitude, args.mach)
+    outputs = OutputSet()
+    csv_out = outputs.add(output)
+    if config is None:
+        config = sensors.load_sensor_config(args.sensor_errors)
+    with progress(f"JSBSim {args.model} {args.maneuver}") as bar:
+        rec = fly_jsbsim(args.model, h, mach, args.maneuver, seconds=args.seconds,
+                         turbulence=args.turbulence, seed=args.seed)
+        bar.describe("measuring")
+        measured = sensors.measure(rec, config, seed=args.seed)
+        measured.meta.pop("extra", None)
+        with outputs:
+            trace.write_trace(measured, csv_out.stage(), name=output)
+    return (f"wrote {output} ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach "
+            f"{mach:g}, {args.maneuver}, turbulence {args.turbulence})")
+
+
+def cmd_jsbsim_fly(args) -> int:
+    print(fly_to_trace(args, args.output))
+    return 0
+
+
+def cmd_jsbsim_aircraft(args) -> int:
+    from alpha69.files import check_writable
+    from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import require_jsbsim
+    require_jsbsim()
+    out = check_writable(args.output, ".toml")
+    data = extract(args.model)
+    out.write_text(format_toml(data))
+    print(f"wrote {args.output} (JSBSim {args.model}: S {data['S']:g} ft2, W {data['W']:.0f} lb, "
+          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach, "
+          f"{len(data['fcs'])} trim points)")
+    return 0
+
+
+def cmd_jsbsim_run(args) -> int:
+    from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import require_jsbsim
+    require_jsbsim()
+    name = Path(args.model).stem
+    folder = args.output or f"build/run/jsbsim-{name}-{args.maneuver}"
+    with tempfile.TemporaryDirectory() as tmp:
+        ac_file = str(Path(tmp) / f"{name}.toml")
+        Path(ac_file).write_text(format_toml(extract(args.model)))
+        trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
+        from alpha69.sim.run import sensor_config
+        cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
+        print(fly_to_trace(args, trace_file, config=cfg))
+        from alpha69.cli import build_parser
+        argv = ["run", "--input", trace_file, "--aircraft", ac_file, "--engine", args.engine,
+                "-o", folder]
+        run_args = build_parser().parse_args(argv)
+        return run_args.func(run_args)

@@ -1,0 +1,502 @@
+"""Fly a JSBSim aircraft as the world the alpha computers measure (issue 13; the report's
+Sections III-IV simulation, with JSBSim's flight dynamics instead of sim.sixdof).
+
+``fly_jsbsim(model, h, mach, maneuver, seconds, turbulence, seed)`` trims the JSBSim model in
+level flight, flies one of the project's maneuvers by stick, aileron and rudder commands (a
+simple "pilot" whose gains come from three short probe flights: g per unit stick, roll rate per
+unit aileron, side-slip per unit rudder), optionally in JSBSim's own MIL-F-8785C turbulence, and
+returns a :class:`FlightRecord` with the channels of sim.world.channels, so that sim.sensors,
+sim.trace and the computers' runs take it as they take a flight of our 6-DOF.
+
+Conversions (docs/jsbsim.md, "Conventions"):
+- accelerations: the body-axis specific force ``forces/fb{x,y,z}-total-lbs`` (aerodynamic +
+  propulsive + ground, no gravity) over ``inertia/mass-slugs``: the project's Ax, Ay, Az of
+  eq. (1)-(6), so Az = -g cos(theta) in level flight (JSBSim's ``accelerations/Nz`` is -Az/g);
+- angles in radians, rates ``velocities/{p,q,r}-rad_sec`` (body rates, the rate gyros);
+- de, da, dr: the surface positions ``fcs/elevator-pos-rad``, ``fcs/left-aileron-pos-rad``
+  (or ``fcs/aileron-pos-rad``), ``fcs/rudder-pos-rad``, positive trailing edge down / left as in
+  Table IV; df: ``fcs/flap-pos-rad``, or ``fcs/flap-pos-deg``, or a normalised flap position
+  times its full travel (MODEL_FLAPS), or 0 where the model has no flap;
+- throttle: the mean engine throttle position over its value at full command, so that the
+  trace's 0..1 is idle..full afterburner for models whose afterburner range is above 1;
+- gusts: inertial minus air-relative body velocity (``velocities/u-fps`` - ``u-aero-fps``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from alpha69.errors import UserError
+from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
+from alpha69.sim.world.maneuvers import MANEUVERS, pulse, ramp
+
+HINT = "JSBSim is not installed: pip install 'alpha69[jsbsim]' (or: pip install jsbsim)"
+DT = 1 / 200                 # divides the 20 ms A/D period; faster than most FCS rates (120 Hz)
+TRIM_SECONDS = 20.0          # wall-clock limit of one trim
+RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simulated second + 10
+_DEG = math.pi / 180
+
+# JSBSim MIL-F-8785C turbulence: probability-of-exceedance index (1..7) and wind at 20 ft (kt)
+TURBULENCE = {"none": (0, 0.0), "slight": (2, 15.0), "moderate": (3, 30.0), "heavy": (4, 45.0),
+              "very-heavy": (5, 60.0)}
+
+# flap travel (rad) of models whose flap is only a normalised position
+MODEL_FLAPS = {"F4N": ("fcs/flap-pos-norm", 45 * _DEG)}
+
+# the envelope a maneuver must stay in (Section I's study envelope, with margin)
+ENVELOPE = dict(alpha=(-20 * _DEG, 35 * _DEG), nz_g=(-6.0, 10.0), vt_min=100.0, h_min=50.0)
+
+
+def require_jsbsim():
+    """The jsbsim module, or a one-line UserError saying how to get it."""
+    try:
+        import jsbsim
+    except ImportError:
+        raise UserError(HINT) from None
+    return jsbsim
+
+
+@contextlib.contextmanager
+def quiet():
+    """Silence JSBSim's C++ console output (banner, warnings) at the file-descriptor level; the
+    captured text is in the yielded list (for error messages)."""
+    out: list[str] = []
+    with tempfile.TemporaryFile(mode="w+b") as tmp:
+        saved = [os.dup(1), os.dup(2)]
+        try:
+            for fd in (1, 2):
+                os.dup2(tmp.fileno(), fd)
+            yield out
+        finally:
+            for fd, s in zip((1, 2), saved):
+                os.dup2(s, fd)
+                os.close(s)
+            tmp.seek(0)
+            out.append(tmp.read().decode("utf-8", "replace"))
+
+
+def _last_error(text: str) -> str:
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    for ln in reversed(lines):
+        if "rror" in ln or "not" in ln or "failed" in ln.lower():
+            return ln[:160]
+    return lines[-1][:160] if lines else ""
+
+
+def model_names() -> list[str]:
+    """The aircraft models shipped with the jsbsim package."""
+    jsbsim = require_jsbsim()
+    root = Path(jsbsim.get_default_root_dir()) / "aircraft"
+    return sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").is_file())
+
+
+def open_model(model: str, dt: float = DT):
+    """A loaded FGFDMExec for ``model``: a name shipped with jsbsim (``f16``) or the path of an
+    aircraft XML file ``DIR/NAME/NAME.xml`` (or ``DIR/NAME.xml``). Unknown model: UserError."""
+    jsbsim = require_jsbsim()
+    p = Path(model)
+    with quiet() as log:
+        if p.suffix.lower() == ".xml":
+            if not p.is_file():
+                raise UserError(f"JSBSim aircraft file '{model}' not found")
+            fdm = jsbsim.FGFDMExec(None)
+            fdm.set_debug_level(0)
+            ok = fdm.load_model_with_paths(p.stem, str(p.parent.parent.resolve()),
+                                           str(p.parent.resolve()), str(p.parent.resolve()),
+                                           False) if p.parent.name == p.stem else \
+                fdm.load_model_with_paths(p.stem, str(p.parent.resolve()), str(p.parent.resolve()),
+                                          str(p.parent.resolve()), False)
+        else:
+            root = Path(jsbsim.get_default_root_dir()) / "aircraft"
+            if not (root / model / f"{model}.xml").is_file():
+                raise UserError(f"unknown JSBSim model '{model}' (shipped models: "
+                                f"{', '.join(model_names()[:12])}, ...; or give NAME.xml)")
+            fdm = jsbsim.FGFDMExec(None)
+            fdm.set_debug_level(0)
+            ok = fdm.load_model(model)
+    if not ok:
+        raise UserError(f"JSBSim could not load '{model}': {_last_error(log[0])}")
+    fdm.set_dt(dt)
+    return fdm
+
+
+def _has(fdm, name: str) -> bool:
+    return fdm.get_property_manager().hasNode(name)
+
+
+@dataclass(frozen=True)
+class Surfaces:
+    """Where a model keeps its surface positions (radians) and how its flap is read."""
+    elevator: str
+    aileron: str | None
+    rudder: str | None
+    flap: str | None
+    flap_scale: float          # flap property value -> radians
+
+
+def surfaces(fdm, model: str) -> Surfaces:
+    def first(*names):
+        return next((n for n in names if _has(fdm, n)), None)
+    elev = first("fcs/elevator-pos-rad")
+    if elev is None:
+        raise UserError(f"JSBSim model '{model}' has no fcs/elevator-pos-rad")
+    name = Path(model).stem
+    if name in MODEL_FLAPS:
+        prop, travel = MODEL_FLAPS[name]
+        flap, scale = (prop, travel) if _has(fdm, prop) else (None, 0.0)
+    elif _has(fdm, "fcs/flap-pos-rad"):
+        flap, scale = "fcs/flap-pos-rad", 1.0
+    elif _has(fdm, "fcs/flap-pos-deg"):
+        flap, scale = "fcs/flap-pos-deg", _DEG
+    else:
+        flap, scale = None, 0.0
+    return Surfaces(elev, first("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad"),
+                    first("fcs/rudder-pos-rad"), flap, scale)
+
+
+def _n_engines(fdm) -> int:
+    n = 0
+    while _has(fdm, f"propulsion/engine[{n}]/thrust-lbs"):
+        n += 1
+    return n
+
+
+def throttle_full(model: str, dt: float = DT) -> float:
+    """Throttle position at full command (2 for models whose afterburner range is 1..2), read
+    from a separate copy of the model after one second at full command."""
+    fdm = open_model(model, dt)
+    fdm["ic/h-sl-ft"], fdm["ic/mach"] = 20000.0, 0.8
+    with quiet():
+        fdm.run_ic()
+        fdm["fcs/throttle-cmd-norm"] = 1.0
+        for _ in range(int(1 / dt)):
+            fdm.run()
+    full = fdm["fcs/throttle-pos-norm"]
+    return full if full > 0 else 1.0
+
+
+@dataclass
+class JTrim:
+    model: str
+    h: float
+    mach: float
+    alpha: float
+    theta: float
+    de: float
+    throttle: float
+    elevator_cmd: float
+    aileron_cmd: float
+    rudder_cmd: float
+    throttle_cmd: float
+    pitch_trim: float
+    vt: float
+
+
+def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
+    """(fdm, JTrim): the model trimmed in level flight at ``h`` ft and ``mach``. A trim that does
+    not converge (or takes longer than TRIM_SECONDS) is a UserError."""
+    jsbsim = require_jsbsim()
+    if not (0 < mach < 5) or not (-1000 <= h <= 80000):
+        raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
+                        "0..5")
+    fdm = fdm if fdm is not None else open_model(model, dt)
+    fdm["ic/h-sl-ft"] = h
+    fdm["ic/mach"] = mach
+    fdm["ic/gamma-deg"] = 0.0
+    fdm["ic/psi-true-deg"] = 0.0
+    for k in ("gear-cmd-norm", "speedbrake-cmd-norm"):     # clean configuration
+        if _has(fdm, f"fcs/{k}"):
+            fdm[f"fcs/{k}"] = 0.0
+    if _has(fdm, "gear/gear-cmd-norm"):
+        fdm["gear/gear-cmd-norm"] = 0.0
+    t0 = time.monotonic()
+    with quiet() as log:
+        try:
+            fdm["propulsion/set-running"] = -1
+            fdm.run_ic()
+            fdm["simulation/do_simple_trim"] = 1          # full trim: longitudinal and lateral
+        except (jsbsim.TrimFailureError, RuntimeError, jsbsim.BaseError) as exc:
+            failure = str(exc) or type(exc).__name__
+        else:
+            failure = None
+    where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
+    if failure is not None:
+        raise UserError(f"{where}: no level-flight trim ({failure.strip()})")
+    if time.monotonic() - t0 > TRIM_SECONDS:
+        raise UserError(f"{where}: trim took longer than {TRIM_SECONDS:g} s")
+    alpha = fdm["aero/alpha-rad"]
+    nz = -fdm["forces/fbz-total-lbs"] / fdm["inertia/mass-slugs"] / G
+    if not (ENVELOPE["alpha"][0] < alpha < ENVELOPE["alpha"][1]) or abs(nz - 1) > 0.05 \
+            or abs(fdm["velocities/h-dot-fps"]) > 5.0:
+        raise UserError(f"{where}: the trim found alpha {math.degrees(alpha):.1f} deg, "
+                        f"{nz:.2f} g: not level flight")
+    tp = JTrim(model, h, mach, alpha, fdm["attitude/theta-rad"], fdm["fcs/elevator-pos-rad"],
+               fdm["fcs/throttle-pos-norm"], fdm["fcs/elevator-cmd-norm"],
+               fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"],
+               fdm["fcs/throttle-cmd-norm"],
+               fdm["fcs/pitch-trim-cmd-norm"] if _has(fdm, "fcs/pitch-trim-cmd-norm") else 0.0,
+               fdm["velocities/vt-fps"])
+    return fdm, tp
+
+
+# --- the pilot ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Gains:
+    """Responses of the trimmed aircraft to unit commands (from short probe flights)."""
+    g_per_stick: float        # normal load factor change (g) per unit elevator-cmd-norm
+    p_per_aileron: float      # roll rate (rad/s) per unit aileron-cmd-norm
+    beta_per_rudder: float    # side-slip (rad) per unit rudder-cmd-norm
+
+
+def _probe(model, h, mach, dt, cmd: str, step: float, seconds: float, read):
+    fdm, tp = trim(model, h, mach, dt)
+    base = fdm[f"fcs/{cmd}"]
+    n = int(round(seconds / dt))
+    vals = []
+    for k in range(n):
+        fdm[f"fcs/{cmd}"] = base + step * ramp(k * dt, 0.0, 0.2)
+        fdm.run()
+        if k * dt > 0.5 * seconds:
+            vals.append(read(fdm))
+    return float(np.mean(vals)) / step
+
+
+def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
+    def nz(f):
+        return -f["forces/fbz-total-lbs"] / f["inertia/mass-slugs"] / G - 1.0
+    g = _probe(model, h, mach, dt, "elevator-cmd-norm", -0.03, 1.2, nz)
+    p = _probe(model, h, mach, dt, "aileron-cmd-norm", 0.05, 0.8,
+               lambda f: f["velocities/p-rad_sec"])
+    b = _probe(model, h, mach, dt, "rudder-cmd-norm", 0.05, 2.0, lambda f: f["aero/beta-rad"])
+
+    def safe(x, fallback):
+        return x if math.isfinite(x) and abs(x) > 1e-6 else fallback
+    return Gains(safe(g, -5.0), safe(p, 1.0), safe(b, -0.1))
+
+
+def pilot(maneuver: str, tp: JTrim, gains: Gains, rng):
+    """``controls(t, fdm) -> (elevator, aileron, rudder)`` normalised commands for a maneuver of
+    sim.world.maneuvers, re-expressed in g, roll rate and side-slip through ``gains``."""
+    kg, kp, kb = gains.g_per_stick, gains.p_per_aileron, gains.beta_per_rudder
+    e0, a0, r0 = tp.elevator_cmd, tp.aileron_cmd, tp.rudder_cmd
+    v_g = tp.vt / G
+
+    def stick(dn):                    # elevator command for dn g
+        return e0 + dn / kg
+
+    def wings_level(f, phi_c=0.0):    # aileron loop: roll rate 1.5 rad/s per rad of bank error
+        p_c = 1.5 * (phi_c - f["attitude/phi-rad"])
+        return a0 + (p_c - 0.3 * f["velocities/p-rad_sec"]) / kp
+
+    def attitude(f, theta_ref, n_ff=0.0):   # elevator loop on pitch attitude, in g
+        dn = n_ff + v_g * (1.0 * (theta_ref - f["attitude/theta-rad"])
+                           - 0.6 * f["velocities/q-rad_sec"])
+        return stick(max(-2.0, min(3.0, dn)))
+
+    u = rng.uniform
+    if maneuver == "steady":
+        return lambda t, f: (e0, a0, r0)
+    if maneuver == "doublet":
+        ke, ka, kr = (1 + 0.2 * u(-1, 1) for _ in range(3))
+        t0 = 1.0 + 0.2 * u(0, 1)
+
+        def doublet(t, f):
+            de = 0.3 * ke * (pulse(t, t0, 0.1, 0.3) - pulse(t, t0 + 0.5, 0.1, 0.3))
+            da = 0.25 * ka * (pulse(t, t0 + 3, 0.1, 0.4) - pulse(t, t0 + 3.6, 0.1, 0.4))
+            dr = 1.5 * _DEG * kr * (pulse(t, t0 + 6, 0.1, 0.4) - pulse(t, t0 + 6.6, 0.1, 0.4))
+            return stick(de), a0 + da / kp, r0 + dr / kb
+        return doublet
+    if maneuver == "gentle":
+        ph = rng.uniform(0, 2 * math.pi, size=(3, 3))
+
+        def s(i, t):
+            return sum(math.sin(2 * math.pi * fr * t + ph[i, j])
+                       for j, fr in enumerate((0.15, 0.4, 0.9))) / 3
+
+        def gentle(t, f):
+            env = ramp(t, 0.0, 1.0)
+            return (stick(0.1 * env * s(0, t)), a0 + 0.05 * env * s(1, t) / kp,
+                    r0 + 0.5 * _DEG * env * s(2, t) / kb)
+        return gentle
+    if maneuver == "pullup":
+        n_t = u(4.0, 5.0)
+        hold = u(1.5, 2.0)
+        b_amp = 3 * _DEG * u(0.9, 1.1)
+
+        def pullup(t, f):
+            dn = (n_t - 1) * pulse(t, 1.0, 0.8, hold) \
+                - 0.5 * (n_t - 1) * pulse(t, 2.6 + 0.8 + hold, 0.6, 0.6)
+            # an alpha limiter (the aircraft may stall before the g)
+            over = max(0.0, f["aero/alpha-rad"] - (tp.alpha + 14 * _DEG))
+            dn -= 20.0 * over * v_g
+            dr = b_amp * (pulse(t, 5.5, 0.3, 0.7) - pulse(t, 6.8, 0.3, 0.7))
+            return stick(dn), wings_level(f), r0 + dr / kb
+        return pullup
+    if maneuver == "pushover":
+        n_low = u(-1.0, -0.5)
+        hold = u(1.0, 1.4)
+        t_rec = 1.5 + hold
+
+        def pushover(t, f):
+            push = (n_low - 1) * pulse(t, 1.0, 0.5, hold)
+            w = ramp(t, t_rec, t_rec + 0.5)
+            e = (1 - w) * stick(push) + w * attitude(f, tp.theta)
+            return e, wings_level(f), r0
+        return pushover
+    if maneuver == "bank-sideslip":
+        phi_c = u(55.0, 65.0) * _DEG * (1 if u() < 0.5 else -1)
+        beta_c = u(5.0, 7.0) * _DEG
+        sgn = math.copysign(1.0, phi_c)
+
+        def bank(t, f):
+            phic = phi_c * (ramp(t, 1.0, 2.5) - ramp(t, 7.0, 9.0))
+            phi = f["attitude/phi-rad"]
+            # hold the trim attitude, with the turn's extra g fed forward (capped at 2 g)
+            n_ff = min(1.0, 1.0 / max(math.cos(phi), 0.5) - 1.0)
+            dr = beta_c * (ramp(t, 3.0, 4.0) - ramp(t, 5.8, 6.8)) * sgn
+            return attitude(f, tp.theta, n_ff), wings_level(f, phic), r0 + dr / kb
+        return bank
+    raise UserError(f"unknown maneuver '{maneuver}' (choose from {', '.join(MANEUVERS)})")
+
+
+# --- the flight --------------------------------------------------------------------------------
+
+def _turbulence(fdm, category: str, seed: int) -> None:
+    if category not in TURBULENCE:
+        raise UserError(f"unknown turbulence '{category}' (choose from {', '.join(TURBULENCE)})")
+    severity, w20 = TURBULENCE[category]
+    if severity == 0:
+        fdm["atmosphere/turb-type"] = 0
+        return
+    fdm["atmosphere/turb-type"] = 3                 # MIL-F-8785C Dryden
+    fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_lbs_fps"] = w20 * 1.68781
+    fdm["atmosphere/turbulence/milspec/severity"] = severity
+
+
+def _engines_sum(fdm, n, prop):
+    return sum(fdm[f"propulsion/engine[{i}]/{prop}"] for i in range(n))
+
+
+def _sample(fdm, sf: Surfaces, n_eng: int, thr_full: float, t: float) -> dict:
+    m = fdm["inertia/mass-slugs"]
+    u, v, w = fdm["velocities/u-fps"], fdm["velocities/v-fps"], fdm["velocities/w-fps"]
+    ua, va, wa = (fdm["velocities/u-aero-fps"], fdm["velocities/v-aero-fps"],
+                  fdm["velocities/w-aero-fps"])
+    vi = math.sqrt(u * u + v * v + w * w)
+    thr = np.mean([fdm[f"fcs/throttle-pos-norm[{i}]"] for i in range(max(n_eng, 1))])
+    return dict(
+        t=t, ax=fdm["forces/fbx-total-lbs"] / m, ay=fdm["forces/fby-total-lbs"] / m,
+        az=fdm["forces/fbz-total-lbs"] / m, theta=fdm["attitude/theta-rad"],
+        phi=fdm["attitude/phi-rad"], vt=fdm["velocities/vt-fps"],
+        hdot=fdm["velocities/h-dot-fps"], mach=fdm["velocities/mach"],
+        rho=fdm["atmosphere/rho-slugs_ft3"], qbar=fdm["aero/qbar-psf"],
+        de=fdm[sf.elevator], df=fdm[sf.flap] * sf.flap_scale if sf.flap else 0.0,
+        throttle=min(1.0, max(0.0, thr / thr_full)),
+        p=fdm["velocities/p-rad_sec"], q=fdm["velocities/q-rad_sec"],
+        r=fdm["velocities/r-rad_sec"], alpha=fdm["aero/alpha-rad"], beta=fdm["aero/beta-rad"],
+        alpha_i=math.atan2(w, u), beta_i=math.asin(max(-1.0, min(1.0, v / vi))),
+        mass=m, thrust=_engines_sum(fdm, n_eng, "thrust-lbs") if n_eng else 0.0,
+        h=fdm["position/h-sl-ft"], ug=u - ua, vg=v - va, wg=w - wa,
+        da=fdm[sf.aileron] if sf.aileron else 0.0, dr=fdm[sf.rudder] if sf.rudder else 0.0,
+        psi=fdm["attitude/psi-rad"], u=u, v=v, w=w)
+
+
+def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
+               seconds: float = 10.0, turbulence: str = "none", seed: int = 0,
+               dt: float = DT, label: str | None = None) -> FlightRecord:
+    """Trim ``model`` at ``h`` ft and ``mach``, fly ``maneuver`` for ``seconds``; the record has
+    the channels of sim.world.channels (plus da, dr, psi, u, v, w in meta["extra"])."""
+    require_jsbsim()
+    if maneuver not in MANEUVERS:
+        raise UserError(f"unknown maneuver '{maneuver}' (choose from {', '.join(MANEUVERS)})")
+    if turbulence not in TURBULENCE:
+        raise UserError(f"unknown turbulence '{turbulence}' (choose from "
+                        f"{', '.join(TURBULENCE)})")
+    if not seconds > 0:
+        raise UserError("seconds must be positive")
+    gains = probe_gains(model, h, mach, dt) if maneuver != "steady" else Gains(1, 1, 1)
+    thr_full = throttle_full(model, dt)
+    fdm, tp = trim(model, h, mach, dt)
+    sf = surfaces(fdm, model)
+    n_eng = _n_engines(fdm)
+    ss = np.random.SeedSequence(seed)
+    s_pilot, s_air = ss.spawn(2)
+    controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot))
+    if _has(fdm, "simulation/randomseed"):
+        fdm["simulation/randomseed"] = int(s_air.generate_state(1)[0] % 2 ** 31)
+    _turbulence(fdm, turbulence, seed)
+    n = int(round(seconds / dt))
+    rows = []
+    where = f"JSBSim '{model}' {maneuver}"
+    limit = 10.0 + RUN_SECONDS_PER_SIM_S * seconds
+    t_wall = time.monotonic()
+    with quiet():
+        for k in range(n + 1):
+            t = k * dt
+            row = _sample(fdm, sf, n_eng, thr_full, t)
+            rows.append(row)
+            _check_envelope(row, where)
+            if k == n:
+                break
+            e, a, r = controls(t, fdm)
+            fdm["fcs/elevator-cmd-norm"] = max(-1.0, min(1.0, e))
+            fdm["fcs/aileron-cmd-norm"] = max(-1.0, min(1.0, a))
+            fdm["fcs/rudder-cmd-norm"] = max(-1.0, min(1.0, r))
+            if not fdm.run():
+                raise UserError(f"{where}: JSBSim stopped at t = {t:.3f} s")
+            if k % 200 == 0 and time.monotonic() - t_wall > limit:
+                raise UserError(f"{where}: the flight took longer than {limit:.0f} s")
+    data = {key: np.array([r[key] for r in rows]) for key in rows[0]}
+    data["vt_dot"] = np.gradient(data["vt"], data["t"])
+    extra = {key: data.pop(key) for key in ("da", "dr", "psi", "u", "v", "w")}
+    meta = dict(jsbsim_model=model, maneuver=maneuver, seed=seed, dt=dt, seconds=seconds,
+                turbulence=turbulence, aircraft=label or Path(model).stem, h_ft=h, mach=mach,
+                trim=dict(alpha=tp.alpha, de=tp.de, throttle=tp.throttle, va=tp.vt, h=h),
+                gains=dict(g_per_stick=gains.g_per_stick, p_per_aileron=gains.p_per_aileron,
+                           beta_per_rudder=gains.beta_per_rudder),
+                extra=extra)
+    assert set(data) <= set(CHANNELS)
+    return FlightRecord(data, meta)
+
+
+def _check_envelope(row: dict, where: str) -> None:
+    t = row["t"]
+    vals = (row["alpha"], row["az"], row["vt"], row["h"])
+    if not all(math.isfinite(v) for v in vals):
+        raise UserError(f"{where}: the aircraft left the flight envelope at t = {t:.2f} s "
+                        "(the state is not finite)")
+    lo, hi = ENVELOPE["alpha"]
+    nz = -row["az"] / G
+    why = None
+    if not lo <= row["alpha"] <= hi:
+        why = f"alpha {math.degrees(row['alpha']):.1f} deg"
+    elif not ENVELOPE["nz_g"][0] <= nz <= ENVELOPE["nz_g"][1]:
+        why = f"load factor {nz:.1f} g"
+    elif row["vt"] < ENVELOPE["vt_min"]:
+        why = f"airspeed {row['vt']:.0f} ft/s"
+    elif row["h"] < ENVELOPE["h_min"]:
+        why = f"altitude {row['h']:.0f} ft"
+    if why:
+        raise UserError(f"{where}: the aircraft left the flight envelope at t = {t:.2f} s ({why})")
+
+
+def condition(fc: int | None, altitude: float | None, mach: float | None) -> tuple[float, float]:
+    """(h ft, Mach) from a report flight condition (Table IV) or an altitude and a Mach."""
+    if fc is not None:
+        if altitude is not None or mach is not None:
+            raise UserError("give either --fc or --altitude/--mach, not both")
+        from alpha69.sim.world.aircraft import default_aircraft
+        f = default_aircraft().fc(fc)
+        return f.h, f.mach
+    if mach is None:
+        raise UserError("--jsbsim needs --fc N or --mach M (and --altitude FT, default 20000)")
+    return (20000.0 if altitude is None else altitude), mach
