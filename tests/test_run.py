@@ -60,7 +60,7 @@ def test_run_from_a_users_trace(tmp_path, capsys):
     (["run", "--maneuver", "pullup"], "--maneuver needs --fc"),
     (["run", "--engine", "golden", "--fc", "2", "--seconds", "1"], "flight condition 2"),
     (["run", "--engine", "golden", "--fc", "3", "--maneuver", "loop", "--seconds", "1"],
-     "unknown maneuver"),
+     "invalid choice: 'loop'"),
     (["run", "--input", "/nonexistent.csv"], "nonexistent.csv"),
 ])
 def test_run_bad_input_is_one_line(args, needle):
