@@ -7,7 +7,8 @@ read-only memories through the load port with the machine held; then at every wo
 the check port (the record of the word just ended), write the A/D words that are due (machine held
 one clock per word), set ``reload`` for the next cycle, run one word time (20 clocks); at every
 cycle end read the 8 D/A words. The simulated clock period is 200 ns (5 MHz), so a VCD shows real
-time; ``vcd=`` traces only named signals (pyvcd and some viewers reject Amaranth's ``$`` names).
+time; ``vcd=`` adds the check port and counters to the traces, and renames Amaranth's ``$n``
+names (pyvcd and some viewers reject them).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS,
                                     INC_ADDRS, UNITS, decode_increment, signed)
 
 from .dda_common import (CYCLE_LOADS, DDARunResult, check_cycles, load_image, record_from_fields,
-                         schedule)
+                         rename_dollar_vars, schedule)
 
 __all__ = ["DDAAmaranthEngine"]
 
@@ -106,6 +107,7 @@ class DDAAmaranthEngine:
                       ck.unit, ck.y, ck.r, ck.dz, ck.w, ck.ch_dz, ck.load, dut.da_data]
             with sim.write_vcd(vcd, traces=traces):
                 sim.run()
+            rename_dollar_vars(vcd)
         else:
             sim.run()
         dt = time.perf_counter() - t0

@@ -27,7 +27,7 @@ from alpha69.isa.dda.tables import (DA_NONE, INC_ADDR_BITS, WORD_BITS, DDAProgra
                                     decode_increment, signed, unsigned)
 
 __all__ = ["DDARunResult", "load_image", "schedule", "first_difference", "check_cycles",
-           "ROM_SELECT", "record_from_fields", "CYCLE_LOADS"]
+           "ROM_SELECT", "record_from_fields", "CYCLE_LOADS", "rename_dollar_vars"]
 
 # load_sel values of the RTL's load port (rtl/dda/memory.py ROMS)
 ROM_SELECT = {"program": 0, "scale": 1, "y0": 2, "r0": 3, "w0": 4, "da_map": 5}
@@ -70,6 +70,26 @@ def record_from_fields(cycle, unit, y, r, dz, y_overflow, lost, w, ch_dz, load) 
     """A UnitRecord from the check port's raw fields (unsigned words, two-bit codes)."""
     return UnitRecord(cycle, unit, signed(y), signed(r), decode_increment(dz), bool(y_overflow),
                       bool(lost), signed(w), decode_increment(ch_dz), bool(load))
+
+
+def rename_dollar_vars(path: str) -> None:
+    """Amaranth's generated names (``$1``, ``first$3``) reach both simulators' VCDs; a name
+    starting with ``$`` is rejected by pyvcd and some viewers: rename those ``_1`` in the header
+    (the value changes are copied unchanged)."""
+    import os
+    import re
+    import shutil
+    tmp = path + ".tmp"
+    with open(path, "rb") as src, open(tmp, "wb") as dst:
+        while True:
+            line = src.readline()
+            if not line:
+                break
+            dst.write(re.sub(rb"^(\s*\$var \S+ \d+ \S+ )\$", rb"\1_", line))
+            if line.startswith(b"$enddefinitions"):
+                shutil.copyfileobj(src, dst, 1 << 20)
+                break
+    os.replace(tmp, path)
 
 
 def first_difference(expected: DDARunResult, got: DDARunResult) -> str | None:

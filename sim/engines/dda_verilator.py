@@ -19,7 +19,8 @@ from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, INC_ADD
                                     decode_increment, signed)
 
 from .build import build as _build
-from .dda_common import CYCLE_LOADS, DDARunResult, check_cycles, load_image, schedule
+from .dda_common import (CYCLE_LOADS, DDARunResult, check_cycles, load_image,
+                         rename_dollar_vars, schedule)
 
 __all__ = ["DDAVerilatorEngine", "build"]
 
@@ -129,6 +130,8 @@ class DDAVerilatorEngine:
             lib.dda_state(h, ctypes.byref(clock), y, r, w, inc, da_now, ctypes.byref(alarm))
         finally:
             lib.dda_destroy(h)
+        if vcd:
+            rename_dollar_vars(vcd)
         state = {"clock": clock.value, "cycle": clock.value // CYCLE_CLOCKS,
                  "y": [signed(v) for v in y], "r": [signed(v) for v in r],
                  "w": [signed(v) for v in w], "inc": [decode_increment(c) for c in inc],

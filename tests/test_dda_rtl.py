@@ -1,0 +1,384 @@
+"""Directed checks of the DDA's RTL (``rtl/dda``, report Section V.3.6, Figure 28), block by block
+and whole: the timing strobes and the load cycle, the shift memories (really shift registers, no
+addressable memory for Y, R or the whole words), the arithmetic unit against
+``tables.integrator_step``/``servo_step`` bit-serially, the increment generator against
+``generator_step``, the increment memory, the absence of multi-bit adders, 960 clocks a cycle on
+both RTL engines, the check port's timing, VCD time labels, the Verilog export and the CLI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+
+import pytest
+from amaranth.back import rtlil
+from amaranth.sim import Simulator
+from hypothesis import example, given, settings, strategies as st
+
+from alpha69.isa.dda.tables import (CYCLE_CLOCKS, DT_ADDR, INTEGRATORS, UNITS, WORD_MAX,
+                                    WORD_MIN, DDAProgram, decode_increment, encode_increment,
+                                    encode_program_word, generator_step, integrator_step,
+                                    servo_step, signed, unsigned)
+from alpha69.rtl.dda.arith import ArithmeticUnit
+from alpha69.rtl.dda.generator import IncrementGenerator
+from alpha69.rtl.dda.increment import IncrementMemory
+from alpha69.rtl.dda.shiftmem import ShiftMemory
+from alpha69.rtl.dda.timing import Timing
+from alpha69.sim.engines import get_engine
+
+from dda_strategies import words
+
+tern = st.sampled_from([-1, 0, 1])
+
+
+def simulate(dut, bench):
+    sim = Simulator(dut)
+    sim.add_clock(200e-9)
+    sim.add_testbench(bench)
+    sim.run()
+
+
+# --- timing ------------------------------------------------------------------------------------
+
+def test_timing_strobes_and_load_cycle():
+    dut = Timing()
+    seen = []
+
+    async def bench(ctx):
+        for clock in range(3 * CYCLE_CLOCKS):
+            ctx.set(dut.reload, clock // CYCLE_CLOCKS == 1)     # asked during cycle 1
+            seen.append((ctx.get(dut.bit), ctx.get(dut.word), ctx.get(dut.first),
+                         ctx.get(dut.last), ctx.get(dut.servo), ctx.get(dut.channel),
+                         ctx.get(dut.cycle_last), ctx.get(dut.load)))
+            await ctx.tick()
+
+    simulate(dut, bench)
+    for clock, (bit, word, first, last, servo, channel, cycle_last, load) in enumerate(seen):
+        k, t = divmod(clock, CYCLE_CLOCKS)
+        assert (bit, word) == (t % 20, t // 20)
+        assert (first, last) == (bit == 0, bit == 19)
+        assert servo == (word >= INTEGRATORS) and channel == (word < 15)
+        assert cycle_last == (t == CYCLE_CLOCKS - 1)
+        assert load == (k in (0, 2)), clock        # power-up; reload sampled at cycle 1's end
+
+
+# --- shift memories ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("length", [60, 300, 960])
+def test_shift_memory_is_a_delay_line(length):
+    """A bit entering at the tail leaves at the head exactly ``length`` shifts later; a held
+    clock (shift low) moves nothing; the tail shows the last 20 bits in; peek shows word k."""
+    dut = ShiftMemory(length)
+    pattern = [(i * 7919 >> 3) & 1 for i in range(2 * length)]
+
+    async def bench(ctx):
+        out = []
+        for i, b in enumerate(pattern):
+            ctx.set(dut.din, b)
+            out.append(ctx.get(dut.dout))
+            if i == length + 5:                      # one held clock: nothing moves
+                ctx.set(dut.shift, 0)
+                await ctx.tick()
+                assert ctx.get(dut.dout) == out[-1]
+                ctx.set(dut.shift, 1)
+            await ctx.tick()
+        assert out[length:] == pattern[:length]
+        tail = sum(b << i for i, b in enumerate(pattern[-20:]))
+        assert ctx.get(dut.tail) == tail
+        ctx.set(dut.peek_en, 1)
+        for k in range(length // 20):
+            ctx.set(dut.peek_addr, k)
+            want = pattern[length + 20 * k:length + 20 * k + 20]
+            assert ctx.get(dut.peek) == sum(b << i for i, b in enumerate(want))
+
+    simulate(dut, bench)
+
+
+def test_data_memories_are_shift_registers_not_memories():
+    """The elaborated DDA has no addressable memory for Y, R or the whole words: its only
+    memories are the read-only ones (program, scale, y0, r0, w0), the increment memory and the
+    A/D registers, none 960 entries deep; the Y, R and whole-word memories are modules of
+    flip-flops only (a chain of registers shifting every clock)."""
+    from alpha69.rtl.dda import DDA
+    text = rtlil.convert(DDA())
+    modules = dict(re.findall(r"^module \\(\S+)\n(.*?)^end$", text, re.M | re.S))
+    mems = {(mod, name.split("$")[0], int(width), int(size))
+            for mod, body in modules.items()
+            for width, size, name in re.findall(r"memory width (\d+) size (\d+) \\(\S+)", body)}
+    assert mems == {("top.increments", "storage", 2, 64), ("top.roms", "program", 33, 48),
+                    ("top.roms", "scale", 20, 48), ("top.roms", "y0", 20, 48),
+                    ("top.roms", "r0", 20, 48), ("top.roms", "w0", 20, 15),
+                    ("top.io", "ad", 20, 15)}, mems
+    for mod in ("top.y_memory", "top.r_memory", "top.generator.whole_words"):
+        cells = set(re.findall(r"cell \\?\$(\w+)", modules[mod]))
+        assert "memory" not in modules[mod] and "mem" not in " ".join(cells), cells
+        assert "dff" in cells
+        width = sum(int(w) for w in re.findall(r"wire width (\d+) \\segment\d+\n", modules[mod]))
+        assert width == (960 if mod != "top.generator.whole_words" else 300)
+
+
+# --- arithmetic unit ---------------------------------------------------------------------------
+
+def run_arith(y, r, q, dx, dy1, dy2, dy3, trap, servo, dx_en=True, fault=None):
+    """Stream one word time through the arithmetic unit; return (Y', R', dz, y_ov, lost)."""
+    dut = ArithmeticUnit(fault=fault)
+    out = {}
+    yu, ru, qu = unsigned(y), unsigned(r), unsigned(q)
+
+    async def bench(ctx):
+        ctx.set(dut.servo, servo)
+        for name, v in (("dx", dx), ("dy1", dy1), ("dy2", dy2), ("dy3", dy3)):
+            ctx.set(getattr(dut, name), encode_increment(v))
+        ctx.set(dut.dx_en, dx_en)
+        ctx.set(dut.trapezoidal, trap)
+        y_new = r_new = 0
+        for t in range(20):
+            ctx.set(dut.first, t == 0)
+            ctx.set(dut.last, t == 19)
+            ctx.set(dut.y_bit, yu >> t & 1)
+            ctx.set(dut.r_bit, ru >> t & 1)
+            ctx.set(dut.q_bit, qu >> t & 1)
+            ctx.set(dut.q_next, qu >> min(t + 1, 19) & 1)
+            y_new |= ctx.get(dut.y_in) << t
+            r_new |= ctx.get(dut.r_in) << t
+            if t == 19:
+                out["r"] = (signed(y_new), signed(r_new), decode_increment(ctx.get(dut.dz)),
+                            bool(ctx.get(dut.y_overflow)), bool(ctx.get(dut.lost)))
+            await ctx.tick()
+
+    simulate(dut, bench)
+    return out["r"]
+
+
+@settings(max_examples=40)
+@example(WORD_MAX, WORD_MAX, WORD_MAX, 1, 1, 1, True)
+@example(WORD_MIN, WORD_MIN, WORD_MIN, -1, -1, -1, True)
+@example(WORD_MIN, 0, WORD_MIN, -1, 1, 0, False)
+@example(5, 3, -7, 1, 1, -1, True)              # dy1 + dy2 = 0: no trapezoidal term
+@example(1000, 0, 1001, -1, 1, 1, True)         # |c| = 2 with an odd q
+@given(words, words, words, tern, tern, tern, st.booleans())
+def test_arith_integrator_is_integrator_step(y, r, q, dx, dy1, dy2, trap):
+    want = integrator_step(y, r, q, dx, dy1, dy2, trap)
+    got = run_arith(y, r, q, dx, dy1, dy2, 1, trap, servo=False)
+    assert got == (want.y, want.r, want.dz, want.y_overflow, want.lost)
+
+
+@settings(max_examples=30)
+@example(0, 0, 1, 0, 0, 0, None)
+@example(WORD_MAX, 9, WORD_MAX, 1, 1, 1, -1)
+@example(-1, 9, 1, 1, 0, 0, 0)                  # gated off by a zero dx
+@given(words, words, words, tern, tern, tern, st.one_of(st.none(), tern))
+def test_arith_servo_is_servo_step(y, r, q, dy1, dy2, dy3, dx):
+    want = servo_step(y, r, q, dx, dy1, dy2, dy3)
+    got = run_arith(y, r, q, dx or 0, dy1, dy2, dy3, True, servo=True, dx_en=dx is not None)
+    assert got == (want.y, want.r, want.dz, want.y_overflow, want.lost)
+
+
+def test_arith_fault_changes_a_subtraction():
+    good = run_arith(100, 0, 7, 0, -1, 0, 0, False, servo=False)
+    bad = run_arith(100, 0, 7, 0, -1, 0, 0, False, servo=False, fault="carry")
+    assert good[0] == 93 and bad[0] == 92
+
+
+@pytest.mark.parametrize("unit", [ArithmeticUnit, IncrementGenerator])
+def test_arithmetic_has_no_multibit_adder(unit):
+    """Only one-bit logic, multiplexers and flip-flops in the arithmetic unit and the increment
+    generator: no $add/$sub/$lt... cells (the serial adder cells are all the arithmetic)."""
+    text = rtlil.convert(unit())
+    cells = set(re.findall(r"cell \\?\$(\w+)", text))
+    assert cells <= {"and", "or", "xor", "not", "mux", "eq", "ne", "dff", "pmux", "reduce_or",
+                     "reduce_and", "reduce_bool", "logic_not", "logic_and", "logic_or"}, cells
+    assert not cells & {"add", "sub", "mul", "lt", "le", "gt", "ge", "shl", "shr", "sshr"}
+
+
+# --- increment generator -----------------------------------------------------------------------
+
+@settings(max_examples=25)
+@example(WORD_MAX, 1, WORD_MIN)
+@example(WORD_MIN, -1, WORD_MAX)
+@example(7, 0, 7)
+@given(words, tern, words)
+def test_generator_is_generator_step(w, pending, a):
+    """Channel 0's word time with W = w in the whole-word memory (loaded by a load cycle)."""
+    dut = IncrementGenerator()
+    got = {}
+
+    async def bench(ctx):
+        ctx.set(dut.pending, encode_increment(pending))
+        for load in (1, 0):                       # one load word time, then a computing one
+            ctx.set(dut.load, load)
+            ctx.set(dut.channel, 1)
+            for t in range(300):                  # 15 channel word times: back to channel 0
+                word_t = t % 20
+                ctx.set(dut.first, word_t == 0)
+                ctx.set(dut.last, word_t == 19)
+                ctx.set(dut.w0_bit, unsigned(w) >> word_t & 1)
+                ctx.set(dut.a_bit, unsigned(a) >> word_t & 1)
+                if not load and t == 19:
+                    got["inc"] = decode_increment(ctx.get(dut.channel_dz))
+                await ctx.tick()
+                if not load and t == 19:
+                    got["w"] = signed(ctx.get(dut.w_tail))
+
+    simulate(dut, bench)
+    assert (got["w"], got["inc"]) == generator_step(w, pending, a)
+
+
+# --- increment memory --------------------------------------------------------------------------
+
+def test_increment_memory_reads_negates_gates_and_writes_at_word_end():
+    dut = IncrementMemory()
+
+    async def bench(ctx):
+        async def write(unit, dz, channel_dz=0, clear=0):
+            ctx.set(dut.unit, unit)
+            ctx.set(dut.dz, encode_increment(dz))
+            ctx.set(dut.channel_dz, encode_increment(channel_dz))
+            ctx.set(dut.channel, unit < 15)
+            ctx.set(dut.clear, clear)
+            ctx.set(dut.write, 1)
+            await ctx.tick()
+            ctx.set(dut.write, 0)
+
+        await write(5, -1, channel_dz=1)          # unit 5 and channel 5 (address 53)
+        await write(40, 1)
+        prog = encode_program_word((5, True), [(53, False), (DT_ADDR, True), (40, False)])
+        ctx.set(dut.program, prog)
+        assert [decode_increment(ctx.get(getattr(dut, f))) for f in
+                ("dx", "dy1", "dy2", "dy3")] == [1, 1, -1, 1]
+        assert ctx.get(dut.dx_en)
+        ctx.set(dut.program, encode_program_word(None, [None, (5, False)]))
+        assert [decode_increment(ctx.get(getattr(dut, f))) for f in
+                ("dx", "dy1", "dy2", "dy3")] == [0, 0, -1, 0]
+        assert not ctx.get(dut.dx_en)
+        ctx.set(dut.unit, 5)
+        assert decode_increment(ctx.get(dut.channel_data)) == 1
+        await write(5, -1, channel_dz=-1, clear=1)   # a load cycle stores zeros
+        for a, v in ((5, 0), (53, 0), (40, 1), (DT_ADDR, 1)):
+            ctx.set(dut.peek_addr, a)
+            assert decode_increment(ctx.get(dut.peek_data)) == v
+
+    simulate(dut, bench)
+
+
+# --- the whole machine -------------------------------------------------------------------------
+
+def busy_program() -> DDAProgram:
+    """Every unit wired: a chain of integrators on dt and each other, servos summing them."""
+    p = DDAProgram()
+    for u in range(UNITS):
+        src = [(u - 1) % UNITS, (u + 7) % UNITS, 48 + u % 15, DT_ADDR]
+        if u < INTEGRATORS:
+            p.program[u] = encode_program_word((src[3], u % 3 == 0), [(src[0], False),
+                                                                     (src[2], u % 2 == 1)],
+                                               u % 2 == 0)
+        else:
+            p.program[u] = encode_program_word((src[1], False) if u % 2 else None,
+                                               [(src[0], True), (src[2], False), (src[3], False)])
+        p.scale[u] = (u * 997 + 13) % 4001 - 2000
+        p.y0[u] = (u * 7919) % 20001 - 10000
+        p.r0[u] = 0 if u >= INTEGRATORS else (u * 104729) % 200001 - 100000
+    p.w0 = [c * 11 - 70 for c in range(15)]
+    p.da_map = [0, 5, 17, 31, 32, 40, 47, 3]
+    return p
+
+
+@pytest.fixture(scope="module")
+def dda_verilator():
+    from alpha69.sim.engines.dda_verilator import build
+    build()
+    return get_engine("verilator", machine="dda")
+
+
+def test_cycle_is_960_clocks_and_check_port_timing():
+    """In the Amaranth simulator: the check port shows unit u's record on the clock after the
+    word's last bit (clock 960k + 20u + 20), for exactly one clock; word 0 starts again at clock
+    960; the power-up load cycle ends there."""
+    from alpha69.rtl.dda import DDA
+    dut = DDA()
+    valid_at, load_at, word0_at = [], [], []
+
+    async def bench(ctx):
+        ctx.set(dut.run, 1)
+        for clock in range(2 * CYCLE_CLOCKS + 1):
+            if ctx.get(dut.check.valid):
+                valid_at.append((clock, ctx.get(dut.check.unit), ctx.get(dut.check.load)))
+            if ctx.get(dut.word_count) == 0 and ctx.get(dut.bit_count) == 0:
+                word0_at.append(clock)
+            await ctx.tick()
+
+    simulate(dut, bench)
+    assert word0_at == [0, CYCLE_CLOCKS, 2 * CYCLE_CLOCKS]
+    assert [c for c, _, _ in valid_at] == [20 * (k + 1) for k in range(2 * UNITS)]
+    assert [u for _, u, _ in valid_at] == list(range(UNITS)) * 2
+    assert [ld for _, _, ld in valid_at] == [1] * UNITS + [0] * UNITS
+    del load_at
+
+
+@pytest.mark.parametrize("engine", ["amaranth", "verilator"])
+def test_engines_run_960_clocks_per_cycle(engine, request):
+    if engine == "verilator":
+        request.getfixturevalue("dda_verilator")
+    cycles = 1 if engine == "amaranth" else 25
+    r = get_engine(engine, machine="dda").run(busy_program(), cycles=cycles, ad=[(5, 3, 40)])
+    assert r.state["clock"] == (cycles + 1) * CYCLE_CLOCKS == r.state["cycle"] * CYCLE_CLOCKS
+    assert len(r.records) == (cycles + 1) * UNITS and len(r.da) == cycles + 1
+    assert [(x.cycle, x.unit) for x in r.records] == [(k, u) for k in range(cycles + 1)
+                                                     for u in range(UNITS)]
+    want = get_engine("golden", machine="dda").run(busy_program(), cycles=cycles,
+                                                    ad=[(5, 3, 40)])
+    assert r.records == want.records and r.state == want.state and r.da == want.da
+
+
+def vcd_clock(path):
+    """(timescale in seconds, the times of clk's rising edges, variable names) of a VCD, read
+    with pyvcd's tokenizer (which also proves the file parses)."""
+    from vcd.reader import TokenKind, tokenize
+    scale, clk_id, rises, now, names = None, None, [], 0, []
+    units = {"s": 1, "ms": 1e-3, "us": 1e-6, "ns": 1e-9, "ps": 1e-12, "fs": 1e-15}
+    with open(path, "rb") as f:
+        for tok in tokenize(f):
+            if tok.kind is TokenKind.TIMESCALE:
+                scale = tok.timescale.magnitude.value * units[tok.timescale.unit.value]
+            elif tok.kind is TokenKind.VAR:
+                names.append(tok.var.reference)
+                if tok.var.reference == "clk" and clk_id is None:
+                    clk_id = tok.var.id_code
+            elif tok.kind is TokenKind.CHANGE_TIME:
+                now = tok.time_change
+            elif tok.kind is TokenKind.CHANGE_SCALAR and tok.scalar_change.id_code == clk_id:
+                if tok.scalar_change.value == "1":
+                    rises.append(now)
+    return scale, rises, names
+
+
+def test_verilator_vcd_is_labelled_200ns_per_clock(dda_verilator, tmp_path):
+    path = tmp_path / "dda.vcd"
+    get_engine("verilator", machine="dda", trace_build=True).run(
+        busy_program(), cycles=0, vcd=str(path), vcd_window=(0, 100))
+    scale, rises, names = vcd_clock(path)
+    assert scale == 1e-9 and len(rises) > 50
+    assert {b - a for a, b in zip(rises, rises[1:])} == {200}
+    assert "word_count" in names and not any(n.startswith("$") for n in names)
+
+
+def test_amaranth_vcd_parses_and_has_200ns_clock(tmp_path):
+    path = tmp_path / "dda.vcd"
+    get_engine("amaranth", machine="dda").run(busy_program(), cycles=0, vcd=str(path))
+    scale, rises, names = vcd_clock(path)
+    periods = {round((b - a) * scale * 1e9, 6) for a, b in zip(rises, rises[1:])}
+    assert periods == {200.0} and len(rises) >= CYCLE_CLOCKS
+    assert "word_count" in names and not any(n.startswith("$") for n in names)
+
+
+def test_verilog_export_and_cli(tmp_path, capsys):
+    from alpha69.sim import rtl_commands
+    parser = argparse.ArgumentParser()
+    rtl_commands.register(parser.add_subparsers())
+    args = parser.parse_args(["verilog", "--machine", "dda", "-o", str(tmp_path)])
+    assert args.func(args) == 0
+    text = (tmp_path / "dda.v").read_text()
+    assert re.search(r"^module top\(", text, re.M)
+    for port in ("check__valid", "check__y", "da_data", "run", "reload", "load_data"):
+        assert port in text
