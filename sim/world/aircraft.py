@@ -95,6 +95,16 @@ class Aircraft:
                             f"{sorted(self.flight_conditions)})", file=self.path) from None
 
 
+def _finite_number(v) -> bool:
+    """An int or float a double holds, not inf or nan (TOML allows all three, and 10**400)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
+
+
 class _Reader:
     """Typed access to a TOML table with errors naming the file and the dotted key."""
 
@@ -110,15 +120,15 @@ class _Reader:
                 return float(default)
             raise self._err(key, "missing")
         v = self.t[key]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise self._err(key, f"expected a number, got {v!r}")
+        if not _finite_number(v):
+            from alpha69.files import clip
+            raise self._err(key, f"expected a finite number, got {clip(repr(v))}")
         return float(v)
 
     def nums(self, key: str, n: int | None = None) -> tuple[float, ...]:
         v = self.t.get(key)
-        if not isinstance(v, list) or not v or not all(
-                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-            raise self._err(key, "expected a non-empty list of numbers")
+        if not isinstance(v, list) or not v or not all(_finite_number(x) for x in v):
+            raise self._err(key, "expected a non-empty list of finite numbers")
         if n is not None and len(v) != n:
             raise self._err(key, f"expected {n} numbers, got {len(v)}")
         return tuple(float(x) for x in v)
