@@ -109,11 +109,8 @@ def open_model(model: str, dt: float = DT):
                 raise UserError(f"JSBSim aircraft file '{model}' not found")
             fdm = jsbsim.FGFDMExec(None)
             fdm.set_debug_level(0)
-            ok = fdm.load_model_with_paths(p.stem, str(p.parent.parent.resolve()),
-                                           str(p.parent.resolve()), str(p.parent.resolve()),
-                                           False) if p.parent.name == p.stem else \
-                fdm.load_model_with_paths(p.stem, str(p.parent.resolve()), str(p.parent.resolve()),
-                                          str(p.parent.resolve()), False)
+            d = str(p.parent.resolve())
+            ok = fdm.load_model_with_paths(p.stem, d, d, d, False)
         else:
             root = Path(jsbsim.get_default_root_dir()) / "aircraft"
             if not (root / model / f"{model}.xml").is_file():
