@@ -5,7 +5,10 @@ a Verilator build from nothing in a temporary folder).
 - simulated clocks per second and multiple of real time (2 MHz) for the golden model, Verilator
   (trace records on and off) and Amaranth's simulator, on a firmware-like loop of multiplies, adds,
   loads and stores with a divide now and then (the alpha program's mix, report 4.3);
-- Verilog export time and Verilator build time, cold and cached.
+- Verilog export time and Verilator build time, cold and cached;
+- the DDA (report Section V.3): Verilator clocks per second and multiple of real time (5 MHz) on
+  a busy patch (all 48 units wired), unit records on and off and with a VCD trace; the golden
+  model and Amaranth's simulator (``--only dda`` or ``--only wnc`` for one machine).
 """
 
 from __future__ import annotations
@@ -50,6 +53,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--cold", action="store_true", help="also time a Verilator build from nothing")
+    ap.add_argument("--only", choices=("wnc", "dda"), help="one machine's figures only")
     args = ap.parse_args(argv)
     from alpha69.sim.engines import get_engine
     from alpha69.sim.engines import wnc_verilator as verilator
@@ -59,6 +63,11 @@ def main(argv=None) -> int:
     def row(name, value, unit=""):
         rows.append((name, value, unit))
         print(f"{name:48s} {value:>14} {unit}", flush=True)
+
+    if args.only == "dda":
+        dda_section(row, args.quick)
+        print(f"(one core; {os.cpu_count()} cores on this machine)")
+        return 0
 
     # Verilog export: a fresh interpreter (cold) and a second call in the same process
     code = ("import time; t=time.perf_counter(); from alpha69.rtl.export import verilog_text; "
@@ -96,8 +105,68 @@ def main(argv=None) -> int:
     cps = speed(get_engine("amaranth"), 4000 if args.quick else 20000, False, repeat=1)
     row("Amaranth simulator (k clocks/s)", f"{cps / 1e3:.1f}",
         f"= 1/{CLOCK_HZ / cps:.0f} of real time")
+    if args.only is None:
+        dda_section(row, args.quick)
     print(f"(one core; {os.cpu_count()} cores on this machine)")
     return 0
+
+
+def busy_patch():
+    """A DDA program with all 48 units wired (integrators on dt, on each other and on A/D
+    channels, half of them trapezoidal; servos summing three inputs, some gated by dx)."""
+    from alpha69.isa.dda.tables import (DT_ADDR, INTEGRATORS, UNITS, DDAProgram,
+                                        encode_program_word)
+    p = DDAProgram()
+    for u in range(UNITS):
+        prev, ahead, ad = (u - 1) % UNITS, (u + 7) % UNITS, 48 + u % 15
+        if u < INTEGRATORS:
+            p.program[u] = encode_program_word((DT_ADDR, u % 3 == 0),
+                                               [(prev, False), (ad, u % 2 == 1)], u % 2 == 0)
+            p.r0[u] = (u * 104729) % 200001 - 100000
+        else:
+            p.program[u] = encode_program_word((ahead, False) if u % 2 else None,
+                                               [(prev, True), (ad, False), (DT_ADDR, False)])
+        p.scale[u] = (u * 997 + 13) % 4001 - 2000
+        p.y0[u] = (u * 7919) % 20001 - 10000
+    p.w0 = [c * 11 - 70 for c in range(15)]
+    p.da_map = [0, 5, 17, 31, 32, 40, 47, 3]
+    return p
+
+
+def dda_section(row, quick: bool) -> None:
+    """The DDA's figures (report Section V.3: 5 MHz, 960 clocks a cycle)."""
+    from alpha69.isa.dda.tables import CLOCK_HZ as DDA_HZ, CYCLE_CLOCKS
+    from alpha69.sim.engines import get_engine
+    from alpha69.sim.engines import dda_verilator
+    program = busy_patch()
+    ramp = [(k * CYCLE_CLOCKS, k % 15, (k // 15) % 200 - 100) for k in range(2000)]
+    row("DDA Verilator build or cache lookup (s)", f"{timed(dda_verilator.build):.2f}")
+    cycles = 2000 if quick else 20000
+    vl = get_engine("verilator", machine="dda")
+    vl.run(program, cycles=1)                       # load the library
+    for records in (False, True):
+        cps = max(vl.run(program, cycles=cycles, ad=ramp, records=records).clocks_per_second
+                  for _ in range(3))
+        label = "with unit records" if records else "no records"
+        row(f"DDA Verilator, {label} (M clocks/s)", f"{cps / 1e6:.1f}",
+            f"= {cps / DDA_HZ:.1f} x real time")
+    traced = get_engine("verilator", machine="dda", trace_build=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        n = 200 if quick else 1000
+        vcd = os.path.join(tmp, "dda.vcd")
+        cps = traced.run(program, cycles=n, records=False, vcd=vcd).clocks_per_second
+        size = os.path.getsize(vcd) / 1e6
+    row("DDA Verilator, writing VCD (M clocks/s)", f"{cps / 1e6:.2f}",
+        f"= {cps / DDA_HZ:.2f} x real time, {size / ((n + 1) * CYCLE_CLOCKS) * 1e6:.0f} MB "
+        "per M clocks")
+    cps = get_engine("golden", machine="dda").run(program, cycles=cycles // 20,
+                                                   ad=ramp).clocks_per_second
+    row("DDA golden model (M clocks/s)", f"{cps / 1e6:.3f}",
+        f"= 1/{DDA_HZ / cps:.0f} of real time")
+    cps = get_engine("amaranth", machine="dda").run(program, cycles=2 if quick else 5,
+                                                     records=False).clocks_per_second
+    row("DDA Amaranth simulator (k clocks/s)", f"{cps / 1e3:.1f}",
+        f"= 1/{DDA_HZ / cps:.0f} of real time")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import functools
+import gc
 import time
 from pathlib import Path
 
@@ -76,7 +77,7 @@ def _records(recs, n: int) -> list[UnitRecord]:
             [_CODES[c] for c in arr["dz"].tolist()], (flags & 1).astype(bool).tolist(),
             (flags & 2).astype(bool).tolist(), sign(arr["w"]),
             [_CODES[c] for c in arr["ch_dz"].tolist()], (flags & 4).astype(bool).tolist())
-    return [UnitRecord(*row) for row in zip(*cols)]
+    return list(map(UnitRecord._make, zip(*cols)))
 
 
 class DDAVerilatorEngine:
@@ -114,14 +115,20 @@ class DDAVerilatorEngine:
             out, da = [], []
             t0 = time.perf_counter()
             done = 0
-            while done < n:
-                k = min(chunk, n - done)
-                lib.dda_run(h, k, int(bool(records)), recs, da_buf)
-                if records:
-                    out.extend(_records(recs, k * UNITS))
-                flat = [signed(v) for v in da_buf[:k * DA_CHANNELS]]
-                da.extend(flat[i:i + DA_CHANNELS] for i in range(0, len(flat), DA_CHANNELS))
-                done += k
+            gc_was = gc.isenabled()
+            gc.disable()              # many small records: the collector would rescan the heap
+            try:
+                while done < n:
+                    k = min(chunk, n - done)
+                    lib.dda_run(h, k, int(bool(records)), recs, da_buf)
+                    if records:
+                        out.extend(_records(recs, k * UNITS))
+                    flat = [signed(v) for v in da_buf[:k * DA_CHANNELS]]
+                    da.extend(flat[i:i + DA_CHANNELS] for i in range(0, len(flat), DA_CHANNELS))
+                    done += k
+            finally:
+                if gc_was:
+                    gc.enable()
             dt = time.perf_counter() - t0
             clock = ctypes.c_uint64()
             y, r = (ctypes.c_uint32 * UNITS)(), (ctypes.c_uint32 * UNITS)()

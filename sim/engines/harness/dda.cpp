@@ -126,7 +126,8 @@ void *dda_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to) {
         h->ctx.timeunit(-9);
         h->ctx.timeprecision(-9);
         h->vcd = new VerilatedVcdC;
-        h->top->trace(h->vcd, 99);
+        h->top->trace(h->vcd, 99);      // everything, the shift-register segments too: about
+                                        // 4 GB per million clocks, so trace a window
         h->vcd->open(vcd_path);
         h->vcd_from = vcd_from; h->vcd_to = vcd_to;
     }
