@@ -204,8 +204,9 @@ def _read(fh, file: str, progress, warn) -> FlightRecord:
         raise UserError("empty trace: no data rows", file=file, line=header_line)
     table = np.frombuffer(flat, dtype=float).reshape(len(line_nos), ncol)
     data: dict[str, np.ndarray] = {}
-    for j, name in enumerate(names):
-        data[name] = table[:, j] / CHANNELS[name].csv_scale
+    with np.errstate(over="ignore"):      # 1e308 g is inf ft/s^2: out of range, below
+        for j, name in enumerate(names):
+            data[name] = table[:, j] / CHANNELS[name].csv_scale
     _check_values(data, table, names, line_nos, file)
     record = FlightRecord(data, meta)
     for message in plausibility(record):
