@@ -1,0 +1,146 @@
+"""JSBSim as the world (issue 13, docs/jsbsim.md): trim, signs and units, the Appendix
+cross-check of our 6-DOF, extraction, the CLI's one-line failures. Needs the `jsbsim` extra
+(`make test` installs it)."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+jsbsim = pytest.importorskip("jsbsim", reason="the jsbsim extra: pip install 'alpha69[jsbsim]'")
+
+from alpha69.cli import main  # noqa: E402
+from alpha69.errors import UserError  # noqa: E402
+from alpha69.sim.world import jsbsim_fly as jf  # noqa: E402
+from alpha69.sim.world.channels import G  # noqa: E402
+
+DEG = math.pi / 180
+
+
+@pytest.fixture(scope="module")
+def f16_level():
+    return jf.fly_jsbsim("f16", 20000.0, 0.7, "steady", seconds=2.0)
+
+
+def test_trimmed_level_signs_and_units(f16_level):
+    r = f16_level
+    # Az is the body-z specific force: -1 g in level flight (channels.py, eq. 1-6); JSBSim's
+    # round rotating Earth makes it 0.3-0.5 % less than our flat Earth's g
+    assert r["az"] == pytest.approx(-G * np.cos(r["theta"]), rel=0.006)
+    assert np.all(r["az"] < -0.99 * G)
+    # level flight: theta = alpha, hdot = 0, wings level
+    assert np.max(np.abs(r["theta"] - r["alpha"])) < 0.02 * DEG
+    assert np.max(np.abs(r["hdot"])) < 1.0
+    assert np.max(np.abs(r["phi"])) < 0.01 * DEG
+    assert 0 < r["alpha"][0] < 5 * DEG
+    # units: ft/s, slug/ft^3, lb/ft^2, Mach; qbar = rho V^2 / 2
+    assert r["mach"][0] == pytest.approx(0.7, abs=1e-3)
+    assert r["qbar"] == pytest.approx(0.5 * r["rho"] * r["vt"] ** 2, rel=1e-3)
+    assert 0.001 < r["rho"][0] < 0.0014            # 20,000 ft
+    # Ax = g sin(theta) - drag + thrust balance: small and of the attitude's sign
+    assert r["ax"][0] == pytest.approx(G * math.sin(r["theta"][0]), abs=0.02 * G)
+    # throttle normalised to 0..1 (the F-16's afterburner range is 1..2 in JSBSim)
+    assert 0 < r["throttle"][0] < 0.6
+    assert r.meta["trim"]["throttle"] > 0
+
+
+def test_pullup_signs():
+    r = jf.fly_jsbsim("F4N", 10000.0, 0.7, "pullup", seconds=4.0)
+    k = int(np.argmax(-r["az"]))
+    assert -r["az"][k] / G > 3.0                    # pulling g: Az strongly negative
+    assert r["alpha"][k] > r["alpha"][0] + 3 * DEG  # ... at a larger alpha
+    assert np.max(r["q"]) > 5 * DEG                 # nose-up pitch rate positive
+    assert r["de"][k] < r["de"][0]                  # trailing edge up (negative) to pull
+
+
+def test_unknown_model_trim_failure_envelope():
+    with pytest.raises(UserError, match="unknown JSBSim model 'nosuch'"):
+        jf.open_model("nosuch")
+    with pytest.raises(UserError, match="no level-flight trim"):
+        jf.trim("f16", 1000.0, 3.5)
+    with pytest.raises(UserError, match="outside"):
+        jf.trim("f16", 200000.0, 0.5)
+
+
+def test_envelope_check_is_one_line():
+    row = dict(t=1.0, alpha=40 * DEG, az=-G, vt=500.0, h=1000.0)
+    with pytest.raises(UserError, match="left the flight envelope at t = 1.00 s"):
+        jf._check_envelope(row, "x")
+
+
+def test_cli_failures_one_line(tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    assert main(["jsbsim-fly", "nosuch", "--mach", "0.8", "-o", str(out)]) == 1
+    assert main(["jsbsim-fly", "f16", "--fc", "10", "-o", str(out)]) == 1   # Mach 0.15 at SL
+    assert main(["jsbsim-fly", "f16", "-o", str(out)]) == 1                 # no condition
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 3 and all(line.startswith("alpha69: error:") for line in err)
+    assert not out.exists()
+
+
+def test_cli_writes_trace(tmp_path):
+    from alpha69.sim.world.trace import read_trace
+    out = tmp_path / "f15.csv"
+    assert main(["jsbsim-fly", "f15", "--altitude", "15000", "--mach", "0.8", "--maneuver",
+                 "doublet", "--seconds", "3", "-o", str(out)]) == 0
+    rec = read_trace(out)
+    assert len(rec) == 151                           # 50 Hz A/D samples over 3 s
+    assert rec.meta["jsbsim_model"] == "f15"
+    assert rec["az"][0] == pytest.approx(-G, rel=0.01)
+
+
+def test_without_jsbsim_one_line():
+    code = ("import sys; sys.modules['jsbsim'] = None\n"
+            "from alpha69.cli import main\n"
+            "sys.exit(main(['jsbsim-fly', 'f16', '--mach', '0.8', '-o', 'x.csv']))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 1
+    lines = p.stderr.strip().splitlines()
+    assert lines == ["alpha69: error: " + jf.HINT]
+
+
+# --- the Appendix aircraft on JSBSim vs our 6-DOF (docs/jsbsim.md, "Cross-check") ------------
+
+# stated tolerances: max |JSBSim - ours| over the flight
+TOLERANCE = dict(alpha=0.1 * DEG, q=2.0 * DEG, theta=0.25 * DEG, az=0.1 * G, vt=3.0)
+
+
+@pytest.mark.parametrize("fc,maneuver", [(3, "pullup"), (1, "bank-sideslip"), (11, "doublet")])
+def test_appendix_crosscheck(fc, maneuver):
+    from alpha69.sim.world.jsbsim_appendix import crosscheck
+    r = crosscheck(fc, maneuver, seconds=8.0)
+    for k, tol in TOLERANCE.items():
+        assert r["max_diff"][k] < tol, (k, r["max_diff"][k])
+    # and the flight did something: the comparison is not of two level flights
+    assert np.ptp(r["ours"]["alpha"]) > 0.5 * DEG
+
+
+def test_appendix_xml_is_generated_from_the_toml(tmp_path):
+    from alpha69.sim.world.aircraft import default_aircraft
+    from alpha69.sim.world.jsbsim_appendix import write_appendix_xml
+    p = write_appendix_xml(tmp_path, 3)
+    text = p.read_text()
+    ac = default_aircraft()
+    assert f"<wingarea unit=\"FT2\">{ac.S}</wingarea>" in text
+    assert f"{ac.fc(3).d['C_m_q']:.10g}" in text
+    fdm = jf.open_model(str(p))
+    assert fdm["metrics/Sw-sqft"] == pytest.approx(ac.S)
+
+
+# --- extraction -------------------------------------------------------------------------------
+
+def test_extract_f4n(tmp_path):
+    from alpha69.sim.world.aero import AeroModel
+    from alpha69.sim.world.aircraft import load_aircraft
+    out = tmp_path / "F4N.toml"
+    assert main(["jsbsim-aircraft", "F4N", "-o", str(out)]) == 0
+    ac = load_aircraft(out)
+    assert ac.S == 530 and ac.W == pytest.approx(41000)
+    am = AeroModel(ac)
+    # the table reproduces JSBSim's own body-z force at a trim: C_z + C_z_de de = -W/(qS) cos a
+    fc = ac.fc(2)
+    cz = am.cz(fc.alpha0, fc.mach, fc.de0)
+    assert cz * fc.q * ac.S == pytest.approx(-ac.W * math.cos(fc.alpha0), rel=0.03)
+    assert am.dcz_dalpha(2 * DEG, 0.6) < -2.0      # lift slope per rad, Z down: negative
