@@ -17,9 +17,10 @@ __all__ = ["MANEUVER_NAMES", "TURBULENCE_NAMES", "FLIGHT_CONDITIONS", "ENGINES",
 MANEUVER_NAMES = ("steady", "doublet", "gentle", "pullup", "pushover", "bank-sideslip")
 TURBULENCE_NAMES = ("none", "slight", "moderate", "heavy", "very-heavy")
 FLIGHT_CONDITIONS = (1, 3, 7, 8, 10, 11)          # Table IV
-ENGINES = ("verilator", "amaranth", "golden")
+ENGINES = ("verilator", "amaranth", "golden", "gates")
 ENGINE_HELP = ("machine that runs the program: verilator (the RTL compiled, fast), amaranth "
-               "(the RTL in Amaranth's simulator, slow), golden (the Python reference model)")
+               "(the RTL in Amaranth's simulator, slow), golden (the Python reference model), "
+               "gates (the TTL gate netlist of alpha69 gates, compiled)")
 MAX_SECONDS = 3600.0
 
 

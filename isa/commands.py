@@ -12,7 +12,7 @@ from alpha69.errors import UserError
 from . import fixed
 from .tables import FRAME_CLOCKS, INDEX_ADDR, SCRATCH_WORDS
 
-ENGINES = ("golden", "amaranth", "verilator")
+ENGINES = ("golden", "amaranth", "verilator", "gates")
 
 
 def register(sub) -> None:
@@ -102,6 +102,14 @@ def _run(engine: str, rom, scratch, limits: dict, vcd: str | None):
         try:
             with progress("Verilator build") as bar:
                 build(trace=vcd is not None, progress=bar.line)
+        except RuntimeError as exc:
+            raise UserError(str(exc)) from None
+    if engine == "gates":                  # synthesis and build, each cached, take a while too
+        from alpha69.progress import progress
+        from alpha69.sim.engines.gates import gates_library
+        try:
+            with progress("gate-level build") as bar:
+                gates_library("wnc", trace=vcd is not None, progress=bar.line)
         except RuntimeError as exc:
             raise UserError(str(exc)) from None
     result = get_engine(engine).run(rom, scratch, vcd=vcd, **limits)

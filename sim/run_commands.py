@@ -209,6 +209,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.engine == "verilator":             # the first build takes a while: say so
             from alpha69.sim.engines.wnc_verilator import build as verilator_build
             _build_engine(lambda: verilator_build(trace=bool(args.vcd), progress=bar.line))
+        if args.engine == "gates":                 # synthesis and build (each cached)
+            from alpha69.sim.engines.gates import gates_library
+            _build_engine(lambda: gates_library("wnc", trace=bool(args.vcd), progress=bar.line))
         specs = _segments(args, bar)
         bar.set(0)
         bar.total(len(specs) * 2)

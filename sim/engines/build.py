@@ -50,6 +50,9 @@ BUILD_ROOT = _build_root()
 FLAGS = ["--cc", "--top-module", "top", "-j", "2", "-O3", "--x-assign", "fast",
          "--x-initial", "fast", "--noassert", "-Wno-fatal", "-Wno-lint", "-Wno-style"]
 MAKEFLAGS = "OPT_FAST=-O3 OPT_GLOBAL=-O3"
+# a netlist is split into several C++ files, which need the precompiled-header include flag that
+# the PyPI package's verilated.mk leaves empty
+SPLIT_MAKEFLAGS = " CFG_CXXFLAGS_PCH_I=-include"
 CFLAGS = "-fPIC -O3 -march=native -fno-semantic-interposition"
 LDFLAGS = "-shared -Wl,-Bsymbolic"
 
@@ -102,27 +105,33 @@ def _harness_sources(machine: str) -> list[Path]:
 
 
 def build(machine: str = "wnc", *, trace: bool = False, fault: str | None = None,
-          verbose: bool = False, fast_path: bool = True, progress=None) -> Path:
+          verbose: bool = False, fast_path: bool = True, progress=None,
+          source: str | None = None, tag: str = "", defines: tuple[str, ...] = ()) -> Path:
     """Build (or find in the cache) the shared library of ``machine``; return its path.
 
     ``trace``: the variant that can write VCD. ``fault``: a test-only RTL variant.
     ``fast_path=False`` forces the public-API evaluation (what an unknown Verilator gets).
-    ``progress``: a callable given one line per build step (a build takes seconds)."""
+    ``progress``: a callable given one line per build step (a build takes seconds).
+    ``source``: Verilog to compile instead of the exported RTL (the gate-level netlist of
+    ``rtl.synth``, same top module and ports); ``tag`` names its cache entries
+    (``wnc-gates-<hash>``); ``defines``: extra harness macros (``WNC_FAULTS``)."""
     from alpha69.rtl.export import verilog_text
     if machine not in MACHINES:
         raise ValueError(f"unknown machine {machine!r}; choose one of {', '.join(MACHINES)}")
     cmd = verilator_command()
-    text = verilog_text(machine, fault)
+    text = verilog_text(machine, fault) if source is None else source
     macro = machine.upper()
     flags = FLAGS + (["--trace"] if trace else [])
-    cflags = CFLAGS + (f" -D{macro}_TRACE" if trace else "")
+    cflags = CFLAGS + (f" -D{macro}_TRACE" if trace else "") + "".join(
+        f" -D{d}" for d in defines)
+    makeflags = MAKEFLAGS + (SPLIT_MAKEFLAGS if source is not None else "")
     sources = _harness_sources(machine)
     h = hashlib.sha256()
-    for part in [machine, text, " ".join(flags), MAKEFLAGS, cflags, LDFLAGS, str(fast_path),
+    for part in [machine, text, " ".join(flags), makeflags, cflags, LDFLAGS, str(fast_path),
                  _verilator_version(cmd), _cpu()] + [p.read_text() for p in sources]:
         h.update(part.encode())
         h.update(b"\0")
-    final = BUILD_ROOT / f"{machine}-{h.hexdigest()[:16]}"
+    final = BUILD_ROOT / f"{machine}{'-' + tag if tag else ''}-{h.hexdigest()[:16]}"
     lib = final / f"lib{machine}.so"
     if lib.exists():
         return lib
@@ -142,7 +151,7 @@ def build(machine: str = "wnc", *, trace: bool = False, fault: str | None = None
         say(f"compiling the {machine.upper()} model and harness"
             + ("" if fast else " (public-API evaluation)"))
         harness_cpp = HARNESS / f"{machine}.cpp"
-        _run([cmd, f"{machine}.v", *flags, "--build", "-MAKEFLAGS", MAKEFLAGS,
+        _run([cmd, f"{machine}.v", *flags, "--build", "-MAKEFLAGS", makeflags,
               "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
               "-CFLAGS", f"{cflags} -I{HARNESS}", "-o", f"lib{machine}.so", "--Mdir", "obj"],
              work, verbose)

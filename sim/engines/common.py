@@ -26,7 +26,7 @@ from alpha69.isa.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
 __all__ = ["RunResult", "get_engine", "ENGINES", "GoldenEngine", "stop_clock", "check_image",
            "format_program", "first_difference", "busy_frames", "busy_from_trace"]
 
-ENGINES = ("golden", "amaranth", "verilator")
+ENGINES = ("golden", "amaranth", "verilator", "gates")
 
 
 @dataclass
@@ -114,8 +114,8 @@ class GoldenEngine:
 
 
 def get_engine(name: str, machine: str = "wnc", **options):
-    """The engine ``name`` (``golden``, ``amaranth`` or ``verilator``) of ``machine`` (``wnc`` or
-    ``dda``). Options: ``fault=`` for the RTL engines (tests only); ``trace_build=True`` for a
+    """The engine ``name`` (``golden``, ``amaranth``, ``verilator`` or ``gates``: the gate netlist)
+    of ``machine`` (``wnc`` or ``dda``). Options: ``fault=`` for the RTL engines (tests only); ``trace_build=True`` for a
     Verilator build that can write VCD."""
     if name not in ENGINES:
         raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINES)}")
@@ -125,6 +125,9 @@ def get_engine(name: str, machine: str = "wnc", **options):
         if name == "amaranth":
             from .wnc_amaranth import AmaranthEngine
             return AmaranthEngine(**options)
+        if name == "gates":                 # the gate netlist (sim/engines/gates.py)
+            from .gates import GatesEngine
+            return GatesEngine(**options)
         from .wnc_verilator import VerilatorEngine
         return VerilatorEngine(**options)
     if machine == "dda":
@@ -134,6 +137,9 @@ def get_engine(name: str, machine: str = "wnc", **options):
         if name == "amaranth":
             from .dda_amaranth import DDAAmaranthEngine
             return DDAAmaranthEngine(**options)
+        if name == "gates":
+            from .gates import DDAGatesEngine
+            return DDAGatesEngine(**options)
         from .dda_verilator import DDAVerilatorEngine
         return DDAVerilatorEngine(**options)
     raise ValueError(f"unknown machine {machine!r}; choose wnc or dda")

@@ -88,12 +88,16 @@ class DDAVerilatorEngine:
         self.fault = fault
         self.trace_build = trace_build
 
+    def library(self, trace: bool = False):
+        """The shared library this engine runs (the gate-level engine builds another)."""
+        return build(trace=trace, fault=self.fault)
+
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
             vcd_window=None) -> DDARunResult:
         n = check_cycles(cycles) + CYCLE_LOADS
         image = load_image(program)
         events = schedule(ad).events
-        lib = _load(str(build(trace=bool(vcd) or self.trace_build, fault=self.fault)))
+        lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
         window = vcd_window or (0, 2**63)
         h = lib.dda_create(vcd.encode() if vcd else None, window[0], window[1])
         try:

@@ -83,12 +83,19 @@ class VerilatorEngine:
         self.fault = fault
         self.trace_build = trace_build
 
+    def library(self, trace: bool = False) -> Path:
+        """The shared library this engine runs (the gate-level engine builds another)."""
+        return build(trace=trace, fault=self.fault)
+
+    def prepare(self, lib, handle) -> None:
+        """Called after the images are loaded, before the run (the fault campaign's hook)."""
+
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
             vcd_window=None, watch_pc: int | None = None) -> RunResult:
         stop = stop_clock(clocks, frames, instructions)
         rom, scratch = check_image(rom, scratch)
-        lib = _load(str(build(trace=bool(vcd) or self.trace_build, fault=self.fault)))
+        lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
         window = vcd_window or (0, 2**63)
         raw = None
         if vcd:
@@ -106,6 +113,7 @@ class VerilatorEngine:
             readout = list(readout or [])
             lib.wnc_set_readout(h, _array(ctypes.c_uint8, readout), len(readout))
             lib.wnc_set_watch(h, -1 if watch_pc is None else int(watch_pc))
+            self.prepare(lib, h)
             recs = (Record * self.CHUNK)()
             fbuf_len = max(1, len(readout)) * 1024
             fbuf = (ctypes.c_uint16 * fbuf_len)()

@@ -204,6 +204,16 @@ int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
     return status;
 }
 
+#ifdef WNC_FAULTS
+// the fault-campaign netlist (rtl/synth/faults.py): output of cell ``site`` stuck at ``value``;
+// site 0: no fault
+void wnc_set_fault(void *p, int site, int value) {
+    Harness *h = (Harness *)p;
+    h->top->fault_site = site;
+    h->top->fault_value = value;
+}
+#endif
+
 void wnc_set_watch(void *p, int pc) { ((Harness *)p)->watch_pc = pc; }
 
 int wnc_busy(void *p, uint32_t *out, int cap) {

@@ -1,0 +1,88 @@
+"""The gate-level engine ``gates`` of both machines (the whole-number computer, report Section V.4;
+the DDA, Section V.3): the netlist that ``alpha69 gates`` writes (``rtl.synth.synthesise``, 1969
+TTL cells, memories as arrays) compiled by Verilator with the machine's own harness, through the
+one build-and-cache mechanism (``build.py``). The netlist keeps the RTL's top module and ports,
+so the engine is the Verilator engine with another library: same API, same records.
+
+``netlist_text=`` runs another netlist (tests: one gate changed must be caught); ``faults=True``
+builds the fault-campaign variant (``rtl.synth.faults``: every gate output through a fault site
+chosen at run time) and ``fault_site=(site, value)`` selects a stuck-at fault for the runs.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+from pathlib import Path
+
+from .build import build as _build
+from .wnc_verilator import VerilatorEngine
+
+__all__ = ["GatesEngine", "gates_library", "netlist_of"]
+
+
+def netlist_of(machine: str, faults: bool = False, progress=None) -> str:
+    """The netlist text ``alpha69 gates`` writes (cached synthesis), or its fault-site version."""
+    from alpha69.rtl.synth import synthesise
+    text = synthesise(machine, progress=progress).netlist_text
+    if faults:
+        from alpha69.rtl.synth.faults import fault_netlist
+        text = fault_netlist(text).text
+    return text
+
+
+def gates_library(machine: str, *, trace: bool = False, netlist_text: str | None = None,
+                  faults: bool = False, progress=None) -> Path:
+    """The Verilator library of ``machine``'s netlist (cached by build.py like the RTL's)."""
+    from alpha69.rtl.synth import simulation_source
+    text = netlist_text if netlist_text is not None else netlist_of(machine, faults, progress)
+    tag = "gates-faults" if faults else "gates"
+    if netlist_text is not None:      # a test's netlist: its own cache entries
+        tag += "-" + hashlib.sha256(netlist_text.encode()).hexdigest()[:6]
+    defines = (f"{machine.upper()}_FAULTS",) if faults else ()
+    return _build(machine, trace=trace, source=simulation_source(text), tag=tag, defines=defines,
+                  progress=progress)
+
+
+class GatesEngine(VerilatorEngine):
+    """The WNC's netlist under Verilator (``get_engine("gates")``)."""
+    name = "gates"
+
+    def __init__(self, netlist_text: str | None = None, faults: bool = False,
+                 fault_site: tuple[int, int] | None = None, trace_build: bool = False):
+        super().__init__(trace_build=trace_build)
+        self.netlist_text = netlist_text
+        self.faults = faults or fault_site is not None
+        self.fault_site = fault_site
+
+    def library(self, trace: bool = False) -> Path:
+        return gates_library("wnc", trace=trace, netlist_text=self.netlist_text,
+                             faults=self.faults)
+
+    def prepare(self, lib, handle) -> None:
+        if self.faults:
+            lib.wnc_set_fault.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+            site, value = self.fault_site or (0, 0)          # site 0: no fault
+            lib.wnc_set_fault(handle, int(site), int(value))
+
+
+def _dda_engine_class():
+    from .dda_verilator import DDAVerilatorEngine
+
+    class DDAGatesEngine(DDAVerilatorEngine):
+        """The DDA's netlist under Verilator (``get_engine("gates", "dda")``)."""
+        name = "gates"
+
+        def __init__(self, netlist_text: str | None = None, trace_build: bool = False):
+            super().__init__(trace_build=trace_build)
+            self.netlist_text = netlist_text
+
+        def library(self, trace: bool = False) -> Path:
+            return gates_library("dda", trace=trace, netlist_text=self.netlist_text)
+
+    return DDAGatesEngine
+
+
+def DDAGatesEngine(**options):
+    """The DDA's gate-level engine (the class is made on first use: the DDA engine's imports)."""
+    return _dda_engine_class()(**options)
