@@ -386,7 +386,10 @@ def describe_number(v) -> str:
             return str(v)
         if isinstance(v, int) or (hasattr(v, "dtype") and v.dtype.kind in "iu"):
             v = int(v)
-            return str(v) if abs(v) < 10 ** 15 else f"{float(v):.6g}"
+            if abs(v) < 10 ** 15:
+                return str(v)
+            digits = str(abs(v))                    # also beyond a double's range
+            return f"{'-' if v < 0 else ''}{digits[0]}.{digits[1:6]}e+{len(digits) - 1}"
         return f"{float(v):.6g}"
     except (TypeError, ValueError, OverflowError):
         return str(v)

@@ -292,11 +292,11 @@ class _Assembler:
         v = self.value(e, loc).value
         col = _col(e)
         if isinstance(v, float):
-            raise AsmError(f"{what} must be an integer, not {v!r}", file=loc.file,
+            raise AsmError(f"{what} must be an integer, not {describe_number(v)}", file=loc.file,
                            line=loc.line, column=col)
         if not lo <= v <= hi:
-            raise AsmError(f"{what} {v} out of range {lo}-{hi}", file=loc.file, line=loc.line,
-                           column=col)
+            raise AsmError(f"{what} {describe_number(v)} out of range {lo}-{hi}", file=loc.file,
+                           line=loc.line, column=col)
         return v
 
     # --- scratchpad ------------------------------------------------------------------------------
@@ -438,7 +438,7 @@ class _Assembler:
             if isinstance(v, float) and not math.isfinite(v):
                 raise self.err(st, ve, f".fix value {v!r} is not a finite number (too large "
                                        "for a double?)")
-            if abs(v) * (1 << frac) > 1 << 40:        # far out: no point printing the digits
+            if abs(v) > 1 << 40 or abs(v) * (1 << frac) > 1 << 40:   # no point in the digits
                 raise self.err(st, ve, f"{describe_number(v)} at {frac} fraction bits is far "
                                        f"outside the 16-bit two's complement range {lo}..{hi} "
                                        f"({lo / (1 << frac):g} to {hi / (1 << frac):g})")

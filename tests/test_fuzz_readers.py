@@ -78,7 +78,7 @@ def _only_user_errors(fn, *args):
     except UserError as exc:
         text = str(exc)
         assert "\n" not in text and "Traceback" not in text and "np.float64" not in text
-        assert len(text) < 600, text
+        assert len(text) < 400, text          # no pasted megabyte, no 400 digits
 
 
 # --- assembly source ----------------------------------------------------------------------------
@@ -96,7 +96,8 @@ def mutated_source(draw) -> bytes:
             lines[k] = draw(st.sampled_from([".fix 1e400, 15", ".fix 1e300, 15", ".word 1e400",
                                              ".org 0", ".org 255", ".int 99999999999", "LOAD @",
                                              ".include \"/\"", ".include \"/dev/null\"",
-                                             ".fix -1e308*10, 3", ".equ X, X", "\x00"]))
+                                             ".fix -1e308*10, 3", ".equ X, X", "\x00",
+                                             ".word " + "9" * 400, "LOAD " + "7" * 300]))
         elif choice == "drop":
             del lines[k]
             lines = lines or [""]

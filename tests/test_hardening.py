@@ -268,6 +268,9 @@ def test_assembly_messages(tmp_path):
     with pytest.raises(AsmError) as ei:
         assemble_text(".fix 1e300, 15\n", "x.s")
     assert len(str(ei.value)) < 200 and "1e+300" in str(ei.value)
+    with pytest.raises(AsmError) as ei:
+        assemble_text(".word " + "9" * 400 + "\n", "x.s")
+    assert len(str(ei.value)) < 100 and "e+399" in str(ei.value)
     with pytest.raises(AsmError, match="already holds an instruction"):
         assemble_text("LOAD 1\n.org 0\nLOAD 2\n", "x.s")
     p = tmp_path / "u.s"
