@@ -34,6 +34,9 @@ def register(subparsers) -> None:
                    help="seed of pilot, turbulence and noise, 0 or more (default: 0)")
     p.add_argument("--sensor-errors", metavar="FILE", default=None,
                    help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
+    p.add_argument("--aircraft", metavar="FILE",
+                   help="aircraft TOML with the full 6-DOF data (default: the Appendix "
+                        "aircraft; docs/aircraft.md)")
     p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
     p.add_argument("--plot", metavar="FILE.png", default=None,
                    help="also plot the aircraft response (PNG)")
@@ -50,11 +53,13 @@ def register(subparsers) -> None:
     r.set_defaults(func=_reproduce)
 
 
-def _check_choices(args) -> None:
-    from alpha69.sim.world.aircraft import default_aircraft
+def _check_choices(args):
+    from alpha69.sim.world.aircraft import default_aircraft, load_aircraft
     from alpha69.sim.world.maneuvers import MANEUVERS
     from alpha69.sim.world.turbulence import INTENSITY_FPS
-    fcs = sorted(default_aircraft().flight_conditions)
+    ac = load_aircraft(args.aircraft) if getattr(args, "aircraft", None) else default_aircraft()
+    ac.require_flight()
+    fcs = sorted(ac.flight_conditions)
     if args.fc not in fcs:
         raise UserError(f"unknown flight condition {args.fc} (choose from "
                         f"{', '.join(map(str, fcs))})")
@@ -66,6 +71,7 @@ def _check_choices(args) -> None:
                         f"{', '.join(INTENSITY_FPS)})")
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"--plot must name a .png file, got '{args.plot}'")
+    return ac
 
 
 def _fly(args) -> int:
@@ -73,7 +79,7 @@ def _fly(args) -> int:
     from alpha69.progress import progress
     from alpha69.sim.world import sensors, trace
     from alpha69.sim.world.flight import fly
-    _check_choices(args)
+    aircraft = _check_choices(args)
     outputs = OutputSet()                        # every output checked before the flight
     csv_out = outputs.add(args.output)
     png_out = outputs.add(args.plot, ".png") if args.plot else None
@@ -81,7 +87,7 @@ def _fly(args) -> int:
     with progress(f"flying FC-{args.fc} {args.maneuver}") as bar:
         try:
             rec = fly(args.fc, maneuver=args.maneuver, seconds=args.seconds,
-                      turbulence=args.turbulence, seed=args.seed)
+                      turbulence=args.turbulence, seed=args.seed, aircraft=aircraft)
         except RuntimeError as exc:   # the maneuver left the envelope: the user's choice of inputs
             raise UserError(str(exc)) from None
         bar.describe("measuring")

@@ -195,6 +195,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise UserError("--alpha-range, --mach-range and --weighting refit an aircraft: give "
                         "--aircraft (or run alpha69 fit for the Appendix aircraft)")
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
+    if aircraft is not None and not args.input:
+        aircraft.require_flight()            # the built-in flights fly it: 6-DOF data needed
     if args.sensor_errors:
         runmod.sensor_config(args.sensor_errors)      # a bad file fails now, not after a build
     prog, report = build(args.aircraft, **(opts if args.aircraft else {}))

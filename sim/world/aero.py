@@ -107,9 +107,10 @@ class AeroModel:
     def __init__(self, aircraft: Aircraft | None = None, fc: int | FlightCondition | None = None):
         ac = aircraft if aircraft is not None else default_aircraft()
         self.ac = ac
-        if fc is None:
+        if fc is None and ac.flight_conditions:
             fc = min(ac.flight_conditions)
-        self.fc = fc if isinstance(fc, FlightCondition) else ac.fc(fc)
+        # a firmware aircraft (no flight conditions) has the Z force only: no moments
+        self.fc = fc if (fc is None or isinstance(fc, FlightCondition)) else ac.fc(fc)
         spec = ac.cz
         self._spec = spec
         self._cz_mach = list(spec.mach)
@@ -118,6 +119,8 @@ class AeroModel:
         fcs = sorted(ac.flight_conditions.values(), key=lambda f: f.mach)
         self._de_mach = [f.va / speed_of_sound(f.h) for f in fcs]
         self._de_cz = [f.d["C_z_de"] for f in fcs]
+        if ac.elevator is not None:
+            self._de_mach, self._de_cz = list(ac.elevator[0]), list(ac.elevator[1])
         if len(set(self._de_mach)) != len(self._de_mach):
             # two conditions at one Mach: average them (keeps the interpolant a function)
             acc: dict[float, list[float]] = {}

@@ -4,11 +4,18 @@
 conditions and constants, plus the reconstructed C_z(alpha, Mach), drag, thrust and flap data the
 report does not print); ``load_aircraft(path)`` reads a user's aircraft in the same format
 (docs/aircraft.md, "Aircraft file format"). Angles are degrees in the file, radians here.
-A bad file raises :class:`alpha69.errors.UserError` naming the file and the key.
+
+A file without ``[[flight_condition]]`` tables is a *firmware aircraft*: only what the alpha
+program needs (``alpha69 fit`` and ``alpha69 run --input``; Section V.1.3's Method III terms):
+wing area, initial weight, C_z(alpha, Mach), the elevator term ``[elevator]``, and optionally
+flap, thrust and flap travel. Only ``fly`` needs the full 6-DOF data.
+A bad file, an unknown key among them, raises :class:`alpha69.errors.UserError` naming the file
+and the key.
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -86,6 +93,19 @@ class Aircraft:
     thrust: dict[str, float]      # tmax_sl, density_exponent, mach_gain, line_angle (rad), offset_z
     limits: dict[str, tuple[float, float]]   # radians except throttle
     flight_conditions: dict[int, FlightCondition]
+    # the elevator's C_z_de(Mach) of a firmware aircraft (per rad); None: from the conditions
+    elevator: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+
+    @property
+    def can_fly(self) -> bool:
+        """Whether the file has the 6-DOF data (flight conditions) that `fly` needs."""
+        return bool(self.flight_conditions)
+
+    def require_flight(self) -> None:
+        if not self.can_fly:
+            raise UserError("a firmware aircraft (no [[flight_condition]]) serves alpha69 fit "
+                            "and run --input only; flying it needs the full 6-DOF data "
+                            "(docs/aircraft.md)", file=self.path)
 
     def fc(self, n: int) -> FlightCondition:
         try:
@@ -133,11 +153,23 @@ class _Reader:
             raise self._err(key, f"expected {n} numbers, got {len(v)}")
         return tuple(float(x) for x in v)
 
-    def sub(self, key: str) -> "_Reader":
+    def sub(self, key: str, allowed=None) -> "_Reader":
         v = self.t.get(key)
         if not isinstance(v, dict):
             raise self._err(key, "missing table")
-        return _Reader(self.path, v, f"{self.where}{key}.")
+        r = _Reader(self.path, v, f"{self.where}{key}.")
+        if allowed is not None:
+            r.only(allowed)
+        return r
+
+    def only(self, allowed) -> None:
+        """Unknown keys are errors (a misspelt key must not silently fall back to a default)."""
+        for key in self.t:
+            if key not in allowed:
+                near = difflib.get_close_matches(str(key), sorted(allowed), n=1)
+                hint = (f" (did you mean '{near[0]}'?)" if near
+                        else f" (known: {', '.join(sorted(allowed))})")
+                raise self._err(str(key), "unknown key" + hint)
 
 
 def _increasing(r: _Reader, key: str, xs) -> None:
@@ -163,18 +195,54 @@ def _cz_spec(r: _Reader) -> CzSpec:
         table = []
         for i, row in enumerate(rows):
             if not isinstance(row, list) or len(row) != len(alpha) or not all(
-                    isinstance(x, (int, float)) and not isinstance(x, bool) for x in row):
+                    _finite_number(x) for x in row):
                 raise r._err(f"cz[{i}]", f"expected {len(alpha)} numbers (one per alpha)")
             table.append(tuple(float(x) for x in row))
         return CzSpec(model, mach, alpha=tuple(a * _DEG for a in alpha), cz=tuple(table))
     raise r._err("model", f"expected \"reconstructed\" or \"table\", got {model!r}")
 
 
+# the keys each table may hold (docs/aircraft.md, "Aircraft file format")
+KEYS = {
+    "": {"format", "name", "constants", "cz", "flap", "drag", "thrust", "limits",
+         "flight_condition"},
+    "constants": {"S_ft2", "b_ft", "c_ft", "W_lb", "mass_slug", "Ix_slugft2", "Iy_slugft2",
+                  "Iz_slugft2", "Ixz_slugft2", "cg_percent_mac"},
+    "cz": {"model", "mach", "cz0", "cz_alpha", "alpha_stall_deg", "alpha_stall_neg_deg",
+           "alpha_deg", "cz"},
+    "elevator": {"mach", "C_z_de"},
+    "flap": {"df_ref_deg", "dcz0", "dcz_alpha", "dcd0"},
+    "drag": {"mach", "cd0", "k", "cd_beta2"},
+    "thrust": {"tmax_sl_lb", "density_exponent", "mach_gain", "line_angle_deg", "offset_z_ft"},
+    "limits": {"de_deg", "da_deg", "dr_deg", "df_deg", "throttle"},
+    "flight_condition": {"id", "h_ft", "mach", "rho_slugft3", "va_fps", "q_psf", "alpha0_deg",
+                         "u0_fps", "w0_fps", "de0_deg", "df_deg", "C_m_0",
+                         "C_m_alpha_printed", *DERIVATIVES},
+}
+# a firmware aircraft: what the alpha program uses, nothing of the 6-DOF
+FIRMWARE_KEYS = {
+    "": {"format", "name", "constants", "cz", "elevator", "flap", "thrust", "limits"},
+    "constants": {"S_ft2", "W_lb"},
+    "thrust": {"tmax_sl_lb", "density_exponent", "mach_gain", "line_angle_deg"},
+    "limits": {"df_deg"},
+}
+
+
+def _elevator_sign(r: _Reader, key: str, values) -> None:
+    # elevator positive trailing edge down (docs/aircraft.md): it adds lift, C_z more negative
+    if any(v >= 0 for v in values):
+        raise r._err(key, "C_z_de must be negative: a trailing-edge-down elevator (positive "
+                          "de) adds lift, and lift is negative C_z (docs/aircraft.md, sign "
+                          "conventions)")
+
+
 def _flight_condition(r: _Reader) -> FlightCondition:
+    r.only(KEYS["flight_condition"])
     n = r.num("id")
     if n != int(n):
         raise r._err("id", "expected an integer")
     d = {k: r.num(k) for k in DERIVATIVES}
+    _elevator_sign(r, "C_z_de", [d["C_z_de"]])
     return FlightCondition(
         id=int(n), h=r.num("h_ft"), mach=r.num("mach"), rho=r.num("rho_slugft3"),
         va=r.num("va_fps"), q=r.num("q_psf"), alpha0=r.num("alpha0_deg") * _DEG,
@@ -191,8 +259,12 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     r = _Reader(ps, top)
     if top.get("format") != 1:
         raise r._err("format", "expected format = 1")
-    k = r.sub("constants")
-    fl, dr, th, lim = r.sub("flap"), r.sub("drag"), r.sub("thrust"), r.sub("limits")
+    if "flight_condition" not in top:
+        return _firmware_aircraft(r, p)
+    r.only(KEYS[""])
+    k = r.sub("constants", KEYS["constants"])
+    fl, dr = r.sub("flap", KEYS["flap"]), r.sub("drag", KEYS["drag"])
+    th, lim = r.sub("thrust", KEYS["thrust"]), r.sub("limits", KEYS["limits"])
     dmach = dr.nums("mach")
     _increasing(dr, "mach", dmach)
     limits = {}
@@ -216,7 +288,7 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
         S=k.num("S_ft2"), b=k.num("b_ft"), c=k.num("c_ft"), W=k.num("W_lb"),
         mass=k.num("mass_slug"), Ix=k.num("Ix_slugft2"), Iy=k.num("Iy_slugft2"),
         Iz=k.num("Iz_slugft2"), Ixz=k.num("Ixz_slugft2"),
-        cz=_cz_spec(r.sub("cz")),
+        cz=_cz_spec(r.sub("cz", KEYS["cz"])),
         flap={"df_ref": fl.num("df_ref_deg") * _DEG, "dcz0": fl.num("dcz0"),
               "dcz_alpha": fl.num("dcz_alpha"), "dcd0": fl.num("dcd0", 0.0)},
         drag={"mach": dmach, "cd0": dr.nums("cd0", len(dmach)), "k": dr.nums("k", len(dmach)),
@@ -228,6 +300,55 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     if ac.mass <= 0 or min(ac.Ix, ac.Iy, ac.Iz) <= 0 or ac.S <= 0:
         raise r._err("constants", "mass, inertias and S must be positive")
     return ac
+
+
+def _firmware_aircraft(r: _Reader, p: Path) -> Aircraft:
+    """A file without flight conditions: the alpha program's subset (docs/aircraft.md)."""
+    r.only(FIRMWARE_KEYS[""])
+    ps = str(p)
+    k = r.sub("constants", FIRMWARE_KEYS["constants"])
+    S, W = k.num("S_ft2"), k.num("W_lb")
+    if S <= 0 or W <= 0:
+        raise r._err("constants", "S_ft2 and W_lb must be positive")
+    if "elevator" not in r.t:
+        raise r._err("elevator", "missing table: the elevator term C_z_de (per rad), a number "
+                                 "or one per [elevator] mach")
+    el = r.sub("elevator", KEYS["elevator"])
+    if isinstance(el.t.get("C_z_de"), list):
+        mach = el.nums("mach")
+        _increasing(el, "mach", mach)
+        czde = el.nums("C_z_de", len(mach))
+    else:
+        mach, czde = (1.0,), (el.num("C_z_de"),)
+    _elevator_sign(el, "C_z_de", czde)
+    flap = {"df_ref": math.radians(30.0), "dcz0": 0.0, "dcz_alpha": 0.0, "dcd0": 0.0}
+    if "flap" in r.t:
+        fl = r.sub("flap", KEYS["flap"])
+        flap = {"df_ref": fl.num("df_ref_deg") * _DEG, "dcz0": fl.num("dcz0"),
+                "dcz_alpha": fl.num("dcz_alpha"), "dcd0": fl.num("dcd0", 0.0)}
+        if flap["df_ref"] <= 0:
+            raise fl._err("df_ref_deg", "must be positive")
+    thrust = {"tmax_sl": 0.0, "density_exponent": 0.0, "mach_gain": 0.0, "line_angle": 0.0,
+              "offset_z": 0.0}
+    if "thrust" in r.t:
+        th = r.sub("thrust", FIRMWARE_KEYS["thrust"])
+        thrust.update(tmax_sl=th.num("tmax_sl_lb"),
+                      density_exponent=th.num("density_exponent", 0.0),
+                      mach_gain=th.num("mach_gain", 0.0),
+                      line_angle=th.num("line_angle_deg") * _DEG)
+    limits = {}
+    if "limits" in r.t:
+        lim = r.sub("limits", FIRMWARE_KEYS["limits"])
+        lo, hi = lim.nums("df_deg", 2)
+        if lo >= hi:
+            raise lim._err("df_deg", "expected [low, high] with low < high")
+        limits["df"] = (lo * _DEG, hi * _DEG)
+    nan = float("nan")
+    return Aircraft(
+        name=str(r.t.get("name", p.stem)), path=ps, S=S, b=nan, c=nan, W=W, mass=W / 32.174,
+        Ix=nan, Iy=nan, Iz=nan, Ixz=nan, cz=_cz_spec(r.sub("cz", KEYS["cz"])), flap=flap,
+        drag={"mach": (1.0,), "cd0": (0.0,), "k": (0.0,), "cd_beta2": 0.0}, thrust=thrust,
+        limits=limits, flight_conditions={}, elevator=(tuple(mach), tuple(czde)))
 
 
 _default: Aircraft | None = None
