@@ -476,12 +476,11 @@ def requirement(rep: dict) -> dict:
 
 
 def _print_timing(rep: dict) -> None:
-    from rich.console import Console
     from rich.table import Table
-    con = Console(width=None if sys.stdout.isatty() else 110)
+    con = _console()
     t = Table(title="Instruction times at 2 MHz (isa/tables.py) beside Table II")
     for c in ("order", "class", "clocks", "us", "ROM operand", "report"):
-        t.add_column(c, justify="right")
+        t.add_column(c, justify="right", no_wrap=True)
     rep_us = {"add": "16 us (Table II)", "multiply": "144 us (Table II)",
               "divide": "288 us (Section 4.2)"}
     for i in rep["instructions"]:
@@ -494,7 +493,7 @@ def _print_timing(rep: dict) -> None:
     classes = ("add", "multiply", "divide", "shift", "jump")
     for c in ("", "adds (LOAD/STORE/ADD/SUB)", "multiplies", "divides", "shifts", "jumps",
               "clocks", "us", "frames/s"):
-        t.add_column(c, justify="right")
+        t.add_column(c, justify="right", no_wrap=True)
     count = lambda counts, k: str(counts[k]) if k in counts else "-"
     t.add_row("report estimate (4.2)", *[count(est["counts"], k) for k in classes],
               f"{est['us'] * 2:.0f}", f"{est['us']:.0f}", f"{est['frames_per_second']:.0f}")
@@ -506,8 +505,9 @@ def _print_timing(rep: dict) -> None:
                   *[str(m.get(k, 0)) for k in classes],
                   str(obs["worst_clocks"]), f"{obs['worst_clocks'] / 2:.0f}",
                   f"{obs['frames_per_second']:.0f}")
-    t.caption = ("static row: the worst path's instructions, which add up to its clocks; "
-                 "observed row: the most of each class in any frame and the worst frame's clocks")
+    t.caption = (f"static row: every one of the worst path's {wc['instructions']} instructions "
+                 "counted in its class; observed row: the most of each class in any frame and the "
+                 "worst frame's clocks")
     con.print(t)
     fits = "inside" if wc["fits_frame"] else "OUTSIDE"
     con.print(f"static worst case {wc['clocks']} clocks: {fits} the 40,000-clock frame, margin "
