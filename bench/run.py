@@ -152,7 +152,7 @@ def dda_section(row, quick: bool) -> None:
             f"= {cps / DDA_HZ:.1f} x real time")
     traced = get_engine("verilator", machine="dda", trace_build=True)
     with tempfile.TemporaryDirectory() as tmp:
-        n = 200 if quick else 1000
+        n = 20                                   # about 4 GB of VCD per million clocks
         vcd = os.path.join(tmp, "dda.vcd")
         cps = traced.run(program, cycles=n, records=False, vcd=vcd).clocks_per_second
         size = os.path.getsize(vcd) / 1e6

@@ -32,7 +32,13 @@ def register(sub) -> None:
     p.add_argument("--set", action="append", default=[], metavar="WORD=VALUE",
                    help="initial scratchpad word (address or symbol) = integer; repeatable")
     p.add_argument("--vcd", metavar="FILE.vcd",
-                   help="write a waveform (RTL engines only; 500 ns a clock, report names)")
+                   help="write a waveform (RTL engines only; 500 ns a clock, report names; the "
+                        "DDA 200 ns)")
+    p.add_argument("--machine", choices=("wnc", "dda"), default="wnc",
+                   help="wnc: ROM image of the whole-number computer (default); dda: DDA image "
+                        "(alpha69 patch output), run from power-up")
+    p.add_argument("--cycles", type=argtypes.count,
+                   help="DDA: computing cycles after the power-up cycle (default 100)")
     p.set_defaults(func=cmd_exec)
 
     p = sub.add_parser("demo", help="assemble and run the embedded example program",
@@ -117,6 +123,11 @@ def _run(engine: str, rom, scratch, limits: dict, vcd: str | None):
 
 
 def cmd_exec(args: argparse.Namespace) -> int:
+    if getattr(args, "machine", "wnc") == "dda":
+        from .dda.commands import exec_dda
+        return exec_dda(args)
+    if getattr(args, "cycles", None) is not None:
+        raise UserError("--cycles is for the DDA (--machine dda)")
     from alpha69.asm.hexfile import read_hex
     if args.vcd and args.engine == "golden":
         raise UserError("--vcd needs an RTL engine (--engine amaranth or verilator)")

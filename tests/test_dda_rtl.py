@@ -382,3 +382,21 @@ def test_verilog_export_and_cli(tmp_path, capsys):
     assert re.search(r"^module top\(", text, re.M)
     for port in ("check__valid", "check__y", "da_data", "run", "reload", "load_data"):
         assert port in text
+
+
+def test_cli_exec_dda_image_same_on_every_engine(tmp_path, dda_verilator, capsys):
+    from alpha69.asm.patch_image import write_image
+    from alpha69.cli import main
+    image = tmp_path / "busy.img"
+    write_image(busy_program(), image)
+    outputs = {}
+    for engine in ("golden", "verilator"):
+        assert main(["exec", "--machine", "dda", str(image), "--cycles", "3",
+                     "--engine", engine]) == 0
+        outputs[engine] = capsys.readouterr().out
+    assert outputs["golden"] == outputs["verilator"]
+    want = get_engine("golden", machine="dda").run(busy_program(), cycles=3)
+    assert f"clock {4 * CYCLE_CLOCKS} " in outputs["golden"]
+    assert f"da0 = {want.state['da'][0]:8d}" in outputs["golden"]
+    assert main(["exec", "--machine", "dda", str(image), "--clocks", "9"]) == 1
+    assert "--cycles" in capsys.readouterr().err
