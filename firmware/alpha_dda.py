@@ -52,7 +52,7 @@ CZW_MAX = 3.5                 # |measured C_z| the quotient must hold
 DE_MAX = 0.45                 # rad: elevator travel the de register must hold
 ALPHA_MAX = 0.35              # rad: the alpha range the s(alpha) chain is scaled for
 MACH_WINDOW = 0.15            # the Mach registers are scaled for the reset Mach +- this
-DC_DIV = 2.0 ** -10           # the divider's C_z increment
+DC_DIV = 2.0 ** -8            # the divider's C_z increment
 
 
 @dataclass

@@ -25,6 +25,11 @@ def register(sub) -> None:
                                    "compare its alpha with true alpha and with the float twin.")
     p.add_argument("--engine", choices=argtypes.ENGINES, default="verilator",
                    help=argtypes.ENGINE_HELP + " (default: verilator)")
+    p.add_argument("--machine", choices=("wnc", "dda"), default="wnc",
+                   help="wnc: firmware/alpha.s on the whole-number computer; dda: the alpha "
+                        "patch on the DDA (sim/run_dda_commands.py) (default: wnc)")
+    from .run_dda_commands import add_options as _dda_options
+    _dda_options(p)
     p.add_argument("--fc", type=argtypes.flight_condition,
                    help="one flight condition (1, 3, 7, 8, 10, 11)")
     p.add_argument("--maneuver", choices=argtypes.MANEUVER_NAMES, metavar="NAME",
@@ -181,6 +186,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     from alpha69.firmware.interface import build
     from alpha69.sim.world.aircraft import load_aircraft
     console = _console()
+    if args.machine == "dda":
+        from .run_dda_commands import cmd_run_dda
+        return cmd_run_dda(args, console, _fly_raw)
+    if args.reload_every or args.inject:
+        raise UserError("--reload-every and --inject are for --machine dda")
     _check_run_options(args)
     window = _vcd_window(args.vcd_frames) if args.vcd else None
     folder = check_folder(args.output or _default_output(args))    # all outputs before the work
@@ -261,6 +271,14 @@ def _fly(fc, name, secs, args, aircraft):
         return runmod.fly_segment(fc, name, secs, args.turbulence, args.sensor_errors,
                                   args.seed, aircraft)
     except RuntimeError as exc:    # the flight left the envelope, the trim failed: the inputs
+        raise UserError(f"FC-{fc} {name}: {exc}") from None
+
+
+def _fly_raw(fc, name, secs, args, aircraft):
+    from .run_dda import fly_raw
+    try:
+        return fly_raw(fc, name, secs, args.turbulence, args.sensor_errors, args.seed, aircraft)
+    except RuntimeError as exc:
         raise UserError(f"FC-{fc} {name}: {exc}") from None
 
 
@@ -411,6 +429,9 @@ def register_timing(sub) -> None:
                         + " (default: verilator)")
     p.add_argument("--seconds", type=argtypes.seconds, default=2.0,
                    help="seconds of each observed segment (default: 2)")
+    p.add_argument("--machine", choices=("wnc", "dda"), default="wnc",
+                   help="dda: cycle time, units used and the alpha slew measured on the DDA "
+                        "(default: wnc)")
     p.add_argument("--json", metavar="FILE.json",
                    help="also write every figure as JSON: instructions (order, class, clocks, "
                         "us), report_estimate, static_worst_case (counts, clocks, us, "
@@ -425,6 +446,9 @@ def cmd_timing(args: argparse.Namespace) -> int:
     from alpha69.firmware.timing import frame_counts, report
     from alpha69.isa.golden import IOSchedule
     from alpha69.sim.engines import get_engine
+    if args.machine == "dda":
+        from .run_dda_commands import cmd_timing_dda
+        return cmd_timing_dda(args)
     out = check_writable(args.json) if args.json else None      # before the work
     prog, _ = build()
     observed = {"engine": args.engine, "segments": {}}
