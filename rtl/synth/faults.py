@@ -4,7 +4,7 @@ compiled model can run any single stuck-at fault chosen at run time.
 
 Site ``k`` (1-based, in netlist order) turns the output net ``n`` of cell ``k`` into
 
-    assign n = (fault_site == k) ? fault_value : fs_out[k-1];
+    assign n = (fault_site == k) ? fault_value : fs_k;
 
 with two new inputs of ``top``: ``fault_site`` (0: no fault) and ``fault_value`` (the stuck
 level). The memory arrays (the MOS memory parts) have no sites: the campaign covers the TTL
@@ -46,17 +46,19 @@ def fault_netlist(text: str) -> FaultNetlist:
         pin = f".{c.output}({c.pins[c.output]})"
         assert inst.count(pin) == 1, inst
         out.append(text[pos:a])
-        out.append(inst.replace(pin, f".{c.output}(fs_out[{k - 1}])"))
+        out.append(inst.replace(pin, f".{c.output}(fs_{k})"))
         pos = b
         assigns.append(f"  assign {c.pins[c.output]} = (fault_site == {SITE_BITS}'d{k}) ? "
-                       f"fault_value : fs_out[{k - 1}];\n")
+                       f"fault_value : fs_{k};\n")
     out.append(text[pos:])
     body = "".join(out)
     head = "module top("
     at = body.index(head)
     end = body.index(");\n", at) + 3
+    # one wire per site: bits of one wide vector written and read by gates would look to
+    # Verilator like a combinational loop through that vector (settled by iteration: 40x slower)
     decl = (f"  input [{SITE_BITS - 1}:0] fault_site;\n  input fault_value;\n"
-            f"  wire [{len(found) - 1}:0] fs_out;\n")
+            + "".join(f"  wire fs_{k};\n" for k in range(1, len(found) + 1)))
     body = body[:at] + "module top(fault_site, fault_value, " + body[at + len(head):end] + decl \
         + body[end:]
     close = body.index("endmodule", end)

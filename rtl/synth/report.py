@@ -1,0 +1,163 @@
+"""The hardware count of a synthesised machine, unit by unit of the report's block diagrams
+(Figure 29, the whole-number computer; Figure 28, the DDA): gates, flip-flops, DIP packages and
+typical power of the TTL logic, the MOS memory parts, and the totals beside the report's own
+estimates (Table II and Section V.3).
+
+Packages are counted per unit (a unit's gates share packages, two units never share one), so
+the total is what a board-per-unit layout needs. Logic that exists only for checking (the DDA's
+check port) and the parallel taps of the DDA's shift-register memories are listed but not
+counted: the 1969 machine had neither.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from .netlist import cells, memories, unit_path
+from .parts import MOS_PARTS, TTL_PARTS, Memory, memory_packages, packages
+
+__all__ = ["analyse", "markdown", "UNITS", "REPORT_FIGURES"]
+
+# unit path -> (label, how it is counted): "logic" TTL, "shift register" MOS, "check" not counted
+UNITS = {
+    "wnc": {
+        "timing": ("Timing counters", "logic"),
+        "rtc": ("Real-time clock (20 ms interrupt)", "logic"),
+        "sequencer": ("Sequencer", "logic"),
+        "pc": ("Program counter", "logic"),
+        "ir": ("Instruction register", "logic"),
+        "index": ("Index register", "logic"),
+        "index.adder": ("Index adder", "logic"),
+        "operand": ("Operand transfer gates", "logic"),
+        "arith": ("Arithmetic control", "logic"),
+        "arith.acc": ("Accumulator", "logic"),
+        "arith.mq": ("M-Q register", "logic"),
+        "arith.adder": ("Serial adder", "logic"),
+        "arith.div": ("Divide logic", "logic"),
+        "rom": ("Program memory (read-only)", "logic"),
+        "scratchpad": ("Scratchpad memory", "logic"),
+        "io": ("Input/output", "logic"),
+        "top": ("Wiring", "logic"),
+    },
+    "dda": {
+        "timing": ("Timing (bit and word counters, decoders)", "logic"),
+        "arith": ("Arithmetic unit: overflow and zero logic", "logic"),
+        "arith.adder1": ("Arithmetic unit: adder/subtractor 1", "logic"),
+        "arith.adder2": ("Arithmetic unit: adder/subtractor 2", "logic"),
+        "arith.adder3": ("Arithmetic unit: adder/subtractor 3", "logic"),
+        "arith.adder4": ("Arithmetic unit: adder/subtractor 4", "logic"),
+        "generator": ("Increment generator", "logic"),
+        "generator.adder": ("Increment generator: adder", "logic"),
+        "generator.comparator": ("Increment generator: comparator", "logic"),
+        "generator.whole_words": ("Whole-word memory (shift register)", "shift register"),
+        "increments": ("Increment memory", "logic"),
+        "io": ("Input/output (A/D words, D/A registers)", "logic"),
+        "roms": ("Program and scale-constant memories", "logic"),
+        "y_memory": ("Data memory Y (shift register)", "shift register"),
+        "r_memory": ("Data memory R (shift register)", "shift register"),
+        "check_port": ("Check port (simulation only)", "check"),
+        "top": ("Wiring", "logic"),
+    },
+}
+
+REPORT_FIGURES = {      # the report's estimates of the whole machine
+    "wnc": {"where": "Table II and V.4", "weight_lb": 4.5, "power_w": 20.0, "price_usd": 3000},
+    "dda": {"where": "Section V.3", "weight_lb": 6.0, "power_w": 25.0, "price_usd": 4000},
+}
+
+
+def _unit_of(machine: str, path: str) -> str:
+    table = UNITS[machine]
+    while path not in table and "." in path:
+        path = path.rsplit(".", 1)[0]
+    return path
+
+
+def analyse(machine: str, netlist_text: str) -> dict:
+    """Counts per unit, per part and per memory, and the totals (a JSON-able dict)."""
+    table = UNITS[machine]
+    per_unit: dict[str, Counter] = {}
+    for c in cells(netlist_text):
+        per_unit.setdefault(_unit_of(machine, unit_path(c.name)), Counter())[c.kind] += 1
+    units, parts, mems = [], Counter(), []
+    for path in list(table) + sorted(set(per_unit) - set(table)):
+        if path not in per_unit:
+            continue
+        kinds = per_unit[path]
+        label, how = table.get(path, (path, "logic"))
+        ffs = kinds["DFF"] + kinds["JKFF"]
+        gates = sum(kinds.values()) - ffs
+        row = {"unit": path, "label": label, "counted": how, "gates": gates, "flip_flops": ffs,
+               "cells": dict(sorted(kinds.items())), "packages": 0, "mw": 0.0}
+        if how == "logic":
+            for kind, n in kinds.items():
+                row["packages"] += packages(kind, n)
+                row["mw"] += packages(kind, n) * TTL_PARTS[kind].mw
+                parts[kind] += n
+        elif how == "shift register":
+            mems.append(Memory(path, path, "shift register", 1, ffs))
+        units.append(row)
+    for m in memories(netlist_text):
+        path = unit_path(m.name)
+        kind = "ROM" if path.startswith("rom") else "RAM"
+        mems.append(Memory(path, m.name.split("$")[0], kind, m.width, m.depth))
+    mem_rows = [{"unit": m.unit, "name": m.name, "kind": m.kind, "width": m.width,
+                 "depth": m.depth, "bits": m.bits, "part": MOS_PARTS[m.kind].description,
+                 "packages": memory_packages(m),
+                 "mw": memory_packages(m) * MOS_PARTS[m.kind].mw} for m in mems]
+    part_rows = [{"cell": k, "part": TTL_PARTS[k].number, "function": TTL_PARTS[k].function,
+                  "cells": n, "per_package": TTL_PARTS[k].per_package,
+                  "packages": sum(packages(k, u["cells"].get(k, 0)) for u in units
+                                  if u["counted"] == "logic"),
+                  "mw_per_package": TTL_PARTS[k].mw} for k, n in sorted(parts.items())]
+    logic = [u for u in units if u["counted"] == "logic"]
+    totals = {
+        "gates": sum(u["gates"] for u in logic), "flip_flops": sum(u["flip_flops"] for u in logic),
+        "ttl_packages": sum(u["packages"] for u in logic),
+        "ttl_w": sum(u["mw"] for u in logic) / 1000,
+        "mos_packages": sum(m["packages"] for m in mem_rows),
+        "mos_w": sum(m["mw"] for m in mem_rows) / 1000,
+        "memory_bits": sum(m["bits"] for m in mem_rows),
+        "not_counted_cells": sum(u["gates"] + u["flip_flops"] for u in units
+                                 if u["counted"] != "logic"),
+    }
+    totals["packages"] = totals["ttl_packages"] + totals["mos_packages"]
+    totals["power_w"] = totals["ttl_w"] + totals["mos_w"]
+    return {"machine": machine, "units": units, "parts": part_rows, "memories": mem_rows,
+            "totals": totals, "report": REPORT_FIGURES[machine]}
+
+
+def markdown(a: dict) -> str:
+    """The analysis as Markdown tables (``alpha69 gates`` writes it as report.md)."""
+    name = {"wnc": "whole-number computer (Figure 29)", "dda": "DDA (Figure 28)"}[a["machine"]]
+    t, r = a["totals"], a["report"]
+    out = [f"### The {name} in 1969 parts", "",
+           "| Unit | Gates | Flip-flops | TTL packages | Power (W) |", "|---|---:|---:|---:|---:|"]
+    for u in a["units"]:
+        note = {"logic": "", "shift register": " (MOS part, below)",
+                "check": " (not counted)"}[u["counted"]]
+        out.append(f"| {u['label']}{note} | {u['gates']} | {u['flip_flops']} | "
+                   f"{u['packages'] or ''} | {u['mw'] / 1000:.2f} |" if u["counted"] == "logic"
+                   else f"| {u['label']}{note} | {u['gates']} | {u['flip_flops']} | | |")
+    out.append(f"| **TTL logic** | **{t['gates']}** | **{t['flip_flops']}** | "
+               f"**{t['ttl_packages']}** | **{t['ttl_w']:.1f}** |")
+    out += ["", "| Part | Function | Cells | Packages | mW each |", "|---|---|---:|---:|---:|"]
+    out += [f"| {p['part']} | {p['function']} | {p['cells']} | {p['packages']} | "
+            f"{p['mw_per_package']:.0f} |" for p in a["parts"]]
+    out += ["", "| Memory | Organisation | Part | Packages | Power (W) |", "|---|---|---|---:|---:|"]
+    for m in a["memories"]:
+        org = f"{m['bits']} bits" if m["kind"] == "shift register" else \
+            f"{m['depth']} x {m['width']}"
+        out.append(f"| {m['name']} | {org} | {m['part']} | {m['packages']} | "
+                   f"{m['mw'] / 1000:.2f} |")
+    out += ["", "| | This netlist | The report (" + r["where"] + ") |", "|---|---:|---:|",
+            f"| DIP packages | {t['ttl_packages']} TTL + {t['mos_packages']} MOS = "
+            f"{t['packages']} | not given |",
+            f"| Power | {t['power_w']:.1f} W ({t['ttl_w']:.1f} TTL + {t['mos_w']:.1f} MOS), "
+            f"logic and memories only | {r['power_w']:.0f} W |",
+            f"| Weight | not estimated | {r['weight_lb']} lb |",
+            f"| Price | not estimated | about ${r['price_usd']} |", ""]
+    if t["not_counted_cells"]:
+        out += [f"{t['not_counted_cells']} cells of the netlist are not counted: the check port "
+                "and the shift memories' flip-flops and taps (the MOS parts stand for them).", ""]
+    return "\n".join(out)
