@@ -59,6 +59,9 @@ def register(sub) -> None:
                     "at a few flight conditions; write an aircraft TOML that alpha69 fit and "
                     "alpha69 run --aircraft take.")
     a.add_argument("model", help="JSBSim model name or NAME.xml")
+    a.add_argument("--full", action="store_true",
+                   help="also the 6-DOF data (inertias, drag polar, trims with their Table IV "
+                        "derivatives): a file alpha69 fly --aircraft can fly")
     a.add_argument("-o", "--output", required=True, metavar="FILE.toml", help="file to write")
     a.set_defaults(func=cmd_jsbsim_aircraft)
 
@@ -71,6 +74,8 @@ def register(sub) -> None:
     _flight_options(r)
     r.add_argument("--engine", choices=argtypes.ENGINES, default="golden",
                    help=argtypes.ENGINE_HELP + " (default: golden)")
+    r.add_argument("--json", metavar="FILE.json", default=None,
+                   help="also the run's summary as JSON (as alpha69 run --json)")
     r.add_argument("-o", "--output", default=None, metavar="DIR",
                    help="output folder (default: build/run/jsbsim-<model>-<maneuver>)")
     r.set_defaults(func=cmd_jsbsim_run)
@@ -127,29 +132,38 @@ def cmd_jsbsim_aircraft(args) -> int:
     from alpha69.sim.world.jsbsim_fly import require_jsbsim
     require_jsbsim()
     out = check_writable(args.output, ".toml")
-    data = extract(args.model)
+    data = extract(args.model, full=args.full)
     out.write_text(format_toml(data))
+    kind = f"{len(data['fcs'])} trim points" if args.full else "firmware aircraft"
     print(f"wrote {args.output} (JSBSim {args.model}: S {data['S']:g} ft2, W {data['W']:.0f} lb, "
-          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach, "
-          f"{len(data['fcs'])} trim points)")
+          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach, {kind})")
     return 0
 
 
 def cmd_jsbsim_run(args) -> int:
-    from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import require_jsbsim
+    from alpha69.cli import build_parser
+    from alpha69.sim.run import sensor_config
+    from alpha69.sim.world.jsbsim_aircraft import MACH, extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import condition, require_jsbsim
     require_jsbsim()
+    h, mach = condition(args.fc, args.altitude, args.mach)
     name = Path(args.model).stem
     folder = args.output or f"build/run/jsbsim-{name}-{args.maneuver}"
+    # the fit covers the flight's Mach +-20 %, not the whole table (a closer C_z fit)
+    lo, hi = max(MACH[0], 0.8 * mach), min(MACH[-1], 1.2 * mach)
     with tempfile.TemporaryDirectory() as tmp:
         ac_file = str(Path(tmp) / f"{name}.toml")
-        Path(ac_file).write_text(format_toml(extract(args.model)))
+        Path(ac_file).write_text(format_toml(extract(args.model)))   # fails before the flight
         trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
-        from alpha69.sim.run import sensor_config
         cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
         print(fly_to_trace(args, trace_file, config=cfg))
-        from alpha69.cli import build_parser
         argv = ["run", "--input", trace_file, "--aircraft", ac_file, "--engine", args.engine,
-                "-o", folder]
+                "--mach-range", f"{lo:.4f}:{hi:.4f}", "-o", folder]
+        if args.json:
+            argv += ["--json", args.json]
         run_args = build_parser().parse_args(argv)
-        return run_args.func(run_args)
+        try:
+            return run_args.func(run_args)
+        except UserError as exc:          # name the model, not the scratch file
+            raise UserError(f"JSBSim '{args.model}' (extracted aircraft file): "
+                            f"{exc.message}") from None

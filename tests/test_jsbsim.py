@@ -131,16 +131,53 @@ def test_appendix_xml_is_generated_from_the_toml(tmp_path):
 
 # --- extraction -------------------------------------------------------------------------------
 
-def test_extract_f4n(tmp_path):
+def test_extract_f4n_full(tmp_path):
     from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.world.aircraft import load_aircraft
     out = tmp_path / "F4N.toml"
-    assert main(["jsbsim-aircraft", "F4N", "-o", str(out)]) == 0
+    assert main(["jsbsim-aircraft", "F4N", "--full", "-o", str(out)]) == 0
     ac = load_aircraft(out)
-    assert ac.S == 530 and ac.W == pytest.approx(41000)
+    assert ac.S == 530 and ac.W == pytest.approx(41000) and ac.can_fly
     am = AeroModel(ac)
     # the table reproduces JSBSim's own body-z force at a trim: C_z + C_z_de de = -W/(qS) cos a
     fc = ac.fc(2)
     cz = am.cz(fc.alpha0, fc.mach, fc.de0)
     assert cz * fc.q * ac.S == pytest.approx(-ac.W * math.cos(fc.alpha0), rel=0.03)
     assert am.dcz_dalpha(2 * DEG, 0.6) < -2.0      # lift slope per rad, Z down: negative
+    assert fc.C_m_alpha < 0 and fc.C_m_q < 0 and fc.C_m_de < 0   # a stable aircraft's signs
+
+
+def test_extract_firmware_file_fits(tmp_path):
+    from alpha69.firmware.fit import fit
+    from alpha69.sim.world.aero import AeroModel
+    from alpha69.sim.world.aircraft import load_aircraft
+    out = tmp_path / "f15.toml"
+    assert main(["jsbsim-aircraft", "f15", "-o", str(out)]) == 0
+    ac = load_aircraft(out)
+    assert not ac.can_fly and ac.S == 608
+    am = AeroModel(ac)
+    assert am.cz_de(0.7) < 0
+    f = fit(am, mach_range=(0.56, 0.84))
+    assert f.report["alpha_error_deg_rms"] < 0.5
+
+
+def test_extract_refuses_positive_elevator_lift(capsys, tmp_path):
+    # the JSBSim F-16's CLDh table: lift falls with trailing-edge-down tail (docs/jsbsim.md)
+    assert main(["jsbsim-aircraft", "f16", "-o", str(tmp_path / "f16.toml")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "C_z_de = +0.18" in err[0]
+    assert not (tmp_path / "f16.toml").exists()
+
+
+def test_closed_loop_wnc_on_jsbsim(tmp_path):
+    import json
+    js = tmp_path / "run.json"
+    assert main(["jsbsim-run", "f15", "--altitude", "20000", "--mach", "0.7", "--maneuver",
+                 "doublet", "--seconds", "3", "-o", str(tmp_path / "run"), "--json",
+                 str(js)]) == 0
+    assert (tmp_path / "run" / "frames.csv").is_file()
+    (flight,) = json.loads(js.read_text())["flights"]
+    assert flight["frames"] == 151
+    # the WNC follows JSBSim's alpha to a few tenths (its C_z fit of the F-15 table is the error)
+    assert flight["rms_deg"] < 0.4 and flight["peak_deg"] < 0.6
+    assert flight["twin_rms_deg"] < 0.05           # and its float twin to rounding

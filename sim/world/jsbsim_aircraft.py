@@ -85,8 +85,9 @@ def _diff(s: Sampler, base: dict, key_pos: str, **kw) -> dict:
     return {k: (d[k] - base[k]) / dpos for k in ("cy", "cz", "cl", "cm", "cn")}
 
 
-def extract(model: str) -> dict:
-    """Everything the aircraft file needs, from the JSBSim model (see the module docstring)."""
+def extract(model: str, full: bool = False) -> dict:
+    """What the aircraft file needs, from the JSBSim model (see the module docstring); with
+    ``full`` also the inertias, trims and Table IV derivatives of the 6-DOF format."""
     s = Sampler(model)
     f = s.fdm
     with quiet():
@@ -116,17 +117,27 @@ def extract(model: str) -> dict:
         cd0.append(max(float(c0), 1e-4))
         kk.append(max(float(k), 0.0))
     out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk)
-    # flap increment at Mach 0.3 (flaps are low-speed devices)
+    bad = [(m, v) for m, v in zip(MACH, cz_de) if not v < 0]
+    if bad:
+        m, v = bad[0]
+        raise UserError(f"JSBSim '{model}': its lift falls with a trailing-edge-down elevator "
+                        f"(C_z_de = {v:+.3f} per rad at Mach {m:g}); the aircraft file needs "
+                        "C_z_de < 0 (docs/aircraft.md, docs/jsbsim.md)")
+    out["fcs"] = _trims(model, s) if full else []
+    # flap increment at Mach 0.3 (flaps are low-speed devices), on a fresh copy: a deployed
+    # flap retracts over many initial-condition passes and must not leak into other samples
+    s = Sampler(model)
     out["flap"] = dict(df_ref_deg=30.0, dcz0=0.0, dcz_alpha=0.0)
     if s.sf.flap:
         b0, b8 = s.sample(10000.0, 0.3, 0.0), s.sample(10000.0, 0.3, 8 * _DEG)
         f0 = s.sample(10000.0, 0.3, 0.0, cmds={"flap-cmd-norm": 1.0})
         f8 = s.sample(10000.0, 0.3, 8 * _DEG, cmds={"flap-cmd-norm": 1.0})
-        if f0["df"] > 1e-3:
-            out["flap"] = dict(df_ref_deg=math.degrees(f0["df"]), dcz0=f0["cz"] - b0["cz"],
-                               dcz_alpha=((f8["cz"] - b8["cz"]) - (f0["cz"] - b0["cz"]))
-                               / (8 * _DEG))
-    out["fcs"] = _trims(model, s)
+        if f0["df"] > 1e-3 and f8["df"] > 1e-3:
+            # each increment per unit of its own flap position (the flap may still be moving)
+            inc0, inc8 = (f0["cz"] - b0["cz"]) / f0["df"], (f8["cz"] - b8["cz"]) / f8["df"]
+            ref = max(f0["df"], f8["df"])
+            out["flap"] = dict(df_ref_deg=math.degrees(ref), dcz0=inc0 * ref,
+                               dcz_alpha=(inc8 - inc0) * ref / (8 * _DEG))
     out["thrust"] = _thrust(model)
     return out
 
@@ -196,27 +207,38 @@ def _nums(xs, fmt="{:.6g}") -> str:
 
 
 def format_toml(d: dict) -> str:
-    """The aircraft TOML (docs/aircraft.md format 1) of an :func:`extract` result."""
+    """The aircraft TOML of an :func:`extract` result: the firmware aircraft file
+    (docs/aircraft.md: no flight conditions) or, when ``d`` has trims, the full 6-DOF format."""
+    full = bool(d["fcs"])
     L = [f"# Extracted from the JSBSim model '{d['model']}' by alpha69 jsbsim-aircraft "
          "(docs/jsbsim.md).",
-         f"# C_z sampled at {SAMPLE_ALT_FT:g} ft, zero rates, elevator term removed; the "
-         "derivatives are finite differences at each trim.",
+         f"# C_z sampled at {SAMPLE_ALT_FT:g} ft, zero rates, elevator term removed"
+         + ("; the derivatives are finite differences at each trim." if full else "."),
          "format = 1", f'name = "JSBSim {d["model"]}"', "", "[constants]",
-         f"S_ft2 = {d['S']:.6g}", f"b_ft = {d['b']:.6g}", f"c_ft = {d['c']:.6g}",
-         f"W_lb = {d['W']:.6g}", f"mass_slug = {d['mass']:.6g}",
-         f"Ix_slugft2 = {d['Ix']:.6g}", f"Iy_slugft2 = {d['Iy']:.6g}",
-         f"Iz_slugft2 = {d['Iz']:.6g}", f"Ixz_slugft2 = {d['Ixz']:.6g}", "", "[cz]",
-         'model = "table"', f"mach = {_nums(d['mach'])}", f"alpha_deg = {_nums(d['alpha_deg'])}",
-         "cz = ["]
+         f"S_ft2 = {d['S']:.6g}", f"W_lb = {d['W']:.6g}"]
+    if full:
+        L += [f"b_ft = {d['b']:.6g}", f"c_ft = {d['c']:.6g}", f"mass_slug = {d['mass']:.6g}",
+              f"Ix_slugft2 = {d['Ix']:.6g}", f"Iy_slugft2 = {d['Iy']:.6g}",
+              f"Iz_slugft2 = {d['Iz']:.6g}", f"Ixz_slugft2 = {d['Ixz']:.6g}"]
+    L += ["", "[cz]", 'model = "table"', f"mach = {_nums(d['mach'])}",
+          f"alpha_deg = {_nums(d['alpha_deg'])}", "cz = ["]
     L += [f"  {_nums(row)}," for row in d["cz"]]
+    L += ["]"]
+    if not full:
+        L += ["", "[elevator]", f"mach = {_nums(d['mach'])}", f"C_z_de = {_nums(d['cz_de'])}"]
     fl = d["flap"]
-    L += ["]", "", "[flap]", f"df_ref_deg = {fl['df_ref_deg']:.6g}", f"dcz0 = {fl['dcz0']:.6g}",
-          f"dcz_alpha = {fl['dcz_alpha']:.6g}", "dcd0 = 0.0", "", "[drag]",
-          f"mach = {_nums(d['mach'])}", f"cd0 = {_nums(d['cd0'])}", f"k = {_nums(d['k'])}",
-          "cd_beta2 = 0.0", "", "[thrust]"]
-    L += [f"{k} = {v:.6g}" for k, v in d["thrust"].items()]
-    L += ["", "[limits]", "de_deg = [-25.0, 25.0]", "da_deg = [-21.5, 21.5]",
-          "dr_deg = [-30.0, 30.0]", "df_deg = [0.0, 45.0]", "throttle = [0.0, 1.0]"]
+    L += ["", "[flap]", f"df_ref_deg = {fl['df_ref_deg']:.6g}", f"dcz0 = {fl['dcz0']:.6g}",
+          f"dcz_alpha = {fl['dcz_alpha']:.6g}", "dcd0 = 0.0"]
+    if full:
+        L += ["", "[drag]", f"mach = {_nums(d['mach'])}", f"cd0 = {_nums(d['cd0'])}",
+              f"k = {_nums(d['k'])}", "cd_beta2 = 0.0"]
+    L += ["", "[thrust]"]
+    L += [f"{k} = {v:.6g}" for k, v in d["thrust"].items() if full or k != "offset_z_ft"]
+    L += ["", "[limits]"]
+    if full:
+        L += ["de_deg = [-25.0, 25.0]", "da_deg = [-21.5, 21.5]", "dr_deg = [-30.0, 30.0]",
+              "throttle = [0.0, 1.0]"]
+    L += [f"df_deg = [0.0, {max(fl['df_ref_deg'], 1.0):.6g}]"]
     for fc in d["fcs"]:
         a = math.radians(fc["alpha0_deg"])
         L += ["", "[[flight_condition]]", f"id = {fc['id']}", f"h_ft = {fc['h_ft']:g}",
