@@ -22,8 +22,13 @@ def register(subparsers) -> None:
         description="Simulate a flight of the Appendix aircraft at a Table IV flight condition, "
                     "measure it with the sensor models and write the A/D samples as a "
                     "sensor-trace CSV (docs/trace-format.md).")
-    p.add_argument("--fc", type=argtypes.flight_condition, required=True,
-                   help="flight condition (1, 3, 7, 8, 10, 11)")
+    p.add_argument("--fc", type=argtypes.flight_condition,
+                   help="flight condition (1, 3, 7, 8, 10, 11); required unless --jsbsim")
+    p.add_argument("--jsbsim", metavar="MODEL", default=None,
+                   help="fly a JSBSim aircraft instead (docs/jsbsim.md): at --fc, or at "
+                        "--altitude/--mach")
+    from alpha69.sim.jsbsim_commands import add_condition_options
+    add_condition_options(p, with_fc_flag=False)
     p.add_argument("--maneuver", default="steady", choices=argtypes.MANEUVER_NAMES,
                    help="maneuver: %(choices)s (default: steady)", metavar="NAME")
     p.add_argument("--turbulence", default="none", choices=argtypes.TURBULENCE_NAMES,
@@ -75,6 +80,11 @@ def _check_choices(args):
 
 
 def _fly(args) -> int:
+    if args.jsbsim or args.altitude is not None or args.mach is not None:
+        from alpha69.sim.jsbsim_commands import fly_from_fly_command
+        return fly_from_fly_command(args)            # issue 13, docs/jsbsim.md
+    if args.fc is None:
+        raise UserError("fly needs --fc N (or --jsbsim MODEL)")
     from alpha69.files import OutputSet
     from alpha69.progress import progress
     from alpha69.sim.world import sensors, trace

@@ -121,6 +121,17 @@ def fly_to_trace(args, output: str, config=None) -> str:
             f"{mach:g}, {args.maneuver}, turbulence {args.turbulence})")
 
 
+def fly_from_fly_command(args) -> int:
+    """``alpha69 fly --jsbsim MODEL``: the same as ``alpha69 jsbsim-fly MODEL``."""
+    if not args.jsbsim:
+        raise UserError("--altitude and --mach are for --jsbsim MODEL")
+    if getattr(args, "aircraft", None) or getattr(args, "plot", None):
+        raise UserError("--jsbsim flies the JSBSim model: --aircraft and --plot do not apply")
+    args.model = args.jsbsim
+    print(fly_to_trace(args, args.output))
+    return 0
+
+
 def cmd_jsbsim_fly(args) -> int:
     print(fly_to_trace(args, args.output))
     return 0

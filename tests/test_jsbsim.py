@@ -91,6 +91,19 @@ def test_cli_writes_trace(tmp_path):
     assert rec["az"][0] == pytest.approx(-G, rel=0.01)
 
 
+def test_fly_jsbsim_option_at_a_sea_level_condition(tmp_path):
+    from alpha69.sim.world.trace import read_trace
+    out = tmp_path / "f4.csv"
+    # FC-3 is Mach 0.9 at h = 0: flown clear of JSBSim's terrain (TERRAIN_FT)
+    assert main(["fly", "--jsbsim", "F4N", "--fc", "3", "--maneuver", "pullup", "--seconds",
+                 "4", "-o", str(out)]) == 0
+    rec = read_trace(out)
+    assert rec["mach"][0] == pytest.approx(0.9, abs=2e-3)
+    assert np.min(rec["az"]) < -3.5 * G
+    assert main(["fly", "-o", str(out)]) == 1                  # neither --fc nor --jsbsim
+    assert main(["fly", "--mach", "0.5", "-o", str(out)]) == 1  # --mach without --jsbsim
+
+
 def test_without_jsbsim_one_line():
     code = ("import sys; sys.modules['jsbsim'] = None\n"
             "from alpha69.cli import main\n"

@@ -51,8 +51,13 @@ TURBULENCE = {"none": (0, 0.0), "slight": (2, 15.0), "moderate": (3, 30.0), "hea
 # flap travel (rad) of models whose flap is only a normalised position
 MODEL_FLAPS = {"F4N": ("fcs/flap-pos-norm", 45 * _DEG)}
 
+# the terrain is put this far below sea level, so that the report's sea-level conditions (FC-1,
+# 3, 10: h = 0, as our 6-DOF flies them) are flown clear of the ground
+TERRAIN_FT = -3000.0
+
 # the envelope a maneuver must stay in (Section I's study envelope, with margin)
-ENVELOPE = dict(alpha=(-20 * _DEG, 35 * _DEG), nz_g=(-6.0, 10.0), vt_min=100.0, h_min=50.0)
+ENVELOPE = dict(alpha=(-20 * _DEG, 35 * _DEG), nz_g=(-6.0, 10.0), vt_min=100.0,
+                h_min=TERRAIN_FT + 50.0)
 
 
 def require_jsbsim():
@@ -205,6 +210,7 @@ def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
         raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
                         "0..5")
     fdm = fdm if fdm is not None else open_model(model, dt)
+    fdm["ic/terrain-elevation-ft"] = TERRAIN_FT
     fdm["ic/h-sl-ft"] = h
     fdm["ic/mach"] = mach
     fdm["ic/gamma-deg"] = 0.0
