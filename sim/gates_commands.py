@@ -1,0 +1,193 @@
+"""The gate-level commands (docs/gates.md, docs/faults.md):
+
+- ``alpha69 gates --machine wnc|dda [-o DIR]``: synthesise the machine onto 1969 TTL parts
+  (``rtl.synth``, cached) and write ``<machine>_netlist.v``, ``<machine>_gates.md`` (gates,
+  flip-flops, packages and power per unit of Figure 29 / Figure 28, beside the report's figures)
+  and ``<machine>_gates.json``;
+- ``alpha69 faults --machine wnc``: the stuck-at campaign (``sim.stuck_at``) through the sweep
+  runner (``sim.sweep``), results appended to a JSON-lines file as they finish (run again to
+  resume), summary in Markdown (docs/faults.md is this command's output).
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+from alpha69 import argtypes
+from alpha69.errors import UserError
+
+__all__ = ["register", "summary_markdown"]
+
+
+def register(sub) -> None:
+    p = sub.add_parser("gates", help="synthesise a machine onto 1969 TTL parts and count them",
+                       description="Synthesise a machine's RTL with Yosys onto 7400-series TTL "
+                                   "cells (memories kept as MOS parts); write the netlist and a "
+                                   "report of gates, flip-flops, packages and power per unit.")
+    _machine(p)
+    p.add_argument("-o", "--output", metavar="DIR", default="build/gates",
+                   help="folder for the netlist and the report (default: build/gates)")
+    p.set_defaults(func=cmd_gates)
+
+    p = sub.add_parser("faults", help="stuck-at fault campaign on the gate netlist",
+                       description="Hold every gate output of the netlist at 0 and at 1 in turn "
+                                   "(or a random sample), fly the alpha program and classify "
+                                   "each fault: no effect, alpha wrong, stuck, overrun.")
+    _machine(p)
+    p.add_argument("--frames", type=argtypes.count, default=4,
+                   help="20 ms frames flown per fault (default 4)")
+    p.add_argument("--fc", type=int, choices=argtypes.FLIGHT_CONDITIONS, default=3,
+                   help="flight condition (Table IV; default 3)")
+    p.add_argument("--maneuver", choices=argtypes.MANEUVER_NAMES, default="pullup",
+                   help="maneuver flown (default pullup)")
+    p.add_argument("--sample", type=argtypes.count,
+                   help="a random sample of this many fault sites (default: all)")
+    p.add_argument("--seed", type=int, default=1, help="seed of --sample (default 1)")
+    p.add_argument("--workers", type=argtypes.count, default=2,
+                   help="local worker processes (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a Dask distributed cluster (tcp://host:8786)")
+    p.add_argument("--results", metavar="FILE.jsonl",
+                   help="results file, appended as faults finish (default: under build/faults)")
+    p.add_argument("--markdown", metavar="FILE.md", default="build/faults/faults.md",
+                   help="summary to write (default build/faults/faults.md)")
+    p.set_defaults(func=cmd_faults)
+
+
+def _machine(p) -> None:
+    p.add_argument("--machine", choices=("wnc", "dda"), default="wnc",
+                   help="wnc: the whole-number computer (default); dda: the DDA")
+
+
+def cmd_gates(args) -> int:
+    from alpha69.files import OutputSet, check_folder
+    from alpha69.progress import progress
+    from alpha69.rtl.synth import synthesise
+    from alpha69.rtl.synth.report import analyse, markdown
+    folder = check_folder(args.output)
+    outs = OutputSet()
+    m = args.machine
+    net_out = outs.add(folder / f"{m}_netlist.v", folder=folder)
+    md_out = outs.add(folder / f"{m}_gates.md", folder=folder)
+    js_out = outs.add(folder / f"{m}_gates.json", folder=folder)
+    t0 = time.perf_counter()
+    try:
+        with progress("alpha69 gates") as bar:
+            syn = synthesise(m, progress=bar.line)
+    except RuntimeError as exc:
+        raise UserError(str(exc)) from None
+    text = syn.netlist_text
+    a = analyse(m, text)
+    with outs:
+        net_out.stage().write_text(text)
+        md_out.stage().write_text(markdown(a))
+        js_out.stage().write_text(json.dumps(a, indent=1) + "\n")
+    t = a["totals"]
+    print(f"{m}: {t['gates']} gates, {t['flip_flops']} flip-flops, {t['ttl_packages']} TTL + "
+          f"{t['mos_packages']} MOS packages, {t['power_w']:.1f} W (report: "
+          f"{a['report']['power_w']:.0f} W); {time.perf_counter() - t0:.1f} s")
+    print(f"wrote {net_out.path}, {md_out.path}, {js_out.path}")
+    return 0
+
+
+def cmd_faults(args) -> int:
+    from alpha69.files import OutputSet
+    from alpha69.sim import stuck_at
+    from alpha69.sim.sweep import run_sweep
+    if args.machine != "wnc":
+        raise UserError("the gate-level stuck-at campaign covers the whole-number computer "
+                        "(--machine wnc); the DDA's is not written yet")
+    outs = OutputSet()
+    md = outs.add(args.markdown, ".md", folder=Path(args.markdown).parent)
+    from alpha69.rtl.synth import synthesise
+    try:
+        syn = synthesise("wnc")
+    except RuntimeError as exc:
+        raise UserError(str(exc)) from None
+    sites = stuck_at.site_table()
+    every = list(range(1, len(sites.sites) + 1))
+    chosen = every if not args.sample or args.sample >= len(every) else \
+        sorted(random.Random(args.seed).sample(every, args.sample))
+    results = Path(args.results or f"build/faults/wnc-{syn.folder.name.split('-')[-1]}-fc"
+                   f"{args.fc}-{args.maneuver}-{args.frames}.jsonl")
+    results.parent.mkdir(parents=True, exist_ok=True)
+    tasks = stuck_at.tasks(chosen, args.fc, args.maneuver, args.frames)
+    stuck_at.run_fault({"site": 0, "value": 0, "fc": args.fc, "maneuver": args.maneuver,
+                        "frames": args.frames})          # build once before the workers start
+    t0, n0 = time.perf_counter(), [0]
+
+    def tick(key):
+        n0[0] += 1
+        if n0[0] % 50 == 0:
+            rate = n0[0] / (time.perf_counter() - t0)
+            print(f"{n0[0]} faults run ({rate:.2f} faults/s)", flush=True)
+
+    got = run_sweep(tasks, stuck_at.run_fault, results, scheduler=args.scheduler,
+                    workers=args.workers, progress=tick)
+    dt = time.perf_counter() - t0
+    rate = n0[0] / dt if n0[0] else 0.0
+    text = summary_markdown(sites, got, args, len(every), rate)
+    with outs:
+        md.stage().write_text(text)
+    c = Counter(r["class"] for r in got.values())
+    print(", ".join(f"{k}: {c[k]}" for k in stuck_at.CLASSES) + f" ({len(got)} faults; "
+          f"{rate:.2f} faults/s this run)")
+    print(f"wrote {args.markdown}; results in {results}")
+    return 0
+
+
+def summary_markdown(sites, got: dict, args, n_sites: int, rate: float) -> str:
+    from alpha69.rtl.synth.report import UNITS, _unit_of
+    from alpha69.sim.stuck_at import ALPHA_TOLERANCE_DEG, CLASSES
+    by_unit: dict[str, Counter] = defaultdict(Counter)
+    rows = []
+    for key, r in got.items():
+        site, value = (int(x) for x in key.split("/"))
+        unit = _unit_of("wnc", sites.unit(site))
+        by_unit[unit][r["class"]] += 1
+        rows.append((site, value, unit, r))
+    total = Counter(r["class"] for r in got.values())
+    sampled = len({s for s, _, _, _ in rows})
+    out = ["# Stuck-at faults of the whole-number computer", "",
+           "Generated by `alpha69 faults --machine wnc --frames "
+           f"{args.frames} --fc {args.fc} --maneuver {args.maneuver}"
+           + (f" --sample {args.sample} --seed {args.seed}" if args.sample else "")
+           + " --markdown docs/faults.md`; do not edit. Method: docs/gates.md.", "",
+           f"Every output of the {n_sites} gates and flip-flops of the TTL netlist "
+           f"(`alpha69 gates`) is a fault site; {sampled} sites were run, each stuck at 0 and "
+           f"at 1 ({len(got)} faults), while the alpha program flew FC-{args.fc} {args.maneuver} "
+           f"for {args.frames} frames (20 ms each). The memories (program ROM, scratchpad: the "
+           "MOS parts) are excluded. Each run is compared with the fault-free run of the same "
+           "model: **overrun** (some frame did not reach the idle loop before the next "
+           "interrupt: the 20 ms deadline missed, or a hang), **stuck** (the alpha D/A word "
+           f"never changed), **alpha wrong** (alpha off by more than {ALPHA_TOLERANCE_DEG} deg in "
+           "some frame, and nothing tells: silent), **no effect** (within "
+           f"{ALPHA_TOLERANCE_DEG} deg in every frame).", "",
+           "| Unit | Faults | " + " | ".join(CLASSES) + " |",
+           "|---|---:|" + "---:|" * len(CLASSES)]
+    order = list(UNITS["wnc"])
+    for unit in sorted(by_unit, key=lambda u: order.index(u) if u in order else 99):
+        c = by_unit[unit]
+        label = UNITS["wnc"].get(unit, (unit,))[0]
+        out.append(f"| {label} | {sum(c.values())} | " + " | ".join(str(c[k]) for k in CLASSES)
+                   + " |")
+    out.append(f"| **All** | **{len(got)}** | " + " | ".join(f"**{total[k]}**" for k in CLASSES)
+               + " |")
+    silent = sorted((r for r in rows if r[3]["class"] == "alpha wrong"),
+                    key=lambda r: -(r[3]["alpha_error_deg"] or 1e9))[:10]
+    out += ["", "Worst silent faults (alpha wrong, largest error first):", "",
+            "| Fault | Unit | Worst alpha error (deg) |", "|---|---|---:|"]
+    for site, value, unit, r in silent:
+        err = r["alpha_error_deg"]
+        out.append(f"| {sites.describe(site)} stuck at {value} | {unit} | "
+                   f"{'no output' if err is None else f'{err:.2f}'} |")
+    quiet = [r for r in rows if r[3]["class"] == "no effect"]
+    out += ["", f"{len(quiet)} faults had no effect on alpha over the flight (logic not "
+            "exercised in these frames, such as the divide's rare cases, or masked).",
+            "", f"Campaign speed: {rate:.2f} faults per second in the run that wrote this file "
+            "(local processes)." if rate else "", ""]
+    return "\n".join(out)
