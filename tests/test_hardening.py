@@ -331,3 +331,17 @@ def test_readme_current():
     text = (ROOT / "README.md").read_text()
     assert "later the α program" not in text
     assert "--json" in text and "500 ns" in text
+
+
+def test_progress_only_on_a_terminal(monkeypatch, capsys):
+    from alpha69 import progress
+    with progress.progress("quiet work", total=2) as bar:
+        bar.advance()
+        bar.line("step")
+    assert capsys.readouterr() == ("", "")                       # not a terminal: nothing
+    monkeypatch.setattr(progress, "on_terminal", lambda: True)
+    with progress.progress("loud work", total=2) as bar:
+        bar.line("verilating the WNC RTL")                     # build.py's progress= lines
+        bar.advance()
+    out, err = capsys.readouterr()
+    assert out == "" and "verilating the WNC RTL" in err
