@@ -32,7 +32,7 @@
         .input  TH, 9           ; throttle position              FS 1
 ; --- D/A output words, read by the I/O unit
         .output ALPHA, 10       ; true alpha (Method III)        FS 0.5 rad
-        .output ALPHAI, 11      ; inertial alpha_i (Method II)   FS 1 rad
+        .output ALPHAI, 11      ; inertial alpha_i (Method II)   FS 0.5 rad
         .output WT, 12          ; weight estimate, high word     FS WT_FS lb (chosen by the fit)
                                 ; (preset at power-up: the initial condition of IV.4.8)
         .equ    AZ_FS, 8.0
@@ -44,11 +44,11 @@
         .equ    DE_FS, 1.0
         .equ    TH_FS, 1.0
         .equ    ALPHA_FS, 0.5
-        .equ    ALPHAI_FS, 1.0
+        .equ    ALPHAI_FS, 0.5
 
 ; --- state kept from frame to frame
         .reg    VP, 13          ; airspeed of the last frame, halved (preset at power-up)
-        .var    VD              ; filtered airspeed rate, |VD| < 0.195     FS 16 g
+        .var    VD              ; filtered airspeed rate, |VD| < 0.79      FS 4 g
         .var    WL              ; weight, low part: 2^-7 LSB steps, -64..63
 ; --- this frame
         .var    KH              ; K/2 = (Vdot/g + hdot/V)/2, |KH| < 0.26   FS 8 g
@@ -66,23 +66,25 @@
         .var    ZT              ; Z thrust, |ZT| < 1/4 (fit)               FS 8 WT_FS lb
 
 ; --- 1. airspeed rate and K --------------------------------------------------------------------
-start:  LOAD    VD              ; VD <- (1 - T/tau) VD + sat((V - Vp)/2 / 8)/64: the lead-lag
-        MUL     K_LAG           ; s/(tau s + 1) on V, tau = 0.249 s. The input is at most 1/64
-        STORE   T1              ; and T/tau > 1/64, so |VD| < 0.195 (3.1 g) for any airspeed
-        LOAD    VT
+start:  LOAD    VD              ; VD <- (1 - T/tau) VD + sat((V - Vp)/2 / 8)/16: the lead-lag
+        MUL     K_LAG           ; s/(tau s + 1) on V, tau = 0.249 s. The input is at most 1/16
+        STORE   T1              ; and T/tau > 1/16 x 1/0.79, so |VD| < 0.79 (3.1 g) for any
+        LOAD    VT              ; airspeed words
         SR      1               ; halves: V/2 - Vp/2 cannot wrap
         STORE   T2
         SUB     VP
         DIV     K_DV            ; 4096 (V - Vp)/2, saturated: 8 steps of V/2 a frame, 3.1 g
-        SR      6               ; exact: 64 (V - Vp)/2 = (T/tau) x rate at FS 16 g
+        SR      4               ; exact: 256 (V - Vp)/2 = (T/tau) x rate at FS 4 g
         ADD     T1
         STORE   VD
+        SR      2               ; Vdot/g at FS 16 g: (Vdot/g)/2 at FS 8 g
+        STORE   KH
         LOAD    T2
         STORE   VP
         LOAD    HD              ; hdot / V = sin(gamma), both at FS 4096 ft/s (saturated)
         DIV     VT
         SR      4               ; sin(gamma)/16: (g hdot/V in g)/2 at FS 8 g
-        ADD     VD              ; |KH| < 0.195 + 1/16
+        ADD     KH              ; |KH| < 0.79/4 + 1/16
         STORE   KH              ; K/2
 
 ; --- 2. Mach polynomials (Horner in u, index register steps the three rows) ------------------
@@ -151,41 +153,39 @@ qset:   STORE   INDEX           ; the numerator's shift count, plus the fit's Q_
         MUL     AZ              ; hold too)
         SUB     K_AZ2
         JN      method3         ; small |Az|: hold alpha_i and the weight (V.1.2)
-        LOAD    ALPHAI          ; a = alpha_i in rad, |a| < 1
+        LOAD    ALPHAI          ; a = alpha_i / 0.5 rad, |a| <= 1
         MUL     ALPHAI
         STORE   T1              ; a^2
-        MUL     K_12
+        MUL     K_48
         SUB     K_HALF
-        MUL     ALPHAI          ; -sin(alpha)/2 = a^3/12 - a/2, |.| < 0.42
+        MUL     ALPHAI          ; -sin(alpha) = a^3/48 - a/2, |.| < 0.48
         MUL     AZ
+        SR      1
         STORE   T2              ; -Az sin/2
         LOAD    T1
-        SR      2
-        SUB     K_HALF          ; -cos(alpha)/2 = a^2/4 - 1/2
+        SR      4
+        SUB     K_HALF          ; -cos(alpha)/2 = a^2/16 - 1/2
         MUL     AX
         SR      1               ; Ax at FS 4 g -> FS 8 g, |.| < 1/4
         ADD     T2
-        ADD     KH              ; -f/2 = -(Ax cos + Az sin - K)/2, |.| < 0.25 + 0.42 + 0.26
+        ADD     KH              ; -f/2 = -(Ax cos + Az sin - K)/2, |.| < 0.25 + 0.24 + 0.26
         DIV     AZ              ; chord-Newton, damped: df/dalpha ~ 2 Az; step = (f/2)/Az rad
         SR      1
-        STORE   T1              ; -step/2
+        STORE   T1              ; -step/4 in a's units
         LOAD    ALPHAI
-        SR      1
-        ADD     T1              ; (alpha_i - step)/2, |.| < 1
-        DIV     K_HALF          ; alpha_i - step, saturated at +-1 rad
+        SR      2
+        ADD     T1              ; (alpha_i - step)/4, |.| < 3/4
+        DIV     K_QUARTER       ; alpha_i - step, saturated at +-0.5 rad
         STORE   ALPHAI
         LOAD    K_CZMIN         ; the weight is observable only with lift: hold it while
         SUB     CZW             ; C_z > -0.3 (high q, or negative g)
         JN      method3
-        LOAD    ALPHAI          ; C_z at alpha_i: B0 + B1 s, s(a) = a + a^2 (S2 + S3 a) with
-        DIV     K_HALF          ; a = alpha_i/0.5 rad, saturated; |s| < 1 for |a| <= 1 (fit)
-        STORE   T2
-        LOAD    CZ_S3
-        MUL     T2
+        LOAD    CZ_S3           ; C_z at alpha_i: B0 + B1 s, s(a) = a + a^2 (S2 + S3 a),
+        MUL     ALPHAI          ; |s| < 1 for |a| <= 1 (fit)
         ADD     CZ_S2
-        MUL     T2
-        MUL     T2
-        ADD     T2              ; s per 0.5 rad
+        MUL     ALPHAI
+        MUL     ALPHAI
+        ADD     ALPHAI          ; s per 0.5 rad
         MUL     B1
         ADD     B0              ; |.| < 1
         SR      1               ; the weight that explains Az: W C_z / (q S C_z measured)
@@ -236,7 +236,8 @@ K_AZ2:  .word   0x0080 >> 6     ; 1/256 = 0x0080: (0.5 g)^2 at FS (8 g)^2
 K_TWO:  .word   0, 2            ; 2
 K_HALF: .word   0x4000 >> 6     ; 1/2 = 0x4000
 K_FOUR: .word   0, 4            ; 4
-K_12:   .fix    1.0 / 12.0, 15
+K_48:   .fix    1.0 / 48.0, 15
+K_QUARTER: .fix 0.25, 15
 K_MF:   .fix    2.0 * (0.02 / 60.0) * 128.0, 15   ; 2 k 2^7, k = T/tau, tau = 60 s
 
 ; --- the aircraft: C_z polynomial, thrust polynomial, scales (generated by alpha69 fit) ---------

@@ -11,7 +11,8 @@ It mirrors every saturation of the program (alpha.s cannot wrap: its sums are bo
 scales and by the bounds ``alpha69 fit`` checks), at the same place and level: every Divide
 (W8), the airspeed-rate input, alpha_i at +-1 rad, the weight below WT_FS/2, alpha at
 +-0.5 rad, the holds (small |Az|, little lift, a model C_z of the wrong sign) and the
-multiply of -1 by -1 (W7). A twin that goes non-finite raises :class:`TwinError`.
+multiply of -1 by -1 (W7). It does not mirror rounding: at a singular input (a divisor of a
+few LSB, B1 near zero) the integer machine and the real twin can part, legitimately. A twin that goes non-finite raises :class:`TwinError`.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ MAX = 32767 / 32768          # the largest fraction a word holds
 # The range every state word of alpha.s stays in, for any A/D words (its comments give the
 # reasons): name -> (low, high) as fractions of the word. A wrap would leave it.
 STATE_BOUNDS = {
-    "VD": (-0.195, 0.195), "KH": (-0.26, 0.26), "U": (-1.0, MAX), "B0": (-0.5, 0.5),
+    "VD": (-0.79, 0.79), "KH": (-0.26, 0.26), "U": (-1.0, MAX), "B0": (-0.5, 0.5),
     "B1": (-0.5, 0.5), "CZW": (-0.5, 0.5), "ZT": (-0.25, 0.25), "WL": (-64 / 32768, 63 / 32768),
     "WT": (-0.5, 0.5), "ALPHA": (-1.0, MAX), "ALPHAI": (-1.0, MAX),
 }
@@ -73,9 +74,9 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         ma, qb, de, df, th = x["MA"][k], x["QB"][k], x["DE"][k], x["DF"][k], x["TH"][k]
         # 1. airspeed rate (input saturated, at 1/64) and K/2
         vh = vt / 2
-        vd = vd * c["K_LAG"] + _div(vh - vp, k_dv) / 64
+        vd = vd * c["K_LAG"] + _div(vh - vp, k_dv) / 16
         vp = vh
-        kh = vd + _div(hd, vt) / 16
+        kh = vd / 4 + _div(hd, vt) / 16
         # 2. Mach polynomials, u saturated at the ends of the fitted range
         u = _div(ma / 2 - c["K_MC"], c["K_MR"])
         c0, c1, cde = (_horner([table[j][i] for j in range(degree, -1, -1)], u)
@@ -91,10 +92,10 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         az2 = -1.0 if az == -1.0 else az * az
         if az2 - c["K_AZ2"] >= 0:
             a2 = ai * ai
-            mf2 = ax * (a2 / 4 - 0.5) / 2 + az * ai * (a2 * c["K_12"] - 0.5) + kh   # -f/2
-            ai = _sat(2 * (ai / 2 + _div(mf2, az) / 2))
+            mf2 = ax * (a2 / 16 - 0.5) / 2 + az * ai * (a2 * c["K_48"] - 0.5) / 2 + kh  # -f/2
+            ai = _sat(4 * (ai / 4 + _div(mf2, az) / 2))
             if c["K_CZMIN"] - czw >= 0:                      # enough lift to observe the weight
-                a = _div(ai, 0.5)
+                a = ai
                 s = a + a * a * (c["CZ_S2"] + c["CZ_S3"] * a)
                 ratio = _div((b0 + b1 * s) / 2, czw)
                 if ratio >= 0:                               # a model C_z of the right sign
