@@ -345,3 +345,28 @@ def test_progress_only_on_a_terminal(monkeypatch, capsys):
         bar.advance()
     out, err = capsys.readouterr()
     assert out == "" and "verilating the WNC RTL" in err
+
+
+def test_trace_is_streamed_not_read_whole(tmp_path):
+    """5,000 rows of 14 columns: the reader that held the whole file (lines, lists of floats)
+    peaked at 9.3 MB, the streamed one at 3.6 MB (8 bytes a value, the columns, numpy)."""
+    import tracemalloc
+    import numpy as np
+    from alpha69.sim.world import trace
+    from alpha69.sim.world.channels import FlightRecord
+    n = 5000
+    one = np.ones(n)
+    rec = FlightRecord({"t": np.arange(n) * 0.02, "ax": 0.1 * one, "ay": 0.1 * one,
+                        "az": -32.1234567 * one, "theta": 0.0512345 * one, "phi": 0.01 * one,
+                        "vt": 812.345678 * one, "hdot": 1.2345678 * one, "mach": 0.8123456 * one,
+                        "rho": 0.00212345 * one, "qbar": 640.123456 * one, "de": 0.0123 * one,
+                        "df": 0 * one, "throttle": 0.5123456 * one}, {})
+    path = trace.write_trace(rec, tmp_path / "t.csv")
+    tracemalloc.start()
+    try:
+        back = trace.read_trace(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert len(back) == n
+    assert peak < 6e6, peak                  # the whole-file reader: 9.3 MB
