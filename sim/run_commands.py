@@ -238,6 +238,9 @@ def cmd_run(args: argparse.Namespace) -> int:
             seg = runmod.Segment(fc, name, rec, prog.input_words(rec))
             label = f"{args.engine}: {seg.label}, {len(rec)} frames"
             bar.describe(label)
+            if vcd_out is not None and not segs and window[0] >= len(rec) * runmod.FRAME_CLOCKS:
+                raise UserError(f"--vcd-frames {args.vcd_frames}: {seg.label} has only "
+                                f"{len(rec)} frames (0:{len(rec)})")
             vcd = str(vcd_out.stage()) if (vcd_out is not None and not segs) else None
             runmod.run_segment(prog, seg, engine, vcd=vcd, vcd_window=window,
                                progress=lambda k, label=label: bar.describe(f"{label}: {k}"))

@@ -136,6 +136,13 @@ def test_run_golden_vcd_refused(tmp_path, capsys):
     assert "needs an RTL engine" in err and not (tmp_path / "b.vcd").exists()
 
 
+def test_vcd_window_past_the_flight_refused(tmp_path, capsys):
+    err = one_line_error(capsys, ["run", "--engine", "amaranth", "--fc", "3", "--seconds", "0.1",
+                                  "--vcd", tmp_path / "w.vcd", "--vcd-frames", "100:101",
+                                  "-o", tmp_path / "r"])
+    assert "has only 6 frames" in err and not (tmp_path / "w.vcd").exists()
+
+
 @pytest.mark.parametrize("cut", [0, 3, 200])
 def test_truncated_rom_refused_by_exec_and_disasm(tmp_path, capsys, cut):
     rom = tmp_path / "p.hex"
