@@ -257,8 +257,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     console.print(f"wrote {folder / 'frames.csv'} and {folder / 'alpha.png'}"
                   + (f", {args.json}" if args.json else ""))
     if args.vcd:
-        console.print(f"wrote {args.vcd} (frames {args.vcd_frames} of {segs[0].label}, 500 ns a "
-                      "clock; phase names in the signal phase_name)")
+        frames = (f"frames {args.vcd_frames}" if args.engine == "verilator" else
+                  "every frame (the Amaranth engine writes the whole run)")
+        console.print(f"wrote {args.vcd} ({frames} of {segs[0].label}, 500 ns a clock; phase "
+                      "names in the signal phase_name)")
     return 0
 
 
