@@ -53,10 +53,15 @@ class Sampler:
                 f[f"fcs/{k}"] = v
         last = None
         with quiet():
-            for _ in range(60):       # rate-limited surfaces move a step per pass: until still
+            # actuators and rate limits move only in time steps: fly half a second (the surfaces
+            # move to their commands), then restore the state with run_ic, until they are still
+            f.run_ic()
+            for _ in range(8):
+                for _ in range(100):
+                    f.run()
                 f.run_ic()
                 pos = self.positions()
-                if last is not None and max(abs(a - b) for a, b in zip(pos, last)) < 1e-7:
+                if last is not None and max(abs(a - b) for a, b in zip(pos, last)) < 1e-6:
                     break
                 last = pos
         qs = f["aero/qbar-psf"] * self.S
@@ -85,9 +90,10 @@ def _diff(s: Sampler, base: dict, key_pos: str, **kw) -> dict:
     return {k: (d[k] - base[k]) / dpos for k in ("cy", "cz", "cl", "cm", "cn")}
 
 
-def extract(model: str, full: bool = False) -> dict:
+def extract(model: str, full: bool = False, check: bool = True) -> dict:
     """What the aircraft file needs, from the JSBSim model (see the module docstring); with
-    ``full`` also the inertias, trims and Table IV derivatives of the 6-DOF format."""
+    ``full`` also the inertias, trims and Table IV derivatives of the 6-DOF format. ``check``:
+    refuse a C_z_de the aircraft file cannot hold (docs/aircraft.md: negative)."""
     s = Sampler(model)
     f = s.fdm
     with quiet():
@@ -118,8 +124,12 @@ def extract(model: str, full: bool = False) -> dict:
         kk.append(max(float(k), 0.0))
     out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk)
     bad = [(m, v) for m, v in zip(MACH, cz_de) if not v < 0]
-    if bad:
+    if bad and check:
         m, v = bad[0]
+        if abs(v) < 1e-9:
+            raise UserError(f"JSBSim '{model}': {s.sf.elevator} does not change its lift (no "
+                            "elevator term found, or the model keeps its elevator in another "
+                            "property); the aircraft file needs C_z_de < 0 (docs/jsbsim.md)")
         raise UserError(f"JSBSim '{model}': its lift falls with a trailing-edge-down elevator "
                         f"(C_z_de = {v:+.3f} per rad at Mach {m:g}); the aircraft file needs "
                         "C_z_de < 0 (docs/aircraft.md, docs/jsbsim.md)")

@@ -38,26 +38,42 @@ def _stats(err_deg):
     return float(np.sqrt(np.mean(err_deg ** 2))), float(np.max(np.abs(err_deg)))
 
 
-def method3_error(rec, ac) -> tuple[float, float]:
-    """Float Method III (eq. 36) on a trace with the extracted C_z and the true mass."""
-    from alpha69.sim.world.aero import AeroModel
+def cz_function(d: dict):
+    """cz(alpha, mach, de, df), vectorised, from an :func:`extract` result: the C_z table
+    (bilinear, clamped), C_z_de(M) and the flap increment, as sim.world.aero reads the file."""
+    from scipy.interpolate import RegularGridInterpolator
+    al, ms = np.radians(d["alpha_deg"]), np.asarray(d["mach"])
+    grid = RegularGridInterpolator((ms, al), np.asarray(d["cz"]))
+    fl = d["flap"]
+    ref = math.radians(fl["df_ref_deg"])
+
+    def cz(alpha, mach, de, df):
+        a = np.clip(alpha, al[0], al[-1])
+        m = np.clip(mach, ms[0], ms[-1])
+        base = grid(np.stack(np.broadcast_arrays(m, a), axis=-1))
+        flap = df / ref * (fl["dcz0"] + fl["dcz_alpha"] * a)
+        return base + np.interp(m, ms, d["cz_de"]) * de + flap
+    return cz
+
+
+def method3_error(rec, d: dict) -> tuple[float, float]:
+    """Float Method III (eq. 36) on a trace with the extracted C_z and the true mass (the
+    fighters' thrust lines are along x: no Z thrust)."""
     from alpha69.sim.world.methods import method3
-    am = AeroModel(ac)
-    cz = np.vectorize(am.cz)
-    zt = np.vectorize(am.z_thrust)(rec["throttle"], rec["mach"], rec["rho"])
-    a = method3(rec["az"], rec["qbar"], rec["mach"], rec["de"], rec["df"], rec["mass"], cz,
-                ac.S, zt, lo=math.radians(-8), hi=math.radians(26))
+    a = method3(rec["az"], rec["qbar"], rec["mach"], rec["de"], rec["df"], rec["mass"],
+                cz_function(d), d["S"], 0.0, lo=math.radians(-8), hi=math.radians(26))
     k0 = int(np.searchsorted(rec["t"], SETTLE_S))
     return _stats(np.degrees(a[k0:] - rec["alpha"][k0:]))
 
 
-def wnc_error(rec, ac_file: str, engine: str = "golden"):
-    """(rms, peak) of the WNC's alpha on a trace, or the reason it cannot run (a string)."""
+def wnc_error(rec, ac_file: str, mach: float, engine: str = "golden"):
+    """(rms, peak) of the WNC's alpha on a trace, or the reason it cannot run (a string). The
+    firmware is fitted over the flight's Mach +-20 %, as ``alpha69 jsbsim-run`` does."""
     from alpha69.firmware.interface import build
     from alpha69.sim import run as runmod
     from alpha69.sim.engines import get_engine
     try:
-        prog, _ = build(ac_file)
+        prog, _ = build(ac_file, mach_range=(0.8 * mach, 1.2 * mach))
     except UserError as exc:
         return str(exc.message)
     seg = runmod.Segment(None, "jsbsim", runmod.frame_samples(rec), None)
@@ -68,33 +84,37 @@ def wnc_error(rec, ac_file: str, engine: str = "golden"):
 
 def fighters_table(seconds: float = 8.0) -> str:
     from alpha69.sim.run import sensor_config
-    from alpha69.sim.world.aircraft import load_aircraft
     from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
     from alpha69.sim.world.jsbsim_fly import fly_jsbsim
     from alpha69.sim.world.sensors import measure
     cfg = sensor_config(None)                   # perfect sensors, as `alpha69 run`
-    lines = ["| aircraft | weight (lb) | flight | turbulence | Method III float rms / peak "
-             "(deg) | WNC rms / peak (deg) |", "|---|---:|---|---|---:|---:|"]
+    lines = ["| aircraft | weight (lb) | flight | turbulence (r.m.s. w_g) | Method III float "
+             "rms / peak (deg) | WNC rms / peak (deg) |", "|---|---:|---|---|---:|---:|"]
     notes = []
     with tempfile.TemporaryDirectory() as tmp:
         for model in FIGHTERS:
             ac_file = str(Path(tmp) / f"{model}.toml")
-            Path(ac_file).write_text(format_toml(extract(model)))
-            ac = load_aircraft(ac_file)
+            try:
+                d, extract_ok = extract(model), True
+            except UserError as exc:        # no firmware file; Method III still flies its C_z
+                d, extract_ok, why = extract(model, check=False), False, exc.message
+            if extract_ok:
+                Path(ac_file).write_text(format_toml(d))
             for h, mach, man, turb in FIGHTER_FLIGHTS:
                 rec = measure(fly_jsbsim(model, h, mach, man, seconds, turb, seed=1), cfg, seed=1)
-                m3 = method3_error(rec, ac)
-                w = wnc_error(rec, ac_file)
+                m3 = method3_error(rec, d)
+                w = wnc_error(rec, ac_file, mach) if extract_ok else why
                 if isinstance(w, str):
                     notes.append(f"{model}: {w}")
-                    wtxt = "no firmware (see note)"
+                    wtxt = "no firmware (see notes)"
                 else:
                     wtxt = f"{w[0]:.3f} / {w[1]:.3f}"
-                lines.append(f"| {model} | {ac.W:.0f} | {h:g} ft Mach {mach:g} {man} | {turb} "
-                             f"| {m3[0]:.3f} / {m3[1]:.3f} | {wtxt} |")
+                gust = float(np.std(rec["wg"]))
+                lines.append(f"| {model} | {d['W']:.0f} | {h:g} ft Mach {mach:g} {man} | {turb} "
+                             f"({gust:.1f} ft/s) | {m3[0]:.3f} / {m3[1]:.3f} | {wtxt} |")
     text = "\n".join(lines)
     if notes:
-        text += "\n\nNotes: " + "; ".join(sorted(set(notes)))
+        text += "\n\nNotes:\n" + "\n".join(f"- {n}" for n in sorted(set(notes)))
     return text
 
 
