@@ -56,7 +56,7 @@ def test_fifo_is_written_directly(tmp_path):
     fifo = tmp_path / "pipe"
     os.mkfifo(fifo)
     got = []
-    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()))
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()), daemon=True)
     reader.start()
     write_text_atomic(fifo, "through the pipe")
     reader.join(10)
@@ -70,7 +70,7 @@ def test_symlink_to_fifo(tmp_path):
     link = tmp_path / "link"
     link.symlink_to(fifo)
     got = []
-    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()))
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()), daemon=True)
     reader.start()
     write_text_atomic(link, "abc")
     reader.join(10)

@@ -40,7 +40,7 @@ def fifo(tmp_path):
 
 def test_asm_into_fifo_writes_through_and_keeps_it(tmp_path, fifo, capsys):
     got = []
-    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()))
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()), daemon=True)
     reader.start()
     assert cli.main(["asm", str(POLY), "-o", str(fifo)]) == 0
     reader.join(20)
