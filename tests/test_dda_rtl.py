@@ -114,8 +114,9 @@ def test_data_memories_are_shift_registers_not_memories():
         cells = set(re.findall(r"cell \\?\$(\w+)", modules[mod]))
         assert "memory" not in modules[mod] and "mem" not in " ".join(cells), cells
         assert "dff" in cells
-        width = sum(int(w) for w in re.findall(r"wire width (\d+) \\segment\d+\n", modules[mod]))
-        assert width == (960 if mod != "top.generator.whole_words" else 300)
+        flops = re.findall(r"cell \\?\$dff \S+\n(?:.*\n)*?\s*parameter \\WIDTH (\d+)",
+                           modules[mod])
+        assert flops == ["960" if mod != "top.generator.whole_words" else "300"], flops
 
 
 # --- arithmetic unit ---------------------------------------------------------------------------

@@ -10,13 +10,13 @@ during its word time re-enters (updated) during the same word time, so after ``l
 every word is back at the head: unit ``u``'s word passes at clocks ``20u .. 20u + 19`` of every
 cycle. The Y and R memories are 48 x 20 = 960 bits, the whole-word memory 15 x 20 = 300.
 
-It is a shift register, not an addressable memory: a chain of 60-bit registers (three words
-each), every one shifting one place per clock and taking the next one's first bit (why a chain
-and not one 960-bit Signal: Verilator simulates the chain in 64-bit machine words with no wide
-temporaries, about N times faster; see bench/run.py). Parallel taps exist only where the
-checking ports need them: ``tail`` (the word that entered last) and ``peek`` (word ``peek_addr``
-of the register, read by the engines at a cycle boundary for the final state: word ``k`` is then
-unit ``k``'s, or channel ``k``'s).
+It is a shift register, not an addressable memory: one ``length``-bit Signal shifted one place
+per clock. (A chain of 60-bit registers, each taking the next one's first bit, was tried as
+well: under Verilator the whole DDA ran no faster (10-20 % slower in most runs), each
+register's next-state copy costing about what the wide Signal's word-wise shift does.)
+Parallel taps exist only where the checking ports need them: ``tail`` (the word that entered
+last) and ``peek`` (word ``peek_addr`` of the register, read by the engines at a cycle boundary
+for the final state: word ``k`` is then unit ``k``'s, or channel ``k``'s).
 
 Members
 -------
@@ -36,13 +36,10 @@ from alpha69.isa.dda.tables import WORD_BITS
 __all__ = ["ShiftMemory"]
 
 
-SEGMENT_WORDS = 3                 # words per register of the chain
-
-
 class ShiftMemory(wiring.Component):
     def __init__(self, length: int):
-        if length % (WORD_BITS * SEGMENT_WORDS):
-            raise ValueError("a shift memory holds whole 60-bit segments")
+        if length % WORD_BITS:
+            raise ValueError("a shift memory holds whole 20-bit words")
         self.length = length
         self.words = length // WORD_BITS
         super().__init__({"din": In(1), "dout": Out(1), "shift": In(1, init=1),
@@ -51,18 +48,14 @@ class ShiftMemory(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        width = WORD_BITS * SEGMENT_WORDS
-        segs = [Signal(width, name=f"segment{k}") for k in range(self.length // width)]
+        bits = Signal(self.length)
         with m.If(self.shift):
-            for k, seg in enumerate(segs):
-                nxt = segs[k + 1][0] if k + 1 < len(segs) else self.din
-                m.d.sync += seg.eq(Cat(seg[1:], nxt))
-        words = Array(segs[u // SEGMENT_WORDS][u % SEGMENT_WORDS * WORD_BITS:][:WORD_BITS]
-                      for u in range(self.words))
+            m.d.sync += bits.eq(Cat(bits[1:], self.din))
+        words = Array(bits[WORD_BITS * u:][:WORD_BITS] for u in range(self.words))
         m.d.comb += [
-            self.dout.eq(segs[0][0]),
-            self.tail.eq(segs[-1][-WORD_BITS:]),
+            self.dout.eq(bits[0]),
+            self.tail.eq(bits[-WORD_BITS:]),
         ]
-        with m.If(self.peek_en):        # a cheap branch for the simulators on every other clock
+        with m.If(self.peek_en):
             m.d.comb += self.peek.eq(words[self.peek_addr])
         return m
