@@ -94,6 +94,8 @@ class Output:
             if not os.access(target, os.W_OK):
                 raise self._err("cannot write: permission denied")
             return target, True
+        if st is not None and not os.access(target, os.W_OK):   # as `>` would refuse it
+            raise self._err("cannot write: the file is read-only")
         folder = target.parent
         if not folder.is_dir():
             raise self._err(f"cannot write: folder {folder} does not exist")

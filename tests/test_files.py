@@ -150,3 +150,16 @@ def test_read_toml_errors(tmp_path):
         read_toml(tmp_path)
     p.write_bytes(b"\xef\xbb\xbfx = 1\n")
     assert read_toml(p) == {"x": 1}
+
+
+def test_read_only_file_refused(tmp_path, monkeypatch):
+    """As a shell's `>` would; os.access is patched because root may write anything."""
+    import alpha69.files as files
+    p = tmp_path / "ro.txt"
+    p.write_text("keep")
+    real = os.access
+    monkeypatch.setattr(files.os, "access",
+                        lambda path, mode: False if str(path) == str(p) else real(path, mode))
+    with pytest.raises(UserError, match="read-only"):
+        write_text_atomic(p, "new")
+    assert p.read_text() == "keep"
