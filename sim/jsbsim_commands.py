@@ -5,8 +5,9 @@ computers measure (Sections III-V).
   measure with the sensor models, write the sensor trace (docs/trace-format.md);
 - ``alpha69 jsbsim-aircraft MODEL -o FILE``: the firmware's aircraft file extracted from a JSBSim
   model (C_z table at zero rates, wing area, weight, elevator and flap terms, Z thrust);
-- ``alpha69 jsbsim-run MODEL``: the closed loop on the whole-number computer: extract the aircraft
-  file, fit the firmware to it, fly, run (``alpha69 run --aircraft FILE --input TRACE``).
+- ``alpha69 jsbsim-run MODEL`` (also ``alpha69 run --jsbsim MODEL``): the closed loop on the
+  whole-number computer: extract the aircraft file, fit the firmware to it, fly, run
+  (``alpha69 run --aircraft FILE --input TRACE``).
 
 Without the optional extra (``pip install 'alpha69[jsbsim]'``) each says so in one line.
 """
@@ -79,6 +80,45 @@ def register(sub) -> None:
     r.add_argument("-o", "--output", default=None, metavar="DIR",
                    help="output folder (default: build/run/jsbsim-<model>-<maneuver>)")
     r.set_defaults(func=cmd_jsbsim_run)
+    _hook_run(sub)
+
+
+def _hook_run(sub) -> None:
+    """``alpha69 run --jsbsim MODEL``: added to the ``run`` parser of sim/run_commands.py (which
+    registers first), so that file stays untouched; without --jsbsim, run is unchanged."""
+    run = sub.choices.get("run")
+    if run is None:
+        return
+    run.add_argument("--jsbsim", metavar="MODEL", default=None,
+                     help="fly a JSBSim aircraft (docs/jsbsim.md) at --fc or --altitude/--mach, "
+                          "the firmware fitted to its extracted aircraft file")
+    add_condition_options(run, with_fc_flag=False)
+    original = run.get_default("func")
+
+    def dispatch(args):
+        if args.jsbsim:
+            return cmd_run_jsbsim(args)
+        if args.altitude is not None or args.mach is not None:
+            raise UserError("--altitude and --mach are for --jsbsim MODEL")
+        return original(args)
+    run.set_defaults(func=dispatch)
+
+
+def cmd_run_jsbsim(args) -> int:
+    """``run --jsbsim``: the run options mapped onto :func:`cmd_jsbsim_run`."""
+    clash = [o for o, given in (("--input", args.input), ("--aircraft", args.aircraft),
+                                ("--vcd", args.vcd)) if given]
+    if clash:
+        raise UserError(f"--jsbsim flies and extracts the model itself: {', '.join(clash)} "
+                        "would be ignored (leave them out)")
+    ns = argparse.Namespace(
+        model=args.jsbsim, fc=args.fc, altitude=args.altitude, mach=args.mach,
+        maneuver=args.maneuver or "steady",
+        seconds=args.seconds if args.seconds is not None else 8.0,
+        turbulence=args.turbulence, seed=args.seed, sensor_errors=args.sensor_errors,
+        engine=args.engine, output=args.output, json=args.json,
+        machine=getattr(args, "machine", "wnc"))
+    return cmd_jsbsim_run(ns)
 
 
 def _flight_options(p) -> None:
@@ -160,6 +200,8 @@ def cmd_jsbsim_run(args) -> int:
     h, mach = condition(args.fc, args.altitude, args.mach)
     name = Path(args.model).stem
     folder = args.output or f"build/run/jsbsim-{name}-{args.maneuver}"
+    from alpha69.files import check_folder
+    check_folder(folder)                       # an unusable folder fails before the work
     # the fit covers the flight's Mach +-20 %, not the whole table (a closer C_z fit)
     lo, hi = max(MACH[0], 0.8 * mach), min(MACH[-1], 1.2 * mach)
     with tempfile.TemporaryDirectory() as tmp:
@@ -172,6 +214,8 @@ def cmd_jsbsim_run(args) -> int:
                 "--mach-range", f"{lo:.4f}:{hi:.4f}", "-o", folder]
         if args.json:
             argv += ["--json", args.json]
+        if getattr(args, "machine", "wnc") != "wnc":
+            argv += ["--machine", args.machine]      # the DDA, where run has it
         run_args = build_parser().parse_args(argv)
         try:
             return run_args.func(run_args)

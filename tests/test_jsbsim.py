@@ -194,3 +194,18 @@ def test_closed_loop_wnc_on_jsbsim(tmp_path):
     # the WNC follows JSBSim's alpha to a few tenths (its C_z fit of the F-15 table is the error)
     assert flight["rms_deg"] < 0.4 and flight["peak_deg"] < 0.6
     assert flight["twin_rms_deg"] < 0.05           # and its float twin to rounding
+
+
+def test_run_jsbsim_option(tmp_path, capsys):
+    import json
+    js = tmp_path / "run.json"
+    assert main(["run", "--jsbsim", "f15", "--fc", "8", "--maneuver", "gentle", "--seconds", "2",
+                 "--engine", "golden", "-o", str(tmp_path / "r"), "--json", str(js)]) == 0
+    (flight,) = json.loads(js.read_text())["flights"]
+    # the C_z fit of the F-15 table is most of it (alpha69 fit: 0.34 deg r.m.s. near Mach 0.6)
+    assert flight["frames"] == 101 and flight["rms_deg"] < 0.6 and flight["twin_rms_deg"] < 0.05
+    capsys.readouterr()
+    assert main(["run", "--jsbsim", "f15", "--mach", "0.7", "--aircraft", "a.toml"]) == 1
+    assert main(["run", "--mach", "0.7"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all(e.startswith("alpha69: error:") for e in err)
