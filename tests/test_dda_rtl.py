@@ -401,3 +401,45 @@ def test_cli_exec_dda_image_same_on_every_engine(tmp_path, dda_verilator, capsys
     assert f"da0 = {want.state['da'][0]:8d}" in outputs["golden"]
     assert main(["exec", "--machine", "dda", str(image), "--clocks", "9"]) == 1
     assert "--cycles" in capsys.readouterr().err
+
+
+def test_io_unit_latches_da_and_writes_ad_only_while_held():
+    """Two D/A channels showing one unit both latch its Y' on the word's last clock (the 19
+    bits in the Y memory's tail and the one entering); an unmapped or disabled channel keeps
+    its word; an A/D write while the machine runs is refused."""
+    from alpha69.rtl.dda.io import IOUnit
+    dut = IOUnit()
+    y_word = 0xABCDE
+
+    async def bench(ctx):
+        ctx.set(dut.da_map0, 64 | 7)
+        ctx.set(dut.da_map3, 64 | 7)
+        ctx.set(dut.da_map5, 7)                      # enable bit clear
+        ctx.set(dut.run, 1)
+        ctx.set(dut.word, 7)
+        ctx.set(dut.y_tail, (y_word << 1) & 0xFFFFF)
+        ctx.set(dut.y_in, y_word >> 19)
+        ctx.set(dut.last, 1)
+        ctx.set(dut.ad_write_en, 1)                  # refused: the machine runs
+        ctx.set(dut.ad_write_addr, 2)
+        ctx.set(dut.ad_write_data, 0x12345)
+        await ctx.tick()
+        ctx.set(dut.last, 0)
+        got = []
+        for j in range(8):
+            ctx.set(dut.da_addr, j)
+            got.append(ctx.get(dut.da_data))
+        assert got == [y_word, 0, 0, y_word, 0, 0, 0, 0]
+        ctx.set(dut.channel, 1)
+        ctx.set(dut.word, 2)
+        assert ctx.get(dut.a_bit) == 0
+        ctx.set(dut.run, 0)                          # held: written
+        await ctx.tick()
+        ctx.set(dut.ad_write_en, 0)
+        bits = []
+        for t in range(20):
+            ctx.set(dut.bit, t)
+            bits.append(ctx.get(dut.a_bit))
+        assert sum(b << t for t, b in enumerate(bits)) == 0x12345
+
+    simulate(dut, bench)
