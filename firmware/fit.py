@@ -12,12 +12,15 @@ The firmware's model of the Z-force coefficient (docs/firmware.md) is
     s(alpha) = alpha + s2 alpha^2 + s3 alpha^3
 
 with c0, c1, cde polynomials of degree ``MACH_DEGREE`` in u = (M - Mc) / Mr, the Mach number
-mapped onto [-1, 1] over the fitted range (the firmware forms u with one Divide); separable in alpha and Mach, so
-Method III inverts it with one division and a short fixed-point iteration, and its coefficients fit
-the 256-word ROM. This module fits that model to an aircraft's own C_z (the reconstructed Appendix
-aircraft, or a user's table), converts the coefficients to the firmware's fixed-point scales,
-checks they fit in 16-bit words, evaluates the quantized model exactly as the machine does, and
-writes an assembler include file. The fit error is reported in degrees of alpha.
+mapped onto [-1, 1] over the fitted range (the firmware forms u with one Divide, saturated);
+separable in alpha and Mach, so Method III inverts it with one division and a short fixed-point
+iteration, and its coefficients fit the 256-word ROM. This module fits that model to an
+aircraft's own C_z (the reconstructed Appendix aircraft, or a user's table) over the attached-flow
+range, chooses the scales the program's words are held at for that aircraft (:func:`scales`:
+weight, C_z, flap, numerator shift), checks that no sum the program forms can wrap, and writes an
+assembler include file. A quantity the machine cannot represent is a one-line UserError naming
+the aircraft file, the quantity, its value and the limit. The fit error is reported in degrees
+of alpha.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ ALPHA_FS = 0.5           # rad: scale of alpha words (s per 0.5 rad in the s pol
 S_UNIT = 0.5             # rad: B1 multiplies s per 0.5 rad
 CZ_SAT = 2.0             # the measured |C_z| the quotient of alpha.s must carry unsaturated
 W_HEADROOM = 2.5         # the weight scale is at least 2.5 x the initial weight (growth room)
+FLAP_MARGIN = 1.25       # the flap word's full scale over the flap travel
 CZ_FS_MAX = 256.0        # beyond this the C_z words' step (CZ_FS / 2^15) is too coarse
 ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
 ACCEPT = {"weight": (5000.0, 100000.0), "wing area": (100.0, 2000.0), "Mach": (0.1, 3.0)}
@@ -186,12 +190,13 @@ def parse_range(text: str, option: str) -> tuple[float, float]:
 
 
 def flap_scale(ac) -> float:
-    """The flap word's full scale: the aircraft's flap travel (the A/D saturates at full flap),
-    so that the flap's lift terms are bounded by the flap the aircraft has."""
+    """The flap word's full scale: the aircraft's flap travel and a quarter (the A/D saturates
+    beyond), so that the flap's lift terms are bounded by the flap the aircraft has."""
     lim = getattr(ac, "limits", {}).get("df")
     if not lim:
         return 1.0
-    return max(abs(lim[0]), abs(lim[1]), math.radians(1.0))
+    # a quarter more than the travel: a flap sensor reading high at full flap still reads
+    return FLAP_MARGIN * max(abs(lim[0]), abs(lim[1]), math.radians(1.0))
 
 
 def _check_aircraft(ac) -> None:

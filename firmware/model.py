@@ -9,10 +9,11 @@ quantization is common to both and what remains is the arithmetic.
 
 It mirrors every saturation of the program (alpha.s cannot wrap: its sums are bounded by its
 scales and by the bounds ``alpha69 fit`` checks), at the same place and level: every Divide
-(W8), the airspeed-rate input, alpha_i at +-1 rad, the weight below WT_FS/2, alpha at
+(W8), the airspeed-rate input, alpha_i at +-0.5 rad, the weight below WT_FS/2, alpha at
 +-0.5 rad, the holds (small |Az|, little lift, a model C_z of the wrong sign) and the
 multiply of -1 by -1 (W7). It does not mirror rounding: at a singular input (a divisor of a
-few LSB, B1 near zero) the integer machine and the real twin can part, legitimately. A twin that goes non-finite raises :class:`TwinError`.
+few LSB, B1 near zero) the integer machine and the real twin can part, legitimately. A twin
+that goes non-finite raises :class:`TwinError`.
 """
 
 from __future__ import annotations

@@ -2,13 +2,13 @@
 ; Aircraft: AFFDL-TR-69-93 Appendix composite fighter
 ; C_z model fitted (envelope weighting) within Mach 0.139..2.750, alpha -16.0..18.5 deg
 ; fit error in alpha: max 0.795 deg, rms 0.188 deg
-; Scales chosen by the fit: weight/65536 lb, C_z/16, numerator shift 0, flap/30.0 deg; fixed: Mach/4, u = (M - Mc)/Mr, alpha/0.5 rad, Z thrust/(8 x 65536 lb) (docs/firmware.md)
+; Scales chosen by the fit: weight/65536 lb, C_z/16, numerator shift 0, flap/37.5 deg; fixed: Mach/4, u = (M - Mc)/Mr, alpha/0.5 rad, Z thrust/(8 x 65536 lb) (docs/firmware.md)
 
         .equ    MACH_DEGREE, 4
         .equ    WT_FS, 65536.0
         .equ    CZ_FS, 16.0
         .equ    Q_SHIFT, 0
-        .equ    DF_FS, 0.523599   ; rad: flap word, full scale = flap travel
+        .equ    DF_FS, 0.654498   ; rad: flap word, full scale = flap travel
         .equ    ALPHA_FIT_LO, -0.279253   ; rad: the fitted alpha range
         .equ    ALPHA_FIT_HI, 0.322886
 
@@ -31,8 +31,8 @@ CZ_M0:  .fix     0.012780246, 15    ; CZ_C0_0
         .fix    -0.018690615, 15    ; CZ_CDE_0
 CZ_S2:  .fix     0.043788446, 15
 CZ_S3:  .fix    -0.469538467, 15
-CZ_F0:  .fix    -0.044409157, 15
-CZ_F1:  .fix    -0.147345591, 15
+CZ_F0:  .fix    -0.055511446, 15
+CZ_F1:  .fix    -0.184181989, 15
 ZT_1:   .fix    -0.001072037, 15
 ZT_2:   .fix    -0.000000000, 15
 C_QS:   .fix     0.341333333, 15
