@@ -22,6 +22,7 @@ _COMMAND_MODULES = [
     "alpha69.sim.commands",      # fly, reproduce
     "alpha69.sim.rtl_commands",  # verilog
     "alpha69.sim.run_commands",  # run, fit, timing, accuracy
+    "alpha69.sim.compare",       # compare, dda-alpha
     "alpha69.sim.gates_commands",  # gates, faults
     "alpha69.sim.jsbsim_commands",  # jsbsim-fly, jsbsim-aircraft, jsbsim-run
 ]

@@ -52,7 +52,7 @@ CZW_MAX = 3.5                 # |measured C_z| the quotient must hold
 DE_MAX = 0.45                 # rad: elevator travel the de register must hold
 ALPHA_MAX = 0.35              # rad: the alpha range the s(alpha) chain is scaled for
 MACH_WINDOW = 0.15            # the Mach registers are scaled for the reset Mach +- this
-DC_DIV = 2.0 ** -8            # the divider's C_z increment
+Q_MARGIN = 1.4               # the q register holds 1.4 x the reset point's dynamic pressure
 
 
 @dataclass
@@ -176,7 +176,8 @@ def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
 
 
 def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = None,
-                dc: float | None = None, dc_div: float | None = None) -> AlphaPatch:
+                dc: float | None = None, dc_div: float | None = None,
+                rule: str = "trapezoidal") -> AlphaPatch:
     """The patch text for fit ``f`` (default: the Appendix aircraft's), with every register
     initialised at ``reset`` (default: level flight at the fit's centre Mach)."""
     f = f or default_fit()
@@ -184,7 +185,7 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
     mc, mr = f.mach_center, f.mach_half_range
     if reset is None:
         reset = ResetPoint(-1.0, 300.0, mc, 0.0)
-    q_fs = q_fs or _pow2_at_least(1.5 * reset.qbar)
+    q_fs = q_fs or Q_MARGIN * reset.qbar
     notes = []
     da = ALPHA_FS / (1 << 19) * ALPHA_Q            # rad per alpha increment
     c0, c1, cde = (_poly(f.c[k]) for k in ("c0", "c1", "cde"))
@@ -202,7 +203,9 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
     dc = dc or ds_min * c1max / FILL * P * 1.02
     ds = dc * FILL / (P * c1max)                  # the s stream's weight: c1 fills A's register
     ds = max(ds, ds_min)
-    dc_div = dc_div or DC_DIV
+    # the quotient's increment: as small as lets CZW follow alpha at the slew rate (one alpha
+    # increment changes C_z by at most c1 s' dalpha), below the loop's (czp's Y < 2^19)
+    dc_div = dc_div or min(1.1 * c1max * sdmax * da, dc / 2.5)
     # divider: q register (den), quotient register (quot); weights of d(q CZW): dF
     qd = 2 ** math.floor(math.log2(FILL * dc_div / CZW_MAX))
     dq = q_fs * qd / (1 << 19)
@@ -233,7 +236,7 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
            f"{reset.mach:.4f}, de {math.degrees(reset.de):.3f} deg, df "
            f"{math.degrees(reset.df):.2f} deg, throttle {reset.throttle:.3f}: alpha "
            f"{math.degrees(alpha0):.4f} deg")
-    wr.raw(".rule trapezoidal")
+    wr.raw(f".rule {rule}")
     wr.raw()
     wr.raw(f"input az    ad=0  w={_w(reset.az_g / daz)}")
     wr.raw(f"input qbar  ad=1  w={_w(reset.qbar / dq)}")

@@ -118,5 +118,5 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
     seg.clocks_per_second = res.clocks_per_second
     seg.limits = {}
     seg.dda = {"patch": patch, "compiled": cp, "da": da, "cycles": cycles,
-               "reload": sorted(reload)}
+               "reload": sorted(reload), "alarm": bool(res.state.get("alarm"))}
     return seg

@@ -67,13 +67,32 @@ class FaultyGolden:
             dda.run(cyc - done, ad=sched, reload=reload, records=False, on_cycle=on)
             done = cyc
             if kind == "inc":
-                dda.inc[slot] = 1
+                _wrong_increment_cycle(dda, sched, slot, on)
+                done += 1
             elif kind == "y":
                 dda.y[slot] = wrap(dda.y[slot] ^ (1 << bit))
             else:
                 dda.r[slot] = wrap(dda.r[slot] ^ (1 << bit))
         dda.run(cycles + 1 - done, ad=sched, reload=reload, records=False, on_cycle=on)
         return DDARunResult([], dda.state(), da, 0.0, "golden+faults")
+
+
+def _wrong_increment_cycle(dda, sched, slot, on_cycle):
+    """One computing cycle of the golden model (as ``DDA.run``) in which unit ``slot``'s
+    output increment, just written at the end of its word time, is replaced: +1 where it sent 0
+    or -1, 0 where it sent +1 (a one-count error every later reader sees)."""
+    from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, UNITS
+    k = dda.cycle
+    for u in range(UNITS):
+        now = k * CYCLE_CLOCKS + u * BIT_TIMES
+        for _, ch, v in sched.due(dda._last_io, now):
+            dda.ad[ch] = v
+        dda._last_io = now
+        dda._word(k, u)
+        if u == slot:
+            dda.inc[u] = 1 if dda.inc[u] <= 0 else 0
+    dda.cycle += 1
+    on_cycle(dda)
 
 
 def _engine(name, faults=None):

@@ -1,0 +1,170 @@
+"""Fault injection on both machines and the campaign (report Section V.3.3 and V.4.1: "If an
+error is made in a DDA ... it remains in"; the whole-number computer "will be corrected the
+next cycle").
+
+A fault run flies one flight twice on the golden model of a machine, without and with one fault,
+and measures how far and how long the machine's alpha departs from its fault-free alpha:
+
+- DDA: a wrong +1 increment out of a unit, or a flipped bit of a unit's Y or R register, at a
+  cycle (sim.run_dda_commands.FaultyGolden), with or without the periodic reset-and-slew;
+- WNC: a flipped bit of a scratchpad word at the start of a frame (the interrupt has just
+  restarted the program), through ``isa.golden.Machine``'s frame hook.
+
+``fault_run(spec)`` is the campaign's per-run function: plain, module-level and picklable, for
+``sim.sweep.run_sweep`` (results written as they come).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+import numpy as np
+
+from . import run as runmod
+from . import run_dda
+
+__all__ = ["fault_run", "campaign_specs", "summarize", "THRESHOLD_DEG", "WNC_WORDS"]
+
+THRESHOLD_DEG = 0.1        # "goes wrong": more than 0.1 degree from the fault-free alpha
+# scratchpad words of alpha.s that carry state from frame to frame or are this frame's inputs
+WNC_WORDS = ("AZ", "AX", "VT", "HD", "MA", "QB", "DE", "ALPHA", "ALPHAI", "WT", "VP", "VD")
+
+_CACHE: dict = {}
+
+
+def _flight(fc, maneuver, seconds, seed=1):
+    key = (fc, maneuver, seconds, seed)
+    if key not in _CACHE:
+        raw = run_dda.fly_raw(fc, maneuver, seconds, "none", None, seed, None)
+        _CACHE[key] = (raw, runmod.frame_samples(raw))
+    return _CACHE[key]
+
+
+def _dda_alpha(fc, maneuver, seconds, fault=None, reload_every_s=None):
+    from alpha69.firmware.alpha_dda import default_fit
+    from .run_dda_commands import FaultyGolden
+    from alpha69.sim.engines import get_engine
+    raw, rec = _flight(fc, maneuver, seconds)
+    if "fit" not in _CACHE:
+        _CACHE["fit"] = default_fit()
+    seg = runmod.Segment(fc, maneuver, rec, {})
+    engine = FaultyGolden([fault]) if fault else get_engine("golden", machine="dda")
+    run_dda.run_dda_segment(seg, raw, engine, _CACHE["fit"], reload_every_s=reload_every_s)
+    return seg
+
+
+def _slot(seg, name):
+    return {u.name: u.slot for u in seg.dda["compiled"].units}[name]
+
+
+class _FaultyWNC:
+    """The WNC golden model with one scratchpad bit flipped at the start of a frame."""
+
+    def __init__(self, addr, bit, frame):
+        self.addr, self.bit, self.frame = addr, bit, frame
+
+    def run(self, rom, scratch=None, *, frames, io=None, readout=None, **_):
+        from alpha69.isa.golden import Machine
+        from .engines.common import RunResult
+        m = Machine(rom, scratch)
+        got = []
+
+        def hook(k, mach):
+            if k >= 1 and readout:
+                got.append([mach.read(a) for a in readout])
+            if k == self.frame:
+                mach.mem[self.addr] ^= 1 << self.bit
+
+        m.run(frames=frames, io=io, frame_hook=hook, trace=False)
+        return RunResult([], m.state(), got, 0.0, "golden+fault", [None] * len(got))
+
+
+def _wnc_alpha(fc, maneuver, seconds, fault=None):
+    from alpha69.firmware.interface import build
+    from alpha69.sim.engines import get_engine
+    if "wnc" not in _CACHE:
+        _CACHE["wnc"] = build()[0]
+    prog = _CACHE["wnc"]
+    _, rec = _flight(fc, maneuver, seconds)
+    seg = runmod.Segment(fc, maneuver, rec, prog.input_words(rec))
+    if fault:
+        name, bit, frame = fault
+        engine = _FaultyWNC(prog.image.symbols[name].value if name not in prog.inputs
+                            else prog.inputs[name][0], bit, frame)
+        engine.addr = int(engine.addr)
+    else:
+        engine = get_engine("golden")
+    runmod.run_segment(prog, seg, engine)
+    return seg
+
+
+def _departure(t, clean, faulty, t_fault):
+    d = np.degrees(np.abs(np.asarray(faulty) - np.asarray(clean)))
+    after = t >= t_fault
+    bad = after & (d > THRESHOLD_DEG)
+    if not bad.any():
+        return {"peak_deg": float(d[after].max()) if after.any() else 0.0, "wrong_s": 0.0,
+                "recovered": True, "recovered_after_s": 0.0, "final_deg": float(d[-1])}
+    last_bad = t[np.flatnonzero(bad)[-1]]
+    recovered = bool(d[-1] <= THRESHOLD_DEG and last_bad < t[-1] - 0.2)
+    return {"peak_deg": float(d[after].max()), "wrong_s": float(bad.sum() * runmod.FRAME_S),
+            "recovered": recovered,
+            "recovered_after_s": float(last_bad - t_fault) if recovered else None,
+            "final_deg": float(d[-1])}
+
+
+def fault_run(spec: dict) -> dict:
+    """One fault experiment. ``spec``: machine ("dda"/"wnc"), fc, maneuver, seconds, t_fault
+    (s); DDA: kind (inc/y/r), unit (name), bit, reload_every_s; WNC: word, bit."""
+    fc, man, secs, tf = spec["fc"], spec["maneuver"], spec["seconds"], spec["t_fault"]
+    if spec["machine"] == "dda":
+        clean = _dda_alpha(fc, man, secs, reload_every_s=spec.get("reload_every_s"))
+        cycle = int(round(tf / 192e-6)) + 1
+        fault = (spec["kind"], _slot(clean, spec["unit"]), cycle, spec.get("bit", 0))
+        bad = _dda_alpha(fc, man, secs, fault, spec.get("reload_every_s"))
+    else:
+        clean = _wnc_alpha(fc, man, secs)
+        frame = int(round(tf / runmod.FRAME_S))
+        bad = _wnc_alpha(fc, man, secs, (spec["word"], spec["bit"], frame))
+        tf = frame * runmod.FRAME_S
+    out = _departure(clean.record["t"], clean.outputs["ALPHA"], bad.outputs["ALPHA"], tf)
+    if spec["machine"] == "wnc":
+        d = np.degrees(np.abs(bad.outputs["ALPHA"] - clean.outputs["ALPHA"]))
+        k0 = int(round(tf / runmod.FRAME_S))
+        # frames until alpha is back within 0.1 deg for good (the readout of frame k is frame
+        # k's result: 0 frames = corrected by the frame the fault was made in)
+        later = np.flatnonzero(d[k0:] > THRESHOLD_DEG)
+        out["frames_to_recover"] = int(later[-1] + 1) if len(later) else 0
+    return {**spec, **out}
+
+
+def campaign_specs(machine: str, n: int, seed: int = 1, fc: int = 3, maneuver: str = "doublet",
+                   seconds: float = 6.0, reload_every_s=None, units=None) -> list[dict]:
+    """``n`` random single-bit upsets (a register/scratchpad bit at a random time)."""
+    rng = random.Random(seed)
+    out = []
+    for i in range(n):
+        tf = round(rng.uniform(1.0, seconds - 2.0), 3)
+        if machine == "dda":
+            out.append({"machine": "dda", "fc": fc, "maneuver": maneuver, "seconds": seconds,
+                        "t_fault": tf, "kind": rng.choice(("y", "r")),
+                        "unit": rng.choice(units), "bit": rng.randrange(20),
+                        "reload_every_s": reload_every_s})
+        else:
+            out.append({"machine": "wnc", "fc": fc, "maneuver": maneuver, "seconds": seconds,
+                        "t_fault": tf, "word": rng.choice(WNC_WORDS), "bit": rng.randrange(16)})
+    return out
+
+
+def summarize(results) -> dict:
+    rs = list(results)
+    wrong = [r for r in rs if r["wrong_s"] > 0]
+    return {"runs": len(rs), "went_wrong": len(wrong),
+            "went_wrong_pct": 100.0 * len(wrong) / max(1, len(rs)),
+            "recovered": sum(r["recovered"] for r in wrong),
+            "mean_wrong_s": float(np.mean([r["wrong_s"] for r in wrong])) if wrong else 0.0,
+            "max_wrong_s": float(max((r["wrong_s"] for r in wrong), default=0.0))}
+
+
+del math
