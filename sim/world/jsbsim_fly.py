@@ -44,9 +44,11 @@ TRIM_SECONDS = 20.0          # wall-clock limit of one trim
 RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simulated second + 10
 _DEG = math.pi / 180
 
-# JSBSim MIL-F-8785C turbulence: probability-of-exceedance index (1..7) and wind at 20 ft (kt)
-TURBULENCE = {"none": (0, 0.0), "slight": (2, 15.0), "moderate": (3, 30.0), "heavy": (4, 45.0),
-              "very-heavy": (5, 60.0)}
+# JSBSim MIL-F-8785C turbulence: probability-of-exceedance curve index (JSBSim's POE table, 1..7;
+# 3 light, 4 moderate, 6 severe as FlightGear uses them) and the wind at 20 ft (kt: 15 light,
+# 30 moderate, 45 severe, MIL-F-8785C) for the low-altitude model
+TURBULENCE = {"none": (0, 0.0), "slight": (3, 15.0), "moderate": (4, 30.0), "heavy": (5, 37.5),
+              "very-heavy": (6, 45.0)}
 
 # flap travel (rad) of models whose flap is only a normalised position
 MODEL_FLAPS = {"F4N": ("fcs/flap-pos-norm", 45 * _DEG)}
@@ -381,7 +383,7 @@ def _turbulence(fdm, category: str, seed: int) -> None:
         fdm["atmosphere/turb-type"] = 0
         return
     fdm["atmosphere/turb-type"] = 3                 # MIL-F-8785C Dryden
-    fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_lbs_fps"] = w20 * 1.68781
+    fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = w20 * 1.68781
     fdm["atmosphere/turbulence/milspec/severity"] = severity
 
 
