@@ -145,11 +145,16 @@ def dda_section(row, quick: bool) -> None:
     vl = get_engine("verilator", machine="dda")
     vl.run(program, cycles=1)                       # load the library
     for records in (False, True):
-        cps = max(vl.run(program, cycles=cycles, ad=ramp, records=records).clocks_per_second
-                  for _ in range(3))
+        best_wall = best_cpu = 0.0
+        for _ in range(3):
+            t0 = time.process_time()
+            r = vl.run(program, cycles=cycles, ad=ramp, records=records)
+            cpu = time.process_time() - t0         # a shared machine: CPU time says more
+            best_wall = max(best_wall, r.clocks_per_second)
+            best_cpu = max(best_cpu, (cycles + 1) * CYCLE_CLOCKS / cpu if cpu > 0 else 0.0)
         label = "with unit records" if records else "no records"
-        row(f"DDA Verilator, {label} (M clocks/s)", f"{cps / 1e6:.1f}",
-            f"= {cps / DDA_HZ:.1f} x real time")
+        row(f"DDA Verilator, {label} (M clocks/s)", f"{best_wall / 1e6:.1f}",
+            f"= {best_wall / DDA_HZ:.1f} x real time; {best_cpu / 1e6:.1f} M per CPU second")
     traced = get_engine("verilator", machine="dda", trace_build=True)
     with tempfile.TemporaryDirectory() as tmp:
         n = 20                                   # about 4 GB of VCD per million clocks
