@@ -1,0 +1,141 @@
+"""Gate level (docs/gates.md): the netlists of both machines over the 1969 TTL cells run in
+lockstep with the RTL (report Section V.4 whole-number computer, V.3 DDA), a netlist with one gate
+changed is caught, the hardware counts add up, and the fault-site model injects what it is told.
+
+Lockstep: hypothesis programs (``test_crosscheck.cases`` for the WNC: every order and form;
+``dda_strategies.programs`` for the DDA) on the Verilator RTL and on the gates engine; every
+retirement record (unit record for the DDA), the final state and the D/A words compared. Fewer
+examples than the RTL cross-checks: the RTL is already checked against the golden model, and
+here only synthesis can be wrong. Synthesis and builds are cached (build/synth, build/verilator).
+"""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import Phase, given, settings
+
+from alpha69.isa.golden import IOSchedule
+from alpha69.isa.tables import FRAME_CLOCKS
+from alpha69.sim.engines import first_difference, format_program, get_engine
+
+from test_crosscheck import CONST_BASE, PINNED, cases
+
+
+@pytest.fixture(scope="module")
+def wnc_gates():
+    from alpha69.sim.engines.gates import gates_library
+    gates_library("wnc")
+    return get_engine("gates")
+
+
+def lockstep(rtl, gates, case, **extra):
+    args = dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])), **extra)
+    want = rtl.run(case["rom"], case["scratch"], **args)
+    got = gates.run(case["rom"], case["scratch"], **args)
+    diff = first_difference(want, got)
+    if diff is not None:
+        raise AssertionError(f"{diff}\nprogram:\n{format_program(case['rom'][:CONST_BASE])}\n"
+                             f"scratch: {case['scratch']}\nio: {case['io']}")
+
+
+@pytest.mark.parametrize("k", range(len(PINNED)))
+def test_wnc_pinned_corners(verilator_engine, wnc_gates, k):
+    lockstep(verilator_engine, wnc_gates, PINNED[k])
+
+
+@settings(max_examples=60)
+@given(case=cases())
+def test_wnc_gates_match_rtl(verilator_engine, wnc_gates, case):
+    lockstep(verilator_engine, wnc_gates, case)
+
+
+@settings(max_examples=6)
+@given(case=cases(max_clocks=2 * FRAME_CLOCKS + 4000, max_words=40))
+def test_wnc_gates_match_rtl_over_frames(verilator_engine, wnc_gates, case):
+    case = {**case, "clocks": 2 * FRAME_CLOCKS + case["clocks"] % 4000}
+    lockstep(verilator_engine, wnc_gates, case, readout=[1, 2, 30])
+
+
+def _one_gate_changed(text: str) -> str:
+    """The netlist with the first exclusive-OR of the serial adder made an AND."""
+    at = text.index("  XOR2 \\arith.adder.")
+    return text[:at] + "  AND2" + text[at + len("  XOR2"):]
+
+
+def test_changed_gate_is_caught(verilator_engine):
+    from alpha69.sim.engines.gates import GatesEngine, netlist_of
+    faulty = GatesEngine(netlist_text=_one_gate_changed(netlist_of("wnc")))
+
+    @settings(max_examples=50, derandomize=True, phases=[Phase.generate], database=None)
+    @given(case=cases(max_clocks=800, max_words=12))
+    def prop(case):
+        lockstep(verilator_engine, faulty, case)
+
+    with pytest.raises(AssertionError, match="differs"):
+        prop()
+
+
+# --- the DDA -----------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def dda_pair():
+    from alpha69.sim.engines.dda_verilator import build
+    from alpha69.sim.engines.gates import gates_library
+    build()
+    gates_library("dda")
+    return get_engine("verilator", machine="dda"), get_engine("gates", machine="dda")
+
+
+def _dda_cases():
+    from hypothesis import strategies as st
+    from dda_strategies import ad_schedules, programs
+
+    @st.composite
+    def case(draw):
+        cycles = draw(st.integers(1, 4))
+        return {"program": draw(programs()), "cycles": cycles, "ad": draw(ad_schedules(cycles))}
+    return case()
+
+
+@settings(max_examples=8)
+@given(case=_dda_cases())
+def test_dda_gates_match_rtl(dda_pair, case):
+    from alpha69.sim.engines.dda_common import first_difference as dda_difference
+    rtl, gates = dda_pair
+    want = rtl.run(case["program"], cycles=case["cycles"], ad=case["ad"])
+    got = gates.run(case["program"], cycles=case["cycles"], ad=case["ad"])
+    assert want.records
+    assert dda_difference(want, got) is None, dda_difference(want, got)
+
+
+# --- counts and the fault-site model -----------------------------------------------------------
+
+@pytest.mark.parametrize("machine", ["wnc", "dda"])
+def test_report_adds_up(machine):
+    from alpha69.rtl.synth import synthesise
+    from alpha69.rtl.synth.netlist import cells
+    from alpha69.rtl.synth.report import analyse, markdown
+    text = synthesise(machine).netlist_text
+    a = analyse(machine, text)
+    assert sum(u["gates"] + u["flip_flops"] for u in a["units"]) == len(cells(text))
+    t = a["totals"]
+    assert t["ttl_packages"] == sum(p["packages"] for p in a["parts"])
+    assert t["gates"] > 500 and t["flip_flops"] > 50          # a machine, not an empty module
+    assert {m["kind"] for m in a["memories"]} >= {"ROM", "RAM"}
+    md = markdown(a)
+    assert f"{a['report']['power_w']:.0f} W" in md and str(t["packages"]) in md
+
+
+def test_fault_sites_inject_what_they_are_told():
+    from alpha69.sim.engines.gates import GatesEngine
+    from alpha69.sim.stuck_at import site_table
+    sites = site_table()
+    case = PINNED[0]
+    args = dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])))
+    plain = get_engine("gates").run(case["rom"], case["scratch"], **args)
+    none = GatesEngine(fault_site=(0, 0)).run(case["rom"], case["scratch"], **args)
+    assert first_difference(plain, none) is None          # site 0: the fault-free machine
+    acc = next(k for k, c in enumerate(sites.sites, 1)
+               if c.kind == "DFF" and c.name.startswith("arith.acc."))
+    stuck = GatesEngine(fault_site=(acc, 1)).run(case["rom"], case["scratch"], **args)
+    assert first_difference(plain, stuck) is not None      # an accumulator bit held at 1
