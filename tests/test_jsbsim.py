@@ -55,6 +55,16 @@ def test_pullup_signs():
     assert r["de"][k] < r["de"][0]                  # trailing edge up (negative) to pull
 
 
+def test_jsbsim_turbulence_is_applied_and_seeded():
+    a = jf.fly_jsbsim("F4N", 20000.0, 0.7, "steady", seconds=4.0, turbulence="moderate", seed=2)
+    b = jf.fly_jsbsim("F4N", 20000.0, 0.7, "steady", seconds=4.0, turbulence="moderate", seed=2)
+    c = jf.fly_jsbsim("F4N", 20000.0, 0.7, "steady", seconds=4.0, turbulence="moderate", seed=3)
+    assert np.std(a["wg"]) > 1.0                      # ft/s: gusts reach the aircraft
+    assert np.std(a["az"]) > 0.01 * G
+    assert np.array_equal(a["wg"], b["wg"])            # reproducible from the seed
+    assert not np.array_equal(a["wg"], c["wg"])
+
+
 def test_unknown_model_trim_failure_envelope():
     with pytest.raises(UserError, match="unknown JSBSim model 'nosuch'"):
         jf.open_model("nosuch")
