@@ -115,11 +115,20 @@ def attached_range(aero, mach_range) -> tuple[float, float]:
         lo_lim, hi_lim = math.radians(-30), math.radians(40)
     grid = np.linspace(lo_lim, hi_lim, 281)
     lo, hi = lo_lim, hi_lim
+    sloped = False
     for m in np.linspace(*mach_range, 9):
         slope = np.array([aero.cz_basic(a, m)[1] for a in grid])
         ref = slope[np.argmin(np.abs(grid))]
+        inside = spec.mach[0] <= m <= spec.mach[-1]
+        if ref > 0 and not inside:
+            continue               # the aircraft's own extrapolation beyond its C_z data
+        if ref > 0:
+            raise UserError(f"C_z rises with alpha at Mach {m:.2f} near zero alpha: lift is "
+                            "negative C_z, so C_z must fall as alpha grows (docs/aircraft.md, "
+                            "sign conventions)", file=aero.ac.path)
         if ref == 0:
             continue
+        sloped = True
         ok = slope / ref > ATTACHED
         i0 = int(np.argmin(np.abs(grid)))
         j = i0
@@ -129,6 +138,9 @@ def attached_range(aero, mach_range) -> tuple[float, float]:
         while i - 1 >= 0 and ok[i - 1]:
             i -= 1
         lo, hi = max(lo, grid[i]), min(hi, grid[j])
+    if not sloped:
+        raise UserError("C_z has no slope in alpha near zero alpha at any Mach: Method III "
+                        "needs one", file=aero.ac.path)
     if hi - lo < math.radians(2):
         raise UserError("the C_z table has no attached-flow alpha range of at least 2 deg "
                         f"(found {math.degrees(lo):.1f}..{math.degrees(hi):.1f} deg)",
@@ -141,8 +153,10 @@ def default_mach_range(aero) -> tuple[float, float]:
     if ac.flight_conditions:
         ms = [f.mach for f in ac.flight_conditions.values()]
         lo, hi = min(ms) * (1 - ENVELOPE_MACH), max(ms) * (1 + ENVELOPE_MACH)
-    else:
+    elif len(ac.cz.mach) > 1:
         lo, hi = ac.cz.mach[0], ac.cz.mach[-1]
+    else:                          # one Mach: C_z is the same at every Mach
+        lo, hi = ACCEPT["Mach"]
     return max(lo, ACCEPT["Mach"][0]), min(hi, ACCEPT["Mach"][1])
 
 
@@ -221,13 +235,18 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
     if not (lo <= mach_range[0] < mach_range[1] <= hi):
         raise UserError(f"Mach range {mach_range[0]:g}..{mach_range[1]:g} is outside the "
                         f"accepted {lo:g}..{hi:g} (or empty)", file=ac.path)
+    given_alpha = alpha_range is not None
     if alpha_range is None:
         alpha_range = attached_range(aero, mach_range)
     alpha_range = tuple(float(x) for x in alpha_range)
-    if not alpha_range[0] < 0 < alpha_range[1] or alpha_range[1] > math.radians(28):
+    if not (alpha_range[0] < 0 < alpha_range[1] and -math.radians(28) <= alpha_range[0]
+            and alpha_range[1] <= math.radians(28)):
+        how = ("given" if given_alpha else "detected as the attached flow (set it with "
+               "--alpha-range=LO:HI)")
         raise UserError(f"alpha range {math.degrees(alpha_range[0]):g}.."
-                        f"{math.degrees(alpha_range[1]):g} deg: it must contain 0 and stay within "
-                        "-28..28 deg (the alpha word's full scale is 0.5 rad)", file=ac.path)
+                        f"{math.degrees(alpha_range[1]):g} deg, {how}: it must contain 0 and "
+                        "stay within -28..28 deg (the alpha word's full scale is 0.5 rad)",
+                        file=ac.path)
     if weighting not in WEIGHTINGS:
         raise UserError(f"weighting {weighting!r}: expected one of {', '.join(WEIGHTINGS)}")
     if weighting == "envelope" and ac.flight_conditions:
@@ -256,6 +275,14 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
         c0v = np.polynomial.polynomial.polyval(m, c0)
         c1v = np.polynomial.polynomial.polyval(m, c1)
         s2, s3 = _lstsq([c1v * a ** 2, c1v * a ** 3], y - c0v - c1v * a, w)
+    shape_scale = 1.0
+    while shape_scale > 0 and not _s_fits(s2 * shape_scale, s3 * shape_scale):
+        shape_scale = round(shape_scale - 0.1, 1)    # a flatter shape, down to a straight line
+    if shape_scale < 1.0:
+        s2, s3 = s2 * shape_scale, s3 * shape_scale
+        s = a + s2 * a ** 2 + s3 * a ** 3
+        coef = _lstsq(pw + [s * p for p in pw], y, w)
+        c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
     cde = np.polyfit((mg - mc) / mr, [aero.cz_de(x) for x in mg], MACH_DEGREE)[::-1]
     # flap increment per radian of flap: dCz = df (F0 + F1 s(alpha)), fitted at full flap
     dfr = ac.flap.get("df_ref", math.radians(30))
@@ -278,7 +305,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
         "alpha_error_deg_max": float(np.abs(err).max()),
         "alpha_error_deg_rms": float(np.sqrt((err ** 2).mean())),
         "zt_error_lb_max": float(np.abs(np.polynomial.polynomial.polyval(th, zt) - zts).max()),
-        "per_fc": {}, "weighting": weighting,
+        "per_fc": {}, "weighting": weighting, "alpha_shape_scale": shape_scale,
     }
     for fc in ac.flight_conditions.values():
         near = np.abs(M - fc.mach) <= ENVELOPE_MACH * fc.mach * 1.0001
@@ -294,6 +321,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
 # --- scales and fixed-point constants --------------------------------------------------------
 
 _U = np.linspace(-1.0, 1.0, 2001)     # the Mach variable, saturated to [-1, 1] by alpha.s
+MAX_FRACTION = 32767 / 32768
 LIMIT = 0.98                          # a bound checked on a grid keeps 2 % from the wrap
 
 
@@ -322,13 +350,28 @@ def _bounds(f: Fit, cz_fs: float) -> dict[str, tuple[float, float]]:
     return out
 
 
+def _s_bounds_q(s2: float, s3: float) -> dict[str, tuple[float, float]]:
+    """(value, limit) of the sums of s(a) = a + a^2 (S2 + S3 a) for every a the words hold,
+    with the constants as quantized; the last sum a + T reaches -1 and MAX itself when the
+    shape is a straight line, so it is checked as a margin from the ends (3 LSB of rounding)."""
+    q2, q3 = round(s2 * ALPHA_FS * 32768) / 32768, round(s3 * ALPHA_FS ** 2 * 32768) / 32768
+    a = np.linspace(-1, MAX_FRACTION, 4001)
+    t = a * a * (q2 + q3 * a)
+    out = {"|S2| + |S3| (s(alpha) shape)": (abs(q2) + abs(q3), LIMIT),
+           "|a^2 (S2 + S3 a)|": (float(np.abs(t).max()), LIMIT)}
+    if q2 or q3:
+        slack = 3 / 32768
+        out["s(a) beyond the word's ends"] = (max(float((a + t).max()) + slack - MAX_FRACTION,
+                                                  -1 - float((a + t).min()) + slack) + 1.0, 1.0)
+    return out
+
+
+def _s_fits(s2: float, s3: float) -> bool:
+    return all(v < lim for v, lim in _s_bounds_q(s2, s3).values())
+
+
 def _s_bounds(f: Fit) -> dict[str, tuple[float, float]]:
-    s2, s3 = f.s2 * ALPHA_FS, f.s3 * ALPHA_FS ** 2
-    a = np.linspace(-1, 1, 2001)
-    t = a * a * (s2 + s3 * a)
-    return {"|S2| + |S3| (s(alpha) shape)": (abs(s2) + abs(s3), LIMIT),
-            "|a^2 (S2 + S3 a)|": (float(np.abs(t).max()), LIMIT),
-            "|s(a)| for |a| <= 1": (float(np.abs(a + t).max()), LIMIT)}
+    return _s_bounds_q(f.s2, f.s3)
 
 
 def scales(f: Fit) -> Scales:

@@ -222,3 +222,34 @@ def test_run_json_summary(tmp_path):
     assert 0 < f["worst_clocks"] <= 25000 and f["lag_s"] < 0.075
     assert set(f["saturation_events"]) == {"alpha_at_full_scale", "alpha_i_at_full_scale",
                                            "weight_at_clamp", "alpha_beyond_fit"}
+
+
+@pytest.mark.parametrize("rows,mach,ok", [
+    ([[0.1, 0.1, 0.1], [0.1, 0.1, 0.1]], [0.2, 0.9], "no slope"),
+    ([[-0.5, 0.0, 0.5], [-0.5, 0.0, 0.5]], [0.2, 0.9], "rises with alpha"),
+    ([[0.8, 0.0, -0.8]], [0.5], None),                       # one Mach: every Mach alike
+    ([[8e-5, 0.0, -8e-5], [8e-5, 0.0, -8e-5]], [0.2, 0.9], None),   # a straight line
+])
+def test_odd_tables_fit_or_refuse_in_one_line(tmp_path, rows, mach, ok):
+    p = tmp_path / "odd.toml"
+    p.write_text(f"""format = 1
+[constants]
+S_ft2 = 300.0
+W_lb = 20000.0
+[cz]
+model = "table"
+mach = {mach}
+alpha_deg = [-10.0, 0.0, 10.0]
+cz = {rows}
+[elevator]
+C_z_de = -0.5
+""")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        if ok is None:
+            f = fit(AeroModel(load_aircraft(p)))
+            assert "CZ_S2" in include_text(f, "odd")
+        else:
+            with pytest.raises(UserError, match=ok) as exc:
+                fit(AeroModel(load_aircraft(p)))
+            assert str(p) in str(exc.value) and "\n" not in str(exc.value)
