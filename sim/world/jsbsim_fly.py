@@ -375,7 +375,7 @@ def pilot(maneuver: str, tp: JTrim, gains: Gains, rng):
 
 # --- the flight --------------------------------------------------------------------------------
 
-def _turbulence(fdm, category: str, seed: int) -> None:
+def _turbulence(fdm, category: str) -> None:
     if category not in TURBULENCE:
         raise UserError(f"unknown turbulence '{category}' (choose from {', '.join(TURBULENCE)})")
     severity, w20 = TURBULENCE[category]
@@ -438,7 +438,7 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
     controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot))
     if _has(fdm, "simulation/randomseed"):
         fdm["simulation/randomseed"] = int(s_air.generate_state(1)[0] % 2 ** 31)
-    _turbulence(fdm, turbulence, seed)
+    _turbulence(fdm, turbulence)
     n = int(round(seconds / dt))
     rows = []
     where = f"JSBSim '{model}' {maneuver}"
