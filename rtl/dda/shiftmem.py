@@ -12,9 +12,9 @@ cycle. The Y and R memories are 48 x 20 = 960 bits, the whole-word memory 15 x 2
 
 It is a shift register, not an addressable memory: one ``length``-bit Signal shifted one place
 per clock. (A chain of 60-bit registers, each taking the next one's first bit, was tried as
-well: under Verilator the whole DDA ran 20-30 % slower that way (12-13 against 13-17 M clocks per
-CPU second, measured alternately on a shared machine), each
-register's next-state copy costing about what the wide Signal's word-wise shift does.)
+well: under Verilator the whole DDA ran 20-30 % slower that way, 12-13 against 13-17 M clocks
+per CPU second measured alternately on a shared machine: every register of the chain costs its
+own next-state copy.)
 Parallel taps exist only where the checking ports need them: ``tail`` (the word that entered
 last) and ``peek`` (word ``peek_addr`` of the register, read by the engines at a cycle boundary
 for the final state: word ``k`` is then unit ``k``'s, or channel ``k``'s).
