@@ -119,12 +119,18 @@ def fault_run(spec: dict) -> dict:
     (s); DDA: kind (inc/y/r), unit (name), bit, reload_every_s; WNC: word, bit."""
     fc, man, secs, tf = spec["fc"], spec["maneuver"], spec["seconds"], spec["t_fault"]
     if spec["machine"] == "dda":
-        clean = _dda_alpha(fc, man, secs, reload_every_s=spec.get("reload_every_s"))
+        key = ("clean-dda", fc, man, secs, spec.get("reload_every_s"))
+        if key not in _CACHE:
+            _CACHE[key] = _dda_alpha(fc, man, secs, reload_every_s=spec.get("reload_every_s"))
+        clean = _CACHE[key]
         cycle = int(round(tf / 192e-6)) + 1
         fault = (spec["kind"], _slot(clean, spec["unit"]), cycle, spec.get("bit", 0))
         bad = _dda_alpha(fc, man, secs, fault, spec.get("reload_every_s"))
     else:
-        clean = _wnc_alpha(fc, man, secs)
+        key = ("clean-wnc", fc, man, secs)
+        if key not in _CACHE:
+            _CACHE[key] = _wnc_alpha(fc, man, secs)
+        clean = _CACHE[key]
         frame = int(round(tf / runmod.FRAME_S))
         bad = _wnc_alpha(fc, man, secs, (spec["word"], spec["bit"], frame))
         tf = frame * runmod.FRAME_S
