@@ -2,9 +2,9 @@
 the whole-number computer's "serial adder/subtractor" (report 4.3.3) and index adder (4.3.2), and
 the DDA's "four serial adder/subtractors" and increment-generator adder and comparator (3.3, 3.6).
 
-Operands stream in least significant bit first, one bit per clock. Subtraction is a + ~b + 1: ``sub``
-inverts b and presets the carry at the first bit (as SERV's ``serv_alu``). ``inc`` presets the
-carry without inverting (a + b + 1).
+Operands stream in least significant bit first, one bit per clock. Subtraction is a + ~b + 1:
+``sub`` inverts b and presets the carry at the first bit (as SERV's ``serv_alu``). ``inc`` presets
+the carry without inverting (a + b + 1).
 
 Members
 -------

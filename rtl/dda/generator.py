@@ -76,7 +76,8 @@ class IncrementGenerator(wiring.Component):
             cmp.a.eq(self.a_bit), cmp.b.eq(add.sum), cmp.sub.eq(1), cmp.inc.eq(0),
             cmp.first.eq(self.first),
             self.channel_dz.eq(Mux(self.load, 0, Cat(diff_nz, diff_nz & diff_neg))),
-            self.w_tail.eq(mem.tail), mem.peek_addr.eq(self.peek_addr), mem.peek_en.eq(self.peek_en),
+            self.w_tail.eq(mem.tail), mem.peek_addr.eq(self.peek_addr),
+            mem.peek_en.eq(self.peek_en),
             self.w_peek.eq(mem.peek),
         ]
         return m

@@ -23,8 +23,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from alpha69.isa.dda.golden import ADSchedule, UnitRecord
-from alpha69.isa.dda.tables import (DA_NONE, INC_ADDR_BITS, WORD_BITS, DDAProgram,
-                                    decode_increment, signed, unsigned)
+from alpha69.isa.dda.tables import (DA_NONE, INC_ADDR_BITS, DDAProgram, decode_increment,
+                                    signed, unsigned)
 
 __all__ = ["DDARunResult", "load_image", "schedule", "first_difference", "check_cycles",
            "ROM_SELECT", "record_from_fields", "CYCLE_LOADS", "rename_dollar_vars"]
