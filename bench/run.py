@@ -8,7 +8,9 @@ a Verilator build from nothing in a temporary folder).
 - Verilog export time and Verilator build time, cold and cached;
 - the DDA (report Section V.3): Verilator clocks per second and multiple of real time (5 MHz) on
   a busy patch (all 48 units wired), unit records on and off and with a VCD trace; the golden
-  model and Amaranth's simulator (``--only dda`` or ``--only wnc`` for one machine).
+  model and Amaranth's simulator (``--only dda`` or ``--only wnc`` for one machine);
+- gate level (``--only gates``; docs/gates.md): the TTL netlists of both machines under Verilator
+  beside their RTL, and the stuck-at campaign's faults per second (one process).
 """
 
 from __future__ import annotations
@@ -53,7 +55,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--cold", action="store_true", help="also time a Verilator build from nothing")
-    ap.add_argument("--only", choices=("wnc", "dda"), help="one machine's figures only")
+    ap.add_argument("--only", choices=("wnc", "dda", "gates"),
+                    help="one machine's figures only, or the gate level's")
     args = ap.parse_args(argv)
     from alpha69.sim.engines import get_engine
     from alpha69.sim.engines import wnc_verilator as verilator
@@ -64,6 +67,10 @@ def main(argv=None) -> int:
         rows.append((name, value, unit))
         print(f"{name:48s} {value:>14} {unit}", flush=True)
 
+    if args.only == "gates":
+        gates_section(row, args.quick)
+        print(f"(one core; {os.cpu_count()} cores on this machine)")
+        return 0
     if args.only == "dda":
         dda_section(row, args.quick)
         print(f"(one core; {os.cpu_count()} cores on this machine)")
@@ -107,6 +114,7 @@ def main(argv=None) -> int:
         f"= 1/{CLOCK_HZ / cps:.0f} of real time")
     if args.only is None:
         dda_section(row, args.quick)
+        gates_section(row, args.quick)
     print(f"(one core; {os.cpu_count()} cores on this machine)")
     return 0
 
@@ -172,6 +180,35 @@ def dda_section(row, quick: bool) -> None:
                                                      records=False).clocks_per_second
     row("DDA Amaranth simulator (k clocks/s)", f"{cps / 1e3:.1f}",
         f"= 1/{DDA_HZ / cps:.0f} of real time")
+
+
+def gates_section(row, quick: bool) -> None:
+    """Gate level: the netlists of ``alpha69 gates`` (issue 10 floor: 1 M clocks/s for the WNC)."""
+    from alpha69.sim.engines import get_engine
+    from alpha69.sim.engines.gates import gates_library
+    from alpha69.sim.stuck_at import run_fault
+    row("gate-level builds or cache lookup (s)",
+        f"{timed(lambda: (gates_library('wnc'), gates_library('dda'))):.2f}")
+    frames = 25 if quick else 100
+    for name in ("verilator", "gates"):
+        eng = get_engine(name)
+        speed(eng, FRAME_CLOCKS, False, repeat=1)           # load the library
+        cps = speed(eng, frames * FRAME_CLOCKS, False)
+        row(f"WNC {name}, no trace (M clocks/s)", f"{cps / 1e6:.2f}")
+    program, cycles = busy_patch(), 500 if quick else 4000
+    for name in ("verilator", "gates"):
+        eng = get_engine(name, machine="dda")
+        eng.run(program, cycles=1)
+        cps = max(eng.run(program, cycles=cycles, records=False).clocks_per_second
+                  for _ in range(3))
+        row(f"DDA {name}, no records (M clocks/s)", f"{cps / 1e6:.2f}")
+    task = {"site": 0, "value": 0, "fc": 3, "maneuver": "pullup", "frames": 4}
+    run_fault(task)                                        # flight, build, fault-free run
+    n = 4 if quick else 12
+    dt = timed(lambda: [run_fault({**task, "site": 1 + 97 * k % 1193, "value": k % 2})
+                        for k in range(n)])
+    row("stuck-at campaign, 4 frames a fault (faults/s)", f"{n / dt:.2f}",
+        f"one process; {5 * FRAME_CLOCKS} clocks a fault")
 
 
 if __name__ == "__main__":

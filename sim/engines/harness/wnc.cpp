@@ -211,6 +211,8 @@ void wnc_set_fault(void *p, int site, int value) {
     Harness *h = (Harness *)p;
     h->top->fault_site = site;
     h->top->fault_value = value;
+    h->top->run = 0;            // one clock with the machine held latches the selection
+    h->tick();
 }
 #endif
 
