@@ -443,3 +443,18 @@ def test_io_unit_latches_da_and_writes_ad_only_while_held():
         assert sum(b << t for t, b in enumerate(bits)) == 0x12345
 
     simulate(dut, bench)
+
+
+def test_fast_path_needs_the_dda_phases(dda_verilator):
+    """The harness's inner-word evaluation uses two more Verilator internals than the WNC's; the
+    build compiles it only where they exist (else the public eval(): slower, never broken)."""
+    import ctypes
+    from alpha69.sim.engines.build import fast_path_available
+    from alpha69.sim.engines.dda_verilator import build
+    wnc_only = "__Vtrigprevexpr___TOP__clk__0 Vtop___024root___eval"
+    both = wnc_only + " Vtop___024root___eval_phase__act Vtop___024root___eval_phase__nba"
+    assert fast_path_available(wnc_only, "wnc") and not fast_path_available(wnc_only, "dda")
+    assert fast_path_available(both, "dda")
+    lib_path = build()
+    lib = ctypes.CDLL(str(lib_path))
+    assert lib.dda_fast_path() == int((lib_path.parent / "fast_path").read_text())
