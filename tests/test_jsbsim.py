@@ -127,10 +127,12 @@ def test_without_jsbsim_one_line():
 # --- the Appendix aircraft on JSBSim vs our 6-DOF (docs/jsbsim.md, "Cross-check") ------------
 
 # stated tolerances: max |JSBSim - ours| over the flight
-TOLERANCE = dict(alpha=0.1 * DEG, q=2.0 * DEG, theta=0.25 * DEG, az=0.1 * G, vt=3.0)
+# (FC-11's q and Az differences are the replay's step: a quarter with a quarter of the step)
+TOLERANCE = dict(alpha=0.1 * DEG, q=2.0 * DEG, theta=0.15 * DEG, az=0.1 * G, vt=1.0)
 
 
-@pytest.mark.parametrize("fc,maneuver", [(3, "pullup"), (1, "bank-sideslip"), (11, "doublet")])
+@pytest.mark.parametrize("fc,maneuver", [(3, "pullup"), (3, "pushover"), (1, "bank-sideslip"),
+                                         (11, "doublet")])
 def test_appendix_crosscheck(fc, maneuver):
     from alpha69.sim.world.jsbsim_appendix import crosscheck
     r = crosscheck(fc, maneuver, seconds=8.0)

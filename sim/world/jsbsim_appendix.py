@@ -5,8 +5,8 @@ sim.sixdof, checked against JSBSim on the same aircraft).
 ``write_appendix_xml(folder, fc)`` writes ``folder/appendix_fc<N>/appendix_fc<N>.xml`` with the
 force and moment model of sim.world.aero for flight condition ``fc``, tabulated:
 - Z: C_z(alpha, Mach) (basic + the condition's flap increment) + C_z_de(M) de, body axis;
-- X: C_x(alpha, Mach) at the condition's trim elevator (the drag polar depends on C_z, so a
-  deflected elevator changes C_x by k C_L dC_L: second order, stated in docs/jsbsim.md);
+- X: the drag polar of sim.aero (cd0(M) + k(M) C_L^2 + ..., C_L from that C_z) turned into the
+  body-x coefficient, as JSBSim functions of the total C_z (exactly our cx_from_cz);
 - Y, roll, pitch, yaw: the condition's Table IV derivatives, rates as p b / 2V, q c / 2V;
 - thrust: an external body force T = throttle T_max(rho, M) along the thrust line, placed
   offset_z below the c.g. (the thrust moment of sim.aero);
@@ -28,9 +28,13 @@ from alpha69.sim.world.atmosphere import RHO0
 _ALPHA = np.radians(np.arange(-30.0, 40.5, 0.5))
 
 
-def _mach_grid(fc_mach: float) -> list[float]:
+def _mach_grid(fc_mach: float, breaks=()) -> list[float]:
+    """Mach breakpoints over +-30 % of the condition's Mach: fine enough that JSBSim's linear
+    interpolation follows our cubic Mach curves (a 0.045 spacing was 2 % off in C_z near the
+    FC-3/FC-7 transonic bend), plus the curves' own breakpoints."""
     lo, hi = max(0.05, fc_mach * 0.7), fc_mach * 1.3
-    return [float(x) for x in np.linspace(lo, hi, 13)]
+    xs = set(np.round(np.linspace(lo, hi, 121), 6)) | {round(b, 6) for b in breaks if lo < b < hi}
+    return sorted(float(x) for x in xs)
 
 
 def _table2(rows, cols, f, row_prop="aero/alpha-rad", col_prop="velocities/mach") -> str:
@@ -56,6 +60,52 @@ def _fn(name: str, desc: str, *factors: str) -> str:
             f"\n{inner}\n</product>\n</function>")
 
 
+def _coefficients(am: AeroModel, f, machs, cz_tab: str, czde_tab: str) -> str:
+    """The total C_z and the body-x coefficient of sim.aero.AeroModel.cx_from_cz as JSBSim
+    functions: C_L = -C_z cos(alpha), C_D = cd0(M) + k(M) C_L^2 + cd_beta2 beta^2 + flap drag,
+    C_x = (-C_z sin(alpha) - C_D) / cos(alpha); cd0 and k linear in Mach, held at the ends."""
+    ac = am.ac
+    dr, fl = ac.drag, ac.flap
+    P = "<property>{}</property>".format
+    V = "<value>{:.10g}</value>".format
+    a, cz = P("aero/alpha-rad"), P("aero/alpha69/cz-total")
+    cd0 = _table1(dr["mach"], dict(zip(dr["mach"], dr["cd0"])).get)
+    kk = _table1(dr["mach"], dict(zip(dr["mach"], dr["k"])).get)
+    flap_cd = fl["dcd0"] * f.df / fl["df_ref"]
+    return f"""<function name="aero/alpha69/cz-total">
+<sum>
+{cz_tab}
+<product>
+{P('fcs/elevator-pos-rad')}
+{czde_tab}
+</product>
+</sum>
+</function>
+<function name="aero/alpha69/cl">
+<product>{V(-1.0)}{cz}<cos>{a}</cos></product>
+</function>
+<function name="aero/alpha69/cd">
+<sum>
+{cd0}
+<product>
+{kk}
+<pow>{P('aero/alpha69/cl')}{V(2.0)}</pow>
+</product>
+<product>{V(dr['cd_beta2'])}{P('aero/beta-rad')}{P('aero/beta-rad')}</product>
+{V(flap_cd)}
+</sum>
+</function>
+<function name="aero/alpha69/cx">
+<quotient>
+<difference>
+<product>{V(-1.0)}{cz}<sin>{a}</sin></product>
+{P('aero/alpha69/cd')}
+</difference>
+<cos>{a}</cos>
+</quotient>
+</function>"""
+
+
 def appendix_xml(fc: int, aircraft: Aircraft | None = None) -> str:
     ac = aircraft if aircraft is not None else default_aircraft()
     f = ac.fc(fc)
@@ -63,9 +113,8 @@ def appendix_xml(fc: int, aircraft: Aircraft | None = None) -> str:
     d = f.d
     from alpha69.sim.world.trim import trim
     tp = trim(fc, ac)
-    machs = _mach_grid(tp.mach)
+    machs = _mach_grid(tp.mach, list(am._cz_mach) + list(am._de_mach))
     cz_tab = _table2(_ALPHA, machs, lambda a, m: am.cz_basic(a, m)[0] + am.cz_flap(a, f.df)[0])
-    cx_tab = _table2(_ALPHA, machs, lambda a, m: am.cx(a, 0.0, m, tp.de, f.df))
     czde_tab = _table1(machs, am.cz_de)
     th = ac.thrust
     eps = th["line_angle"]
@@ -74,12 +123,11 @@ def appendix_xml(fc: int, aircraft: Aircraft | None = None) -> str:
     V = "<value>{:.10g}</value>".format
     b, c = "<property>metrics/bw-ft</property>", "<property>metrics/cbarw-ft</property>"
     axes = {
-        "X": [_fn("cx", "C_x(alpha, M) at trim elevator", cx_tab)],
+        "X": [_fn("fx", "C_x from the polar", P("aero/alpha69/cx"))],
         "Y": [_fn("cy_beta", "C_y_beta", P("aero/beta-rad"), V(d["C_y_beta"])),
               _fn("cy_da", "C_y_da", P("fcs/left-aileron-pos-rad"), V(d["C_y_da"])),
               _fn("cy_dr", "C_y_dr", P("fcs/rudder-pos-rad"), V(d["C_y_dr"]))],
-        "Z": [_fn("cz", "C_z(alpha, M) + flap", cz_tab),
-              _fn("cz_de", "C_z_de(M) de", P("fcs/elevator-pos-rad"), czde_tab)],
+        "Z": [_fn("fz", "C_z(alpha, M, de) + flap", P("aero/alpha69/cz-total"))],
         "ROLL": [_fn("cl_beta", "C_l_beta", b, P("aero/beta-rad"), V(d["C_l_beta"])),
                  _fn("cl_p", "C_l_p", b, P("aero/bi2vel"), P("velocities/p-rad_sec"),
                      V(d["C_l_p"])),
@@ -100,8 +148,8 @@ def appendix_xml(fc: int, aircraft: Aircraft | None = None) -> str:
                 _fn("cn_da", "C_n_da", b, P("fcs/left-aileron-pos-rad"), V(d["C_n_da"])),
                 _fn("cn_dr", "C_n_dr", b, P("fcs/rudder-pos-rad"), V(d["C_n_dr"]))],
     }
-    aero = "\n".join(f"<axis name=\"{k}\">\n" + "\n".join(v) + "\n</axis>"
-                     for k, v in axes.items())
+    aero = _coefficients(am, f, machs, cz_tab, czde_tab) + "\n" + "\n".join(
+        f"<axis name=\"{k}\">\n" + "\n".join(v) + "\n</axis>" for k, v in axes.items())
     thrust = (f"<product>\n{P('alpha69/throttle')}\n{V(th['tmax_sl'])}\n<pow>\n<quotient>\n"
               f"{P('atmosphere/rho-slugs_ft3')}\n{V(RHO0)}\n</quotient>\n"
               f"{V(th['density_exponent'])}\n</pow>\n<sum>\n{V(1.0)}\n<product>\n"
