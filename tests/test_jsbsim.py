@@ -129,6 +129,8 @@ def test_without_jsbsim_one_line():
 # stated tolerances: max |JSBSim - ours| over the flight
 # (FC-11's q and Az differences are the replay's step: a quarter with a quarter of the step)
 TOLERANCE = dict(alpha=0.1 * DEG, q=2.0 * DEG, theta=0.15 * DEG, az=0.1 * G, vt=1.0)
+# (the other sign of Ixz in the generated model gives 9 deg of bank difference in bank-sideslip)
+LATERAL_TOLERANCE = dict(phi=0.5 * DEG, beta=0.1 * DEG, p=1.0 * DEG, r=0.5 * DEG)
 
 
 @pytest.mark.parametrize("fc,maneuver", [(3, "pullup"), (3, "pushover"), (1, "bank-sideslip"),
@@ -137,6 +139,8 @@ def test_appendix_crosscheck(fc, maneuver):
     from alpha69.sim.world.jsbsim_appendix import crosscheck
     r = crosscheck(fc, maneuver, seconds=8.0)
     for k, tol in TOLERANCE.items():
+        assert r["max_diff"][k] < tol, (k, r["max_diff"][k])
+    for k, tol in LATERAL_TOLERANCE.items():      # the lateral model and the sign of Ixz
         assert r["max_diff"][k] < tol, (k, r["max_diff"][k])
     # and the flight did something: the comparison is not of two level flights
     assert np.ptp(r["ours"]["alpha"]) > 0.5 * DEG

@@ -204,6 +204,7 @@ def write_appendix_xml(folder: str | Path, fc: int, aircraft: Aircraft | None = 
 # --- the cross-check ---------------------------------------------------------------------------
 
 COMPARED = ("alpha", "q", "theta", "az", "vt")
+LATERAL = ("phi", "beta", "p", "r")      # compared too: they check the lateral model and Ixz
 
 
 def crosscheck(fc: int, maneuver: str, seconds: float = 8.0, dt: float = 1 / 400,
@@ -237,7 +238,7 @@ def crosscheck(fc: int, maneuver: str, seconds: float = 8.0, dt: float = 1 / 400
         fdm["fcs/rudder-pos-rad"] = 0.5 * (ex["dr"][k] + ex["dr"][j])
         fdm["alpha69/throttle"] = 0.5 * (ours["throttle"][k] + ours["throttle"][j])
 
-    js = {k: np.empty(len(t)) for k in COMPARED}
+    js = {k: np.empty(len(t)) for k in COMPARED + LATERAL}
     with quiet():
         set_controls(0)
         fdm.run_ic()
@@ -246,8 +247,10 @@ def crosscheck(fc: int, maneuver: str, seconds: float = 8.0, dt: float = 1 / 400
             js["alpha"][k], js["q"][k] = fdm["aero/alpha-rad"], fdm["velocities/q-rad_sec"]
             js["theta"][k], js["vt"][k] = fdm["attitude/theta-rad"], fdm["velocities/vt-fps"]
             js["az"][k] = fdm["forces/fbz-total-lbs"] / m
+            js["phi"][k], js["beta"][k] = fdm["attitude/phi-rad"], fdm["aero/beta-rad"]
+            js["p"][k], js["r"][k] = fdm["velocities/p-rad_sec"], fdm["velocities/r-rad_sec"]
             if k + 1 < len(t):
                 set_controls(k)
                 fdm.run()
-    diff = {k: float(np.max(np.abs(js[k] - ours[k]))) for k in COMPARED}
-    return dict(t=t, ours={k: ours[k] for k in COMPARED}, jsbsim=js, max_diff=diff)
+    diff = {k: float(np.max(np.abs(js[k] - ours[k]))) for k in COMPARED + LATERAL}
+    return dict(t=t, ours={k: ours[k] for k in COMPARED + LATERAL}, jsbsim=js, max_diff=diff)
