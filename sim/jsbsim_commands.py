@@ -51,6 +51,8 @@ def register(sub) -> None:
     p.add_argument("model", help="JSBSim model name (f16, f15, F4N, ...) or NAME.xml")
     _flight_options(p)
     p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
+    p.add_argument("--plot", metavar="FILE.png", default=None,
+                   help="also plot the aircraft response (PNG)")
     p.set_defaults(func=cmd_jsbsim_fly)
 
     a = sub.add_parser(
@@ -136,9 +138,10 @@ def _flight_options(p) -> None:
                    help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
 
 
-def fly_to_trace(args, output: str, config=None) -> str:
+def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str:
     """Fly ``args.model`` (args: fc, altitude, mach, maneuver, turbulence, seconds, seed,
-    sensor_errors) and write the measured trace to ``output``; returns a summary line."""
+    sensor_errors) and write the measured trace to ``output`` (and the response to ``plot``);
+    returns a summary line."""
     from alpha69.files import OutputSet
     from alpha69.progress import progress
     from alpha69.sim.world import sensors, trace
@@ -147,6 +150,9 @@ def fly_to_trace(args, output: str, config=None) -> str:
     h, mach = condition(args.fc, args.altitude, args.mach)
     outputs = OutputSet()
     csv_out = outputs.add(output)
+    if plot and not plot.lower().endswith(".png"):
+        raise UserError(f"--plot must name a .png file, got '{plot}'")
+    png_out = outputs.add(plot, ".png") if plot else None
     if config is None:
         config = sensors.load_sensor_config(args.sensor_errors)
     with progress(f"JSBSim {args.model} {args.maneuver}") as bar:
@@ -155,9 +161,14 @@ def fly_to_trace(args, output: str, config=None) -> str:
         bar.describe("measuring")
         measured = sensors.measure(rec, config, seed=args.seed)
         measured.meta.pop("extra", None)
-        with outputs:
+        with outputs:                            # the trace and the plot together, or neither
             trace.write_trace(measured, csv_out.stage(), name=output)
-    return (f"wrote {output} ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach "
+            if png_out is not None:
+                from alpha69.sim.world.reproduce import plot_response
+                bar.describe("plotting")
+                plot_response(rec, f"JSBSim {args.model}, {h:g} ft Mach {mach:g}, "
+                                   f"{args.maneuver}, turbulence {args.turbulence}", png_out)
+    return (f"wrote {output}" + (f" and {plot}" if plot else "") + f" ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach "
             f"{mach:g}, {args.maneuver}, turbulence {args.turbulence})")
 
 
@@ -165,15 +176,15 @@ def fly_from_fly_command(args) -> int:
     """``alpha69 fly --jsbsim MODEL``: the same as ``alpha69 jsbsim-fly MODEL``."""
     if not args.jsbsim:
         raise UserError("--altitude and --mach are for --jsbsim MODEL")
-    if getattr(args, "aircraft", None) or getattr(args, "plot", None):
-        raise UserError("--jsbsim flies the JSBSim model: --aircraft and --plot do not apply")
+    if getattr(args, "aircraft", None):
+        raise UserError("--jsbsim flies the JSBSim model: --aircraft does not apply")
     args.model = args.jsbsim
-    print(fly_to_trace(args, args.output))
+    print(fly_to_trace(args, args.output, plot=args.plot))
     return 0
 
 
 def cmd_jsbsim_fly(args) -> int:
-    print(fly_to_trace(args, args.output))
+    print(fly_to_trace(args, args.output, plot=args.plot))
     return 0
 
 

@@ -93,8 +93,10 @@ def test_cli_failures_one_line(tmp_path, capsys):
 def test_cli_writes_trace(tmp_path):
     from alpha69.sim.world.trace import read_trace
     out = tmp_path / "f15.csv"
+    png = tmp_path / "f15.png"
     assert main(["jsbsim-fly", "f15", "--altitude", "15000", "--mach", "0.8", "--maneuver",
-                 "doublet", "--seconds", "3", "-o", str(out)]) == 0
+                 "doublet", "--seconds", "3", "-o", str(out), "--plot", str(png)]) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
     rec = read_trace(out)
     assert len(rec) == 151                           # 50 Hz A/D samples over 3 s
     assert rec.meta["jsbsim_model"] == "f15"
