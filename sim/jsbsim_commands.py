@@ -67,6 +67,19 @@ def register(sub) -> None:
                         "derivatives): a file alpha69 fly --aircraft can fly")
     a.add_argument("-o", "--output", required=True, metavar="FILE.toml", help="file to write")
     a.set_defaults(func=cmd_jsbsim_aircraft)
+    if "aircraft" not in sub.choices:           # the spelling, unless taken
+        b = sub.add_parser(
+            "aircraft", help="write an aircraft file (--jsbsim MODEL: extracted from JSBSim)",
+            description="Write an aircraft TOML: with --jsbsim MODEL, the firmware's aircraft "
+                        "file extracted from a JSBSim model (as alpha69 jsbsim-aircraft).")
+        b.add_argument("--jsbsim", metavar="MODEL", required=True,
+                       help="JSBSim model name or NAME.xml")
+        b.add_argument("--full", action="store_true",
+                       help="also the 6-DOF data (see alpha69 jsbsim-aircraft --help)")
+        b.add_argument("-o", "--output", required=True, metavar="FILE.toml",
+                       help="file to write")
+        b.set_defaults(func=lambda args: cmd_jsbsim_aircraft(
+            argparse.Namespace(model=args.jsbsim, full=args.full, output=args.output)))
 
     r = sub.add_parser(
         "jsbsim-run", help="the alpha program on the whole-number computer, flying a JSBSim model",

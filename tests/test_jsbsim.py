@@ -183,7 +183,7 @@ def test_extract_firmware_file_fits(tmp_path):
     from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.world.aircraft import load_aircraft
     out = tmp_path / "f15.toml"
-    assert main(["jsbsim-aircraft", "f15", "-o", str(out)]) == 0
+    assert main(["aircraft", "--jsbsim", "f15", "-o", str(out)]) == 0     # = jsbsim-aircraft
     ac = load_aircraft(out)
     assert not ac.can_fly and ac.S == 608
     am = AeroModel(ac)
