@@ -40,6 +40,10 @@ def register(sub) -> None:
     p.add_argument("--campaign", type=int, default=8,
                    help="random single-bit upsets per machine (default: 8)")
     p.add_argument("--workers", type=int, default=1, help="campaign processes (default: 1)")
+    p.add_argument("--work", default="build/compare", metavar="DIR",
+                   help="folder of the measurements; a section already measured there (with "
+                        "the same options) is reused, so an interrupted compare resumes "
+                        "(default: build/compare)")
     p.add_argument("-o", "--output", default="docs/dda-vs-wnc.md", metavar="FILE.md")
     p.set_defaults(func=cmd_compare)
     p = sub.add_parser("dda-alpha", help="write firmware/alpha.dda from the C_z fit",
@@ -80,7 +84,7 @@ def cmd_dda_alpha(args) -> int:
 def cmd_compare(args) -> int:
     from alpha69.files import check_writable
     out = check_writable(args.output)
-    work = Path("build/compare")
+    work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
     text = build_doc(args.seconds, args.drift_seconds, args.campaign, args.workers, work)
     out.write_text(text)
@@ -214,6 +218,8 @@ FAULTS = [
      {"machine": "dda", "kind": "inc", "unit": "cz0_1"}),
     ("DDA: the same, periodic reset-and-slew every 1 s",
      {"machine": "dda", "kind": "inc", "unit": "cz0_1", "reload_every_s": 1.0}),
+    ("DDA: the same, check-point correction (when Mach is back at its reset value)",
+     {"machine": "dda", "kind": "inc", "unit": "cz0_1", "check_points": True}),
     ("DDA: Y bit 13 of the alpha summer flipped",
      {"machine": "dda", "kind": "y", "unit": "alpha", "bit": 13}),
     ("DDA: the same, periodic reset-and-slew every 1 s",
@@ -278,15 +284,25 @@ def build_doc(seconds, drift_seconds, n_campaign, workers, work) -> str:
     f, prog = _fit(), _wnc_prog()
     wnc, dda = _engines()
     from .run_dda_commands import predicted_slew_dps, slew_test
+    tag = f"{seconds}-{drift_seconds}-{n_campaign}"
+
+    def cached(name, fn):
+        path = work / f"{name}-{tag}.json"
+        if path.exists():
+            return json.loads(path.read_text())
+        value = fn()
+        path.write_text(json.dumps(value, default=float))
+        return value
+
     with progress("alpha69 compare") as bar:
         log = bar.describe
-        acc = accuracy(seconds, prog, f, wnc, dda, log)
+        acc = cached("accuracy", lambda: accuracy(seconds, prog, f, wnc, dda, log))
         log("slew test")
-        slew = slew_test("verilator")
-        step = step_response(prog, f, wnc, dda, log)
-        dr = drift(drift_seconds, prog, f, wnc, dda, log)
-        flt = faults(log)
-        camp = campaign(n_campaign, workers, work, log)
+        slew = cached("slew", lambda: slew_test("verilator"))
+        step = cached("step", lambda: step_response(prog, f, wnc, dda, log))
+        dr = cached("drift", lambda: drift(drift_seconds, prog, f, wnc, dda, log))
+        flt = cached("faults", lambda: faults(log))
+        camp = cached("campaign", lambda: campaign(n_campaign, workers, work, log))
         hw = hardware(prog, f)
     (work / "compare.json").write_text(json.dumps(
         {"accuracy": acc, "slew": slew, "step": step, "drift": dr,

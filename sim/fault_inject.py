@@ -41,7 +41,7 @@ def _flight(fc, maneuver, seconds, seed=1):
     return _CACHE[key]
 
 
-def _dda_alpha(fc, maneuver, seconds, fault=None, reload_every_s=None):
+def _dda_alpha(fc, maneuver, seconds, fault=None, reload_every_s=None, check=False):
     from alpha69.firmware.alpha_dda import default_fit
     from .run_dda_commands import FaultyGolden
     from alpha69.sim.engines import get_engine
@@ -50,7 +50,8 @@ def _dda_alpha(fc, maneuver, seconds, fault=None, reload_every_s=None):
         _CACHE["fit"] = default_fit()
     seg = runmod.Segment(fc, maneuver, rec, {})
     engine = FaultyGolden([fault]) if fault else get_engine("golden", machine="dda")
-    run_dda.run_dda_segment(seg, raw, engine, _CACHE["fit"], reload_every_s=reload_every_s)
+    run_dda.run_dda_segment(seg, raw, engine, _CACHE["fit"], reload_every_s=reload_every_s,
+                            check=check)
     return seg
 
 
@@ -119,13 +120,14 @@ def fault_run(spec: dict) -> dict:
     (s); DDA: kind (inc/y/r), unit (name), bit, reload_every_s; WNC: word, bit."""
     fc, man, secs, tf = spec["fc"], spec["maneuver"], spec["seconds"], spec["t_fault"]
     if spec["machine"] == "dda":
-        key = ("clean-dda", fc, man, secs, spec.get("reload_every_s"))
+        rel, chk = spec.get("reload_every_s"), bool(spec.get("check_points"))
+        key = ("clean-dda", fc, man, secs, rel, chk)
         if key not in _CACHE:
-            _CACHE[key] = _dda_alpha(fc, man, secs, reload_every_s=spec.get("reload_every_s"))
+            _CACHE[key] = _dda_alpha(fc, man, secs, reload_every_s=rel, check=chk)
         clean = _CACHE[key]
         cycle = int(round(tf / 192e-6)) + 1
         fault = (spec["kind"], _slot(clean, spec["unit"]), cycle, spec.get("bit", 0))
-        bad = _dda_alpha(fc, man, secs, fault, spec.get("reload_every_s"))
+        bad = _dda_alpha(fc, man, secs, fault, rel, chk)
     else:
         key = ("clean-wnc", fc, man, secs)
         if key not in _CACHE:

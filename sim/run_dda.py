@@ -21,7 +21,25 @@ from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, CYCLE_SECONDS
 from . import run as runmod
 
 __all__ = ["fly_raw", "reset_point", "ad_events", "run_dda_segment", "float_alpha",
-           "RECORD_CHANNELS"]
+           "RECORD_CHANNELS", "check_points"]
+
+# the check points of alpha.dda (3.3): a unit whose exact value is known whenever an input (or
+# alpha) is back at its reset value: source -> units set to their initial conditions there
+CHECK_POINTS = {("w", "mach"): ("cz0_", "cz1_", "cze_", "pa1", "pa2", "pc"),
+                ("w", "de"): ("pd",), ("w", "qbar"): ("den",),
+                ("y", "alpha"): ("sd2", "sd1a", "sd1b", "pb")}
+
+
+def check_points(patch, cp):
+    """``[(source, index, slots)]`` of alpha.dda for FaultyGolden's check-point correction."""
+    slots = {u.name: u.slot for u in cp.units}
+    out = []
+    for (src, name), units in CHECK_POINTS.items():
+        idx = patch.channels[name][0] if src == "w" else slots[name]
+        sel = [s for n, s in slots.items() if any(n == u or (u.endswith("_") and
+                                                            n.startswith(u)) for u in units)]
+        out.append((src, idx, sel))
+    return out
 
 # patch input -> (flight record channel, factor to the patch's unit)
 RECORD_CHANNELS = {"az": ("az", 1 / 32.174), "qbar": ("qbar", 1.0), "mach": ("mach", 1.0),
@@ -91,7 +109,7 @@ def float_alpha(f, rec_frames) -> np.ndarray:
 
 
 def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
-                    patch_options=None, faults=None):
+                    patch_options=None, check=False):
     """Run the alpha patch over ``raw`` (the flight at the model's rate) on ``engine``; fill
     ``seg.outputs`` (alpha per 20 ms frame end, rad) like sim.run.run_segment."""
     from alpha69.asm.patch import assemble_patch
@@ -106,8 +124,10 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
     if reload_every_s:
         step = max(1, int(round(reload_every_s / CYCLE_SECONDS)))
         reload = set(range(step, cycles + 1, step))
-    kwargs = {"faults": faults} if faults else {}
-    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False, **kwargs)
+    if check:
+        from .run_dda_commands import FaultyGolden
+        engine = FaultyGolden(getattr(engine, "faults", ()), check_points(patch, cp))
+    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False)
     da = np.asarray([d[0] for d in res.da], dtype=float) * (ALPHA_FS / (1 << 19))
     # sample k (time k x 20 ms) is cycle k x 20 ms / 192 us + 1 (cycle 0 is the load cycle):
     # alpha at the same instant as the truth it is compared with
@@ -118,5 +138,6 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
     seg.clocks_per_second = res.clocks_per_second
     seg.limits = {}
     seg.dda = {"patch": patch, "compiled": cp, "da": da, "cycles": cycles,
-               "reload": sorted(reload), "alarm": bool(res.state.get("alarm"))}
+               "reload": sorted(reload), "alarm": bool(res.state.get("alarm")),
+               "corrections": getattr(engine, "corrections", 0)}
     return seg

@@ -24,6 +24,10 @@ def add_options(p) -> None:
     p.add_argument("--reload-every", type=float, metavar="SECONDS",
                    help="DDA: the periodic reset-and-slew correction (3.3): a reload cycle "
                         "every SECONDS (default: none)")
+    p.add_argument("--check-points", action="store_true",
+                   help="DDA: the check-point correction (3.3): units set to their initial "
+                        "conditions whenever their input passes its reset value (golden "
+                        "engine; a proposed RTL addition)")
     p.add_argument("--inject", metavar="KIND:UNIT:CYCLE[:BIT]",
                    help="DDA: a fault at a cycle: inc:UNIT:CYCLE (a wrong +1 increment out of "
                         "UNIT), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (a flipped Y/R bit); UNIT "
@@ -48,11 +52,18 @@ def parse_inject(text):
 
 class FaultyGolden:
     """The golden DDA with faults applied at cycle starts (a wrong increment written into the
-    increment memory, or a Y/R bit flipped), for the fault experiments (3.3)."""
+    increment memory, or a Y/R bit flipped), for the fault experiments (3.3), and optionally
+    the check-point correction (3.3, first method) as proposed for the RTL: ``check_points``
+    is ``[(source, index, slots)]``, source "w" (channel ``index``'s whole word) or "y" (unit
+    ``index``'s Y); whenever the source reaches its initial value again (it moves one step a
+    cycle, so it passes through it), every unit in ``slots`` is set to its initial Y and R,
+    which are exact there."""
     name = "golden"
 
-    def __init__(self, faults):
-        self.faults = faults          # [(kind, slot, cycle, bit)]
+    def __init__(self, faults=(), check_points=()):
+        self.faults = list(faults)          # [(kind, slot, cycle, bit)]
+        self.check_points = list(check_points)
+        self.corrections = 0
 
     def run(self, program, *, cycles, ad=(), reload=(), records=False, **_):
         from alpha69.isa.dda.golden import DDA
@@ -61,7 +72,18 @@ class FaultyGolden:
         dda = DDA(program)
         sched = schedule(ad)
         da = []
-        on = lambda d: da.append(list(d.da))
+        last = {}
+
+        def on(d):
+            da.append(list(d.da))
+            for src, idx, slots in self.check_points:
+                now = d.w[idx] if src == "w" else d.y[idx]
+                ref = program.w0[idx] if src == "w" else program.y0[idx]
+                if now == ref and last.get((src, idx), ref) != ref:
+                    for s in slots:
+                        d.y[s], d.r[s] = program.y0[s], program.r0[s]
+                    self.corrections += 1
+                last[(src, idx)] = now
         done = 0
         for kind, slot, cyc, bit in sorted(self.faults, key=lambda x: x[2]):
             dda.run(cyc - done, ad=sched, reload=reload, records=False, on_cycle=on)
@@ -95,9 +117,9 @@ def _wrong_increment_cycle(dda, sched, slot, on_cycle):
     on_cycle(dda)
 
 
-def _engine(name, faults=None):
-    if faults:
-        return FaultyGolden(faults)
+def _engine(name, faults=None, check_points=None):
+    if faults or check_points:
+        return FaultyGolden(faults or (), check_points or ())
     from alpha69.sim.engines import get_engine
     return get_engine(name, machine="dda")
 
@@ -117,8 +139,8 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     if args.vcd:
         raise UserError("--machine dda: --vcd is not supported yet")
     inject = parse_inject(args.inject) if args.inject else None
-    if inject and args.engine != "golden":
-        raise UserError("--inject on the DDA needs --engine golden")
+    if (inject or args.check_points) and args.engine != "golden":
+        raise UserError("--inject and --check-points on the DDA need --engine golden")
     folder = check_folder(args.output or _default_output(args).replace("build/run",
                                                                        "build/run-dda", 1))
     outputs = OutputSet()
@@ -156,7 +178,7 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
                                     f"{', '.join(slots)})")
                 faults = [(inject[0], slots[inject[1]], inject[2], inject[3])]
             run_dda.run_dda_segment(seg, raw, _engine(args.engine, faults), f,
-                                    reload_every_s=args.reload_every)
+                                    reload_every_s=args.reload_every, check=args.check_points)
             bar.advance()
             segs.append(seg)
         with outputs:
