@@ -84,7 +84,7 @@ def fly_segment(fc, maneuver, seconds, turbulence, sensor_errors, seed, aircraft
 def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None, progress=None) -> None:
     """Run one segment on ``engine``. ``progress``: called with frames done, where the engine
     reports them (the Amaranth simulator: seconds a frame)."""
-    from alpha69.firmware.model import run_float
+    from alpha69.firmware.model import TwinError, run_float
     n = len(seg.record)
     scratch = prog.initial_scratchpad(seg.words)
     io = IOSchedule(prog.schedule(seg.words, FRAME_CLOCKS))
@@ -102,7 +102,11 @@ def run_segment(prog, seg: Segment, engine, vcd=None, vcd_window=None, progress=
     seg.outputs = prog.decode_outputs(res.frames)
     seg.busy = list(res.busy[:n])
     seg.clocks_per_second = res.clocks_per_second
-    seg.float_outputs = run_float(prog, seg.words)
+    try:
+        seg.float_outputs = run_float(prog, seg.words)
+    except TwinError as exc:        # an error, never a row of NaN in the summary
+        from alpha69.errors import UserError
+        raise UserError(f"{seg.label}: {exc}") from None
     seg.limits = program_limits(prog)
 
 
