@@ -65,11 +65,17 @@ class _FaultyWNC:
     def __init__(self, addr, bit, frame):
         self.addr, self.bit, self.frame = addr, bit, frame
 
-    def run(self, rom, scratch=None, *, frames, io=None, readout=None, **_):
+    def run(self, rom, scratch=None, *, frames, io=None, readout=None, watch_pc=None, **_):
         from alpha69.isa.golden import Machine
+        from alpha69.isa.tables import FRAME_CLOCKS
         from .engines.common import RunResult
         m = Machine(rom, scratch)
         got = []
+        seen = {}
+
+        def watch(r):                    # the frame's busy time: the idle loop's first fetch
+            if r.kind == "retire" and r.pc == watch_pc:
+                seen.setdefault(r.clock // FRAME_CLOCKS, r.clock % FRAME_CLOCKS)
 
         def hook(k, mach):
             if k >= 1 and readout:
@@ -77,8 +83,9 @@ class _FaultyWNC:
             if k == self.frame:
                 mach.mem[self.addr] ^= 1 << self.bit
 
-        m.run(frames=frames, io=io, frame_hook=hook, trace=False)
-        return RunResult([], m.state(), got, 0.0, "golden+fault", [None] * len(got))
+        m.run(frames=frames, io=io, frame_hook=hook, trace=watch)
+        return RunResult([], m.state(), got, 0.0, "golden+fault",
+                         [seen.get(k) for k in range(len(got))])
 
 
 def _wnc_alpha(fc, maneuver, seconds, fault=None):

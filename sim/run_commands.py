@@ -189,8 +189,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.machine == "dda":
         from .run_dda_commands import cmd_run_dda
         return cmd_run_dda(args, console, _fly_raw)
-    if args.reload_every or args.inject or args.check_points:
-        raise UserError("--reload-every, --check-points and --inject are for --machine dda")
+    if args.reload_every or args.check_points:
+        raise UserError("--reload-every and --check-points are for --machine dda")
     _check_run_options(args)
     window = _vcd_window(args.vcd_frames) if args.vcd else None
     folder = check_folder(args.output or _default_output(args))    # all outputs before the work
@@ -216,6 +216,9 @@ def cmd_run(args: argparse.Namespace) -> int:
                       f"{report['alpha_error_deg_rms']:.3f} deg, max "
                       f"{report['alpha_error_deg_max']:.3f} deg")
     engine = _engine(args.engine)
+    if args.inject:                                  # a scratchpad bit flip (issue 9)
+        from .run_dda_commands import wnc_fault_engine
+        engine = wnc_fault_engine(args.inject, prog, args.engine)
     segs = []
     with progress("alpha69 run") as bar:
         if args.engine == "verilator":             # the first build takes a while: say so

@@ -28,10 +28,36 @@ def add_options(p) -> None:
                    help="DDA: the check-point correction (3.3): units set to their initial "
                         "conditions whenever their input passes its reset value (golden "
                         "engine; a proposed RTL addition)")
-    p.add_argument("--inject", metavar="KIND:UNIT:CYCLE[:BIT]",
-                   help="DDA: a fault at a cycle: inc:UNIT:CYCLE (a wrong +1 increment out of "
-                        "UNIT), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (a flipped Y/R bit); UNIT "
-                        "is a unit name of alpha.dda (golden engine)")
+    p.add_argument("--inject", metavar="KIND:WHERE:WHEN[:BIT]",
+                   help="a fault (golden engine). DDA: inc:UNIT:CYCLE (a wrong increment out "
+                        "of UNIT), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (a flipped Y/R bit), "
+                        "UNIT a unit name of alpha.dda; WNC: word:NAME:FRAME:BIT (a flipped "
+                        "bit of scratchpad word NAME of alpha.s at the start of FRAME)")
+
+
+def wnc_fault_engine(text, prog, engine_name):
+    """The WNC golden model with the ``--inject word:NAME:FRAME:BIT`` fault."""
+    from .fault_inject import _FaultyWNC
+    parts = text.split(":")
+    if len(parts) != 4 or parts[0] != "word":
+        raise UserError(f"--inject {text!r}: on the WNC expected word:NAME:FRAME:BIT")
+    if engine_name != "golden":
+        raise UserError("--inject needs --engine golden")
+    sym = prog.image.symbols
+    name = parts[1]
+    if name in prog.inputs:
+        addr = prog.inputs[name][0]
+    elif name in sym and sym[name].kind != "rom":
+        addr = int(sym[name].value)
+    else:
+        raise UserError(f"--inject: alpha.s has no scratchpad word {name!r}")
+    try:
+        frame, bit = int(parts[2]), int(parts[3])
+    except ValueError:
+        raise UserError(f"--inject {text!r}: FRAME and BIT are integers") from None
+    if not (0 <= bit < 16 and frame >= 1):
+        raise UserError(f"--inject {text!r}: BIT 0..15, FRAME >= 1")
+    return _FaultyWNC(int(addr), bit, frame)
 
 
 def parse_inject(text):
