@@ -16,7 +16,7 @@ from alpha69.errors import UserError
 
 CROSSCHECK_CASES = [(3, "steady"), (3, "pullup"), (3, "pushover"), (1, "bank-sideslip"),
                     (7, "doublet"), (8, "doublet"), (10, "gentle"), (11, "doublet")]
-FIGHTERS = ["f16", "f15", "F4N"]
+FIGHTERS = ["f16", "f15", "F4N", "A4"]
 FIGHTER_FLIGHTS = [(20000.0, 0.7, "doublet", "none"), (20000.0, 0.7, "doublet", "moderate"),
                    (10000.0, 0.8, "pullup", "none"), (10000.0, 0.8, "pullup", "moderate")]
 SETTLE_S = 0.5
