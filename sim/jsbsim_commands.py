@@ -158,7 +158,7 @@ def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str
     from alpha69.files import OutputSet
     from alpha69.progress import progress
     from alpha69.sim.world import sensors, trace
-    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim, require_jsbsim
+    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim, model_errors, require_jsbsim
     require_jsbsim()
     h, mach = condition(args.fc, args.altitude, args.mach)
     outputs = OutputSet()
@@ -168,7 +168,7 @@ def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str
     png_out = outputs.add(plot, ".png") if plot else None
     if config is None:
         config = sensors.load_sensor_config(args.sensor_errors)
-    with progress(f"JSBSim {args.model} {args.maneuver}") as bar:
+    with progress(f"JSBSim {args.model} {args.maneuver}") as bar, model_errors(args.model):
         rec = fly_jsbsim(args.model, h, mach, args.maneuver, seconds=args.seconds,
                          turbulence=args.turbulence, seed=args.seed)
         bar.describe("measuring")
@@ -204,10 +204,11 @@ def cmd_jsbsim_fly(args) -> int:
 def cmd_jsbsim_aircraft(args) -> int:
     from alpha69.files import check_writable
     from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import require_jsbsim
+    from alpha69.sim.world.jsbsim_fly import model_errors, require_jsbsim
     require_jsbsim()
     out = check_writable(args.output, ".toml")
-    data = extract(args.model, full=args.full)
+    with model_errors(args.model):
+        data = extract(args.model, full=args.full)
     out.write_text(format_toml(data))
     kind = f"{len(data['fcs'])} trim points" if args.full else "firmware aircraft"
     print(f"wrote {args.output} (JSBSim {args.model}: S {data['S']:g} ft2, W {data['W']:.0f} lb, "
@@ -219,7 +220,7 @@ def cmd_jsbsim_run(args) -> int:
     from alpha69.cli import build_parser
     from alpha69.sim.run import sensor_config
     from alpha69.sim.world.jsbsim_aircraft import MACH, extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import condition, require_jsbsim
+    from alpha69.sim.world.jsbsim_fly import condition, model_errors, require_jsbsim
     require_jsbsim()
     h, mach = condition(args.fc, args.altitude, args.mach)
     name = Path(args.model).stem
@@ -230,7 +231,8 @@ def cmd_jsbsim_run(args) -> int:
     lo, hi = max(MACH[0], 0.8 * mach), min(MACH[-1], 1.2 * mach)
     with tempfile.TemporaryDirectory() as tmp:
         ac_file = str(Path(tmp) / f"{name}.toml")
-        Path(ac_file).write_text(format_toml(extract(args.model)))   # fails before the flight
+        with model_errors(args.model):                   # fails before the flight
+            Path(ac_file).write_text(format_toml(extract(args.model)))
         trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
         cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
         print(fly_to_trace(args, trace_file, config=cfg))

@@ -74,6 +74,21 @@ def test_unknown_model_trim_failure_envelope():
         jf.trim("f16", 200000.0, 0.5)
 
 
+def test_bad_xml_and_unflyable_models_one_line(tmp_path, capsys):
+    from alpha69.sim.world.jsbsim_appendix import write_appendix_xml
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<fdm_config")
+    no_fcs = write_appendix_xml(tmp_path, 3)       # no engine, no flight control system
+    out = str(tmp_path / "t.csv")
+    assert main(["jsbsim-fly", str(bad), "--fc", "3", "-o", out]) == 1
+    assert main(["jsbsim-aircraft", str(bad), "-o", str(tmp_path / "a.toml")]) == 1
+    assert main(["jsbsim-fly", str(no_fcs), "--fc", "3", "-o", out]) == 1
+    assert main(["jsbsim-aircraft", str(no_fcs), "-o", str(tmp_path / "a.toml")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 4 and all(e.startswith("alpha69: error: JSBSim '") for e in err)
+    assert "XML parse error" in err[0]
+
+
 def test_envelope_check_is_one_line():
     row = dict(t=1.0, alpha=40 * DEG, az=-G, vt=500.0, h=1000.0)
     with pytest.raises(UserError, match="left the flight envelope at t = 1.00 s"):

@@ -90,6 +90,24 @@ def quiet():
             out.append(tmp.read().decode("utf-8", "replace"))
 
 
+@contextlib.contextmanager
+def model_errors(model: str):
+    """JSBSim's own exceptions (an XML it cannot parse, a property the model lacks) as one-line
+    UserErrors naming the model. UserErrors pass through unchanged."""
+    jsbsim = require_jsbsim()
+    try:
+        yield
+    except UserError:
+        raise
+    except (jsbsim.BaseError, KeyError) as exc:
+        text = str(exc.args[0] if exc.args else exc).strip().splitlines()
+        why = " ".join(t.strip() for t in text[:2])[:200] or type(exc).__name__
+        if why.startswith("No property named"):
+            why = "it has no property " + why.removeprefix("No property named").strip() + \
+                  " (docs/jsbsim.md lists what a model needs)"
+        raise UserError(f"JSBSim '{model}': {why}") from None
+
+
 def _last_error(text: str) -> str:
     lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
     for ln in reversed(lines):
@@ -183,6 +201,8 @@ def throttle_full(model: str, dt: float = DT) -> float:
         fdm["fcs/throttle-cmd-norm"] = 1.0
         for _ in range(int(1 / dt)):
             fdm.run()
+    if not _has(fdm, "fcs/throttle-pos-norm"):
+        return 1.0                         # no engine: the trace's throttle stays 0
     full = fdm["fcs/throttle-pos-norm"]
     return full if full > 0 else 1.0
 
@@ -397,7 +417,7 @@ def _sample(fdm, sf: Surfaces, n_eng: int, thr_full: float, t: float) -> dict:
     ua, va, wa = (fdm["velocities/u-aero-fps"], fdm["velocities/v-aero-fps"],
                   fdm["velocities/w-aero-fps"])
     vi = math.sqrt(u * u + v * v + w * w)
-    thr = np.mean([fdm[f"fcs/throttle-pos-norm[{i}]"] for i in range(max(n_eng, 1))])
+    thr = np.mean([fdm[f"fcs/throttle-pos-norm[{i}]"] for i in range(n_eng)]) if n_eng else 0.0
     return dict(
         t=t, ax=fdm["forces/fbx-total-lbs"] / m, ay=fdm["forces/fby-total-lbs"] / m,
         az=fdm["forces/fbz-total-lbs"] / m, theta=fdm["attitude/theta-rad"],
