@@ -181,8 +181,9 @@ def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str
                 bar.describe("plotting")
                 plot_response(rec, f"JSBSim {args.model}, {h:g} ft Mach {mach:g}, "
                                    f"{args.maneuver}, turbulence {args.turbulence}", png_out)
-    return (f"wrote {output}" + (f" and {plot}" if plot else "") + f" ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach "
-            f"{mach:g}, {args.maneuver}, turbulence {args.turbulence})")
+    wrote = f"wrote {output}" + (f" and {plot}" if plot else "")
+    return (f"{wrote} ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach {mach:g}, "
+            f"{args.maneuver}, turbulence {args.turbulence})")
 
 
 def fly_from_fly_command(args) -> int:
