@@ -38,8 +38,8 @@ def register(sub) -> None:
                                    "(or a random sample), fly the alpha program and classify "
                                    "each fault: no effect, alpha wrong, stuck, overrun.")
     _machine(p)
-    p.add_argument("--frames", type=argtypes.count, default=4,
-                   help="20 ms frames flown per fault (default 4)")
+    p.add_argument("--frames", type=argtypes.count, default=10,
+                   help="20 ms frames flown per fault (default 10)")
     p.add_argument("--fc", type=int, choices=argtypes.FLIGHT_CONDITIONS, default=3,
                    help="flight condition (Table IV; default 3)")
     p.add_argument("--maneuver", choices=argtypes.MANEUVER_NAMES, default="pullup",
@@ -55,6 +55,8 @@ def register(sub) -> None:
                    help="results file, appended as faults finish (default: under build/faults)")
     p.add_argument("--markdown", metavar="FILE.md", default="build/faults/faults.md",
                    help="summary to write (default build/faults/faults.md)")
+    p.add_argument("--summary-only", action="store_true",
+                   help="run nothing: summarise the faults already in the results file")
     p.set_defaults(func=cmd_faults)
 
 
@@ -116,6 +118,16 @@ def cmd_faults(args) -> int:
                    f"{args.fc}-{args.maneuver}-{args.frames}.jsonl")
     results.parent.mkdir(parents=True, exist_ok=True)
     tasks = stuck_at.tasks(chosen, args.fc, args.maneuver, args.frames)
+    if args.summary_only:
+        from alpha69.sim.sweep import load_results
+        done = load_results(results)
+        got = {k: done[k] for k, _ in tasks if k in done}
+        if not got:
+            raise UserError(f"{results}: no results of these faults yet")
+        with outs:
+            md.stage().write_text(summary_markdown(sites, got, args, len(every), 0.0))
+        print(f"wrote {args.markdown} ({len(got)} of {len(tasks)} faults done)")
+        return 0
     stuck_at.run_fault({"site": 0, "value": 0, "fc": args.fc, "maneuver": args.maneuver,
                         "frames": args.frames})          # build once before the workers start
     t0, n0 = time.perf_counter(), [0]
@@ -164,7 +176,7 @@ def summary_markdown(sites, got: dict, args, n_sites: int, rate: float) -> str:
            "MOS parts) are excluded. Each run is compared with the fault-free run of the same "
            "model: **overrun** (some frame did not reach the idle loop before the next "
            "interrupt: the 20 ms deadline missed, or a hang), **stuck** (the alpha D/A word "
-           f"never changed), **alpha wrong** (alpha off by more than {ALPHA_TOLERANCE_DEG} deg in "
+           "frozen, at zero or a full scale, or where the fault-free one moved), **alpha wrong** (alpha off by more than {ALPHA_TOLERANCE_DEG} deg in "
            "some frame, and nothing tells: silent), **no effect** (within "
            f"{ALPHA_TOLERANCE_DEG} deg in every frame).", "",
            "| Unit | Faults | " + " | ".join(CLASSES) + " |",

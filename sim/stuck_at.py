@@ -8,7 +8,9 @@ with the fault-free run of the same model and classified:
 
 - ``overrun``: in some frame the program did not reach its idle loop before the next 20 ms
   interrupt (a frame overrun, or a hang), where the fault-free machine did;
-- ``stuck``: the alpha D/A word never changes, where the fault-free one does;
+- ``stuck``: the alpha D/A word never changes and differs from the fault-free one, which
+  changes or sits elsewhere than at zero or a full-scale word (the first frames of a flight
+  start steady, so a frozen word that is plausible is counted as ``alpha wrong`` instead);
 - ``alpha wrong``: alpha differs by more than 0.1 deg in some frame, silently;
 - ``no effect``: none of these (alpha within 0.1 deg in every frame).
 
@@ -29,6 +31,7 @@ __all__ = ["CLASSES", "ALPHA_TOLERANCE_DEG", "run_fault", "tasks", "classify", "
 
 CLASSES = ("no effect", "alpha wrong", "stuck", "overrun")
 ALPHA_TOLERANCE_DEG = 0.1
+RAILS = (0x0000, 0x7FFF, 0x8000, 0xFFFF)     # D/A words of an output at zero or a full scale
 
 
 @functools.lru_cache(maxsize=4)
@@ -78,7 +81,8 @@ def classify(ref: dict, got: dict) -> tuple[str, float]:
         err = math.inf
     if any(r is not None and g is None for r, g in zip(ref["busy"], got["busy"])):
         return "overrun", err
-    if len(set(got["words"])) == 1 and len(set(ref["words"])) > 1:
+    frozen = len(set(got["words"])) == 1 and got["words"] != ref["words"]
+    if frozen and (len(set(ref["words"])) > 1 or got["words"][0] in RAILS):
         return "stuck", err
     if err > ALPHA_TOLERANCE_DEG:
         return "alpha wrong", err
@@ -94,7 +98,7 @@ def run_fault(task: dict) -> dict:
     return {"class": cls, "alpha_error_deg": err if math.isfinite(err) else None,
             "overrun_frames": sum(1 for r, g in zip(ref["busy"], got["busy"])
                                   if r is not None and g is None),
-            "clocks_per_second": got["clocks_per_second"]}
+            "alpha_words": got["words"], "clocks_per_second": got["clocks_per_second"]}
 
 
 def site_table():

@@ -4,12 +4,15 @@ compiled model can run any single stuck-at fault chosen at run time.
 
 Site ``k`` (1-based, in netlist order) turns the output net ``n`` of cell ``k`` into
 
-    assign n = (fault_site_r == k) ? fault_value_r : fs_k;
+    assign n = (fs_k & ~fz_k) | fo_k;
 
-with two new inputs of ``top``: ``fault_site`` (0: no fault) and ``fault_value`` (the stuck
-level), latched into registers at a clock while ``run`` is low (the harness's
-``wnc_set_fault`` gives that clock). The memory arrays (the MOS memory parts) have no sites:
-the campaign covers the TTL logic (docs/faults.md).
+where ``fz_k`` (force) and ``fo_k`` (force to 1) are flip-flops of site ``k`` alone, loaded from
+two new inputs of ``top``, ``fault_site`` (0: no fault) and ``fault_value`` (the stuck level), at
+a clock while ``run`` is low (the harness's ``wnc_set_fault`` gives that clock). Why so: logic fed
+by a top input is evaluated by Verilator on every call, a compare per site costs a branch, and a
+bit of one wide mask register a word extraction; one-bit registers per site run the model at
+about 0.4 of the plain netlist's speed (a compare per site: 0.08). The memory arrays (the MOS
+memory parts) have no sites: the campaign covers the TTL logic (docs/faults.md).
 """
 
 from __future__ import annotations
@@ -49,8 +52,7 @@ def fault_netlist(text: str) -> FaultNetlist:
         out.append(text[pos:a])
         out.append(inst.replace(pin, f".{c.output}(fs_{k})"))
         pos = b
-        assigns.append(f"  assign {c.pins[c.output]} = (fault_site_r == {SITE_BITS}'d{k}) ? "
-                       f"fault_value_r : fs_{k};\n")
+        assigns.append(f"  assign {c.pins[c.output]} = (fs_{k} & ~fz_{k}) | fo_{k};\n")
     out.append(text[pos:])
     body = "".join(out)
     head = "module top("
@@ -58,13 +60,15 @@ def fault_netlist(text: str) -> FaultNetlist:
     end = body.index(");\n", at) + 3
     # one wire per site: bits of one wide vector written and read by gates would look to
     # Verilator like a combinational loop through that vector (settled by iteration: 40x slower)
-    # the selection is latched while the machine is held (run low): logic fed by a top input
-    # is evaluated by Verilator on every call, logic fed by a register only after a clock edge
+    n = len(found)
     decl = (f"  input [{SITE_BITS - 1}:0] fault_site;\n  input fault_value;\n"
-            f"  reg [{SITE_BITS - 1}:0] fault_site_r = 0;\n  reg fault_value_r = 0;\n"
-            "  always @(posedge clk) if (!run) begin fault_site_r <= fault_site; "
-            "fault_value_r <= fault_value; end\n"
-            + "".join(f"  wire fs_{k};\n" for k in range(1, len(found) + 1)))
+            + "".join(f"  wire fs_{k};\n  reg fz_{k} = 0;\n  reg fo_{k} = 0;\n"
+                      for k in range(1, n + 1))
+            + "  always @(posedge clk) if (!run) begin\n"
+            + "".join(f"    fz_{k} <= fault_site == {SITE_BITS}'d{k}; "
+                      f"fo_{k} <= fault_site == {SITE_BITS}'d{k} && fault_value;\n"
+                      for k in range(1, n + 1))
+            + "  end\n")
     body = body[:at] + "module top(fault_site, fault_value, " + body[at + len(head):end] + decl \
         + body[end:]
     close = body.index("endmodule", end)
