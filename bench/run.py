@@ -202,13 +202,13 @@ def gates_section(row, quick: bool) -> None:
         cps = max(eng.run(program, cycles=cycles, records=False).clocks_per_second
                   for _ in range(3))
         row(f"DDA {name}, no records (M clocks/s)", f"{cps / 1e6:.2f}")
-    task = {"site": 0, "value": 0, "fc": 3, "maneuver": "pullup", "frames": 4}
+    task = {"site": 0, "value": 0, "fc": 3, "maneuver": "pullup", "frames": 10}
     run_fault(task)                                        # flight, build, fault-free run
     n = 4 if quick else 12
     dt = timed(lambda: [run_fault({**task, "site": 1 + 97 * k % 1193, "value": k % 2})
                         for k in range(n)])
-    row("stuck-at campaign, 4 frames a fault (faults/s)", f"{n / dt:.2f}",
-        f"one process; {5 * FRAME_CLOCKS} clocks a fault")
+    row("stuck-at campaign, 10 frames a fault (faults/s)", f"{n / dt:.2f}",
+        f"one process; {11 * FRAME_CLOCKS} clocks a fault")
 
 
 if __name__ == "__main__":
