@@ -139,3 +139,29 @@ def test_fault_sites_inject_what_they_are_told():
                if c.kind == "DFF" and c.name.startswith("arith.acc."))
     stuck = GatesEngine(fault_site=(acc, 1)).run(case["rom"], case["scratch"], **args)
     assert first_difference(plain, stuck) is not None      # an accumulator bit held at 1
+
+
+# --- the commands ------------------------------------------------------------------------------
+
+def test_gates_command_writes_netlist_and_report(tmp_path, capsys):
+    from alpha69.cli import main
+    assert main(["gates", "--machine", "wnc", "-o", str(tmp_path)]) == 0
+    assert "module top(" in (tmp_path / "wnc_netlist.v").read_text()
+    md = (tmp_path / "wnc_gates.md").read_text()
+    assert "SN7474" in md and "Accumulator" in md and "20 W" in md
+    assert "flip-flops" in capsys.readouterr().out
+
+
+def test_faults_command_appends_and_resumes(tmp_path, capsys):
+    from alpha69.cli import main
+    res, md = tmp_path / "r.jsonl", tmp_path / "f.md"
+    args = ["faults", "--sample", "2", "--frames", "2", "--workers", "1", "--results", str(res),
+            "--markdown", str(md)]
+    assert main(args) == 0
+    assert len(res.read_text().splitlines()) == 4                 # 2 sites x stuck-at 0 and 1
+    assert main(args) == 0                                         # resumed: nothing rerun
+    assert len(res.read_text().splitlines()) == 4
+    assert "| **All** | **4** |" in md.read_text()
+    assert main(args + ["--summary-only"]) == 0
+    assert main(["faults", "--machine", "dda"]) == 1                # not written: one line
+    assert "DDA" in capsys.readouterr().err
