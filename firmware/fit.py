@@ -54,13 +54,12 @@ class Scales:
     df_fs: float          # rad: full scale of the flap word (the aircraft's flap travel)
     cz_fs: float          # full scale of every C_z word (a power of two)
     q_shift: int          # extra right shift of q S C_z before the division by q
+    wing_area: float      # ft^2
 
     @property
     def c_qs(self) -> float:
         # (W Az - Z_T)/(8 WT_FS) >> (4 + Q_SHIFT), over q/4096, times C_QS = C_z/CZ_FS
-        return self.wt_fs * 2 ** self.q_shift / (32.0 * self._s * self.cz_fs)
-
-    _s: float = 1.0
+        return self.wt_fs * 2 ** self.q_shift / (32.0 * self.wing_area * self.cz_fs)
 
 
 @dataclass

@@ -91,7 +91,7 @@ def test_fit_chooses_scales_at_the_corners(tmp_path, weight, area):
         f = fit(AeroModel(ac))
     sc = f.scales
     assert sc.wt_fs >= 2.5 * weight and sc.wt_fs < 5 * weight     # room for the estimate
-    assert weight * 2 ** sc.q_shift * 1.0 / sc.wt_fs >= 0 and sc.c_qs < 0.49
+    assert weight / sc.wt_fs <= 0.4 and sc.c_qs < 0.49           # W Az and CZW in range
     assert sc.wt_fs * 2 ** sc.q_shift / (32 * area) >= 2.0        # |C_z| 2 unsaturated
     text = include_text(f, "corner")
     assert f".equ    WT_FS, {sc.wt_fs:.1f}" in text and f".equ    CZ_FS, {sc.cz_fs:.1f}" in text
