@@ -165,12 +165,18 @@ def step_response(prog, f, wnc, dda, log):
     d = runmod.Segment(3, "az step", rec, {})
     run_dda.run_dda_segment(d, raw, dda, f)
     out = {}
-    for name, seg, t_out in (("wnc", w, rec["t"] + runmod.FRAME_S), ("dda", d, rec["t"])):
-        a = np.degrees(seg.outputs["ALPHA"])
+    # the WNC's D/A word of frame k is read at its end; the DDA's at every cycle end (cycle j
+    # ends at record time j x 192 us: cycle 0 is the load cycle)
+    dda_t = np.arange(len(d.dda["da"])) * 192e-6
+    for name, a, t_out in (("wnc", np.degrees(w.outputs["ALPHA"]), rec["t"] + runmod.FRAME_S),
+                           ("dda", np.degrees(d.dda["da"]), dda_t)):
         final = a[-1]
-        bad = np.flatnonzero((np.abs(a - final) > 0.1) & (t_out >= t_step))
-        settle = float(t_out[bad[-1] + 1] - t_step) if len(bad) else 0.0
-        out[name] = {"settle_s": settle, "from_deg": float(a[int(t_step / runmod.FRAME_S) - 2]),
+        bad = np.flatnonzero((np.abs(a - final) > 0.1) & (t_out >= t_step - 0.01))
+        # from the record sample before the step: the DDA sees the 2.5 ms ramp between the
+        # flight record's samples as it happens
+        t0 = t_step - (t[1] - t[0])
+        settle = float(t_out[bad[-1] + 1] - t0) if len(bad) else 0.0
+        out[name] = {"settle_s": settle, "from_deg": float(a[np.searchsorted(t_out, 1.0)]),
                      "to_deg": float(final)}
     step = out["dda"]["to_deg"] - out["dda"]["from_deg"]
     out["dda"]["rate_limited_s"] = abs(step) / run_dda_commands_slew()
@@ -325,10 +331,11 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a("")
     within = [r for r in acc if r["max_rate_dps"] <= pred]
     dda_ok = all(r["dda_peak"] <= 0.5 for r in within)
-    inc = next(r for label, r in flt if "c0(M)" in label and r.get("reload_every_s") is None)
-    inc_r = next(r for label, r in flt if "c0(M)" in label and r.get("reload_every_s"))
-    wnc_a = next(r for label, r in flt if "ALPHA bit" in label)
-    wnc_w = next(r for label, r in flt if "WT" in label)
+    pick = lambda **kv: next(r for _, r in flt if all(r.get(k) == v for k, v in kv.items()))
+    inc = pick(unit="cz0_1", reload_every_s=None, check_points=None)
+    inc_r = pick(unit="cz0_1", reload_every_s=1.0)
+    wnc_a = pick(machine="wnc", word="ALPHA")
+    wnc_w = pick(machine="wnc", word="WT")
     a(HEADINGS[0])
     a("")
     a("| claim (V.4.1, V.3.3-3.5) | measured | verdict |")
@@ -342,10 +349,12 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
       f"reload every 1 s the error is gone "
       f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
+    wt = (f"back within 0.1 deg after {wnc_w['frames_to_recover']} frames"
+          if wnc_w["recovered"] else f"{wnc_w['final_deg']:.3f} deg still there at the end")
     a(f"| WNC: \"any error ... will be corrected the next cycle\" | ALPHA bit flipped: back "
-      f"within 0.1 deg after {wnc_a['frames_to_recover']} frames; WT bit flipped: "
-      f"{wnc_w['final_deg']:.3f} deg error still there at the end | confirmed for words "
-      "recomputed each frame, refuted for filtered or held states (the weight) |")
+      f"within 0.1 deg after {wnc_a['frames_to_recover']} frames (the frame's own result); "
+      f"WT bit flipped: {wt} | confirmed for words recomputed each frame; not for filtered "
+      "or held states (the weight: a 60 s filter, held at low lift) |")
     a(f"| WNC: no rate limiting | step settles in {step['wnc']['settle_s'] * 1000:.0f} ms "
       f"(DDA: {step['dda']['settle_s'] * 1000:.0f} ms) | confirmed |")
     a(f"| a sequential DDA \"will handle the angle-of-attack problem\" (V.3.5) | DDA peak error "
@@ -385,7 +394,9 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a("")
     a(HEADINGS[3])
     a("")
-    a("FC-3, Az stepped from -1 g to -3 g at t = 1.5 s (the other inputs held):")
+    a("FC-3, Az stepped from -1 g to -3 g at t = 1.5 s (the other inputs held; the DDA's A/D "
+      "sees the step as the 2.5 ms ramp between two samples of the flight record), time from "
+      "the sample before the step:")
     a("")
     a("| machine | alpha before / after (deg) | time to within 0.1 deg of the final value |")
     a("|---|---|---|")
@@ -428,6 +439,11 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
             rec += f" ({r['frames_to_recover']} frames)"
         a(f"| {label} | {r['peak_deg']:.3f} | {r['wrong_s']:.2f} | {r['final_deg']:.3f} | "
           f"{rec} |")
+    a("")
+    a("The check-point correction acts only when its input comes back to the check point: "
+      "in this flight the Mach number never returns to its reset value after the fault, so "
+      "the c0(M) chain keeps its error (a check point at a value the input crosses often, "
+      "such as zero for an angle, is what 3.3 has in mind).")
     a("")
     a("Why: a DDA unit outside a closed loop (the c0(M) polynomial chain, the alpha summer) "
       "integrates a wrong increment for ever; a unit inside the implicit alpha loop or a "
