@@ -132,3 +132,15 @@ def test_run_machine_dda_cli(tmp_path, capsys):
 def test_dda_only_options_refused_on_the_wnc():
     from alpha69.cli import main
     assert main(["run", "--reload-every", "1", "--fc", "3"]) == 1
+
+
+def test_golden_and_verilator_agree_on_the_alpha_patch(fc3):
+    from alpha69.sim.engines import get_engine
+    patch, cp = fc3
+    events = _words(patch) + [(CYCLE_CLOCKS * 5 + 20 * patch.channels["az"][0],
+                               patch.channels["az"][0], patch.scales.word("az_g", -4.0))]
+    runs = [get_engine(name, machine="dda").run(cp.program, cycles=300, ad=events,
+                                                records=False, reload={200})
+            for name in ("golden", "verilator")]
+    assert runs[0].da == runs[1].da and runs[0].state == runs[1].state
+    assert runs[0].da[150][0] != runs[0].da[0][0]            # alpha moved
