@@ -189,13 +189,19 @@ def summary_markdown(sites, got: dict, args, n_sites: int, rate: float) -> str:
                    + " |")
     out.append(f"| **All** | **{len(got)}** | " + " | ".join(f"**{total[k]}**" for k in CLASSES)
                + " |")
-    silent = sorted((r for r in rows if r[3]["class"] == "alpha wrong"),
-                    key=lambda r: -(r[3]["alpha_error_deg"] or 1e9))[:10]
-    out += ["", "Worst silent faults (alpha wrong, largest error first):", "",
-            "| Fault | Unit | Worst alpha error (deg) |", "|---|---|---:|"]
-    for site, value, unit, r in silent:
+    silent = [r for r in rows if r[3]["class"] == "alpha wrong"]
+    worst: dict[str, tuple] = {}
+    for r in sorted(silent, key=lambda r: (-(r[3]["alpha_error_deg"] or 1e9), r[0], r[1])):
+        worst.setdefault(r[2], r)
+    big = sum(1 for r in silent if (r[3]["alpha_error_deg"] or 1e9) >= 10)
+    out += ["", f"Worst silent fault of each unit (alpha wrong, largest error; {big} of the "
+            f"{len(silent)} silent faults put alpha off by 10 deg or more):", "",
+            "| Unit | Fault | Worst alpha error (deg) |", "|---|---|---:|"]
+    for unit in sorted(worst, key=lambda u: order.index(u) if u in order else 99):
+        site, value, _, r = worst[unit]
         err = r["alpha_error_deg"]
-        out.append(f"| {sites.describe(site)} stuck at {value} | {unit} | "
+        label = UNITS["wnc"].get(unit, (unit,))[0]
+        out.append(f"| {label} | {sites.describe(site)} stuck at {value} | "
                    f"{'no output' if err is None else f'{err:.2f}'} |")
     quiet = [r for r in rows if r[3]["class"] == "no effect"]
     out += ["", f"{len(quiet)} faults had no effect on alpha over the flight (logic not "
