@@ -114,8 +114,11 @@ def cmd_faults(args) -> int:
     every = list(range(1, len(sites.sites) + 1))
     chosen = every if not args.sample or args.sample >= len(every) else \
         sorted(random.Random(args.seed).sample(every, args.sample))
-    results = Path(args.results or f"build/faults/wnc-{syn.folder.name.split('-')[-1]}-fc"
-                   f"{args.fc}-{args.maneuver}-{args.frames}.jsonl")
+    # named by the netlist's text: results stay valid while synthesis gives the same netlist
+    import hashlib
+    net = hashlib.sha256(syn.netlist_text.encode()).hexdigest()[:16]
+    results = Path(args.results or f"build/faults/wnc-{net}-fc{args.fc}-{args.maneuver}-"
+                   f"{args.frames}.jsonl")
     results.parent.mkdir(parents=True, exist_ok=True)
     tasks = stuck_at.tasks(chosen, args.fc, args.maneuver, args.frames)
     if args.summary_only:
@@ -176,8 +179,9 @@ def summary_markdown(sites, got: dict, args, n_sites: int, rate: float) -> str:
            "MOS parts) are excluded. Each run is compared with the fault-free run of the same "
            "model: **overrun** (some frame did not reach the idle loop before the next "
            "interrupt: the 20 ms deadline missed, or a hang), **stuck** (the alpha D/A word "
-           "frozen, at zero or a full scale, or where the fault-free one moved), **alpha wrong** (alpha off by more than {ALPHA_TOLERANCE_DEG} deg in "
-           "some frame, and nothing tells: silent), **no effect** (within "
+           "frozen, at zero or a full scale, or where the fault-free one moved), **alpha wrong** "
+           f"(alpha off by more than {ALPHA_TOLERANCE_DEG} deg in some frame, and nothing "
+           "tells: silent), **no effect** (within "
            f"{ALPHA_TOLERANCE_DEG} deg in every frame).", "",
            "| Unit | Faults | " + " | ".join(CLASSES) + " |",
            "|---|---:|" + "---:|" * len(CLASSES)]

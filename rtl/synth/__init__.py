@@ -92,7 +92,8 @@ def synthesise(machine: str = "wnc", *, progress=None) -> Synthesis:
                               capture_output=True, text=True)
         if proc.returncode != 0 or not (work / "netlist.v").exists():
             log = (work / "yosys.log").read_text() if (work / "yosys.log").exists() else ""
-            raise RuntimeError(f"Yosys failed on the {machine} RTL:\n{(log or proc.stderr)[-3000:]}")
+            tail = (log or proc.stderr)[-3000:]
+            raise RuntimeError(f"Yosys failed on the {machine} RTL:\n{tail}")
         os.replace(work / "stat_top.txt", work / "stat.txt")
         try:
             os.rename(work, final)          # atomic; loses if another process got there first

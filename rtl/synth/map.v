@@ -2,7 +2,9 @@
 (* techmap_celltype = "$_NOT_" *)
 module _map_not(input A, output Y); INV _TECHMAP_REPLACE_ (.A(A), .Y(Y)); endmodule
 (* techmap_celltype = "$_NAND_" *)
-module _map_nand(input A, input B, output Y); NAND2 _TECHMAP_REPLACE_ (.A(A), .B(B), .Y(Y)); endmodule
+module _map_nand(input A, input B, output Y);
+    NAND2 _TECHMAP_REPLACE_ (.A(A), .B(B), .Y(Y));
+endmodule
 (* techmap_celltype = "$_NOR_" *)
 module _map_nor(input A, input B, output Y); NOR2 _TECHMAP_REPLACE_ (.A(A), .B(B), .Y(Y)); endmodule
 (* techmap_celltype = "$_AND_" *)

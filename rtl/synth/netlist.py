@@ -47,7 +47,7 @@ class Memory:
 
 
 def unit_path(name: str) -> str:
-    """``arith.acc.g12`` -> ``arith.acc``; Amaranth's ``$53`` suffixes dropped; top-level: ``top``."""
+    """``arith.acc.g12`` -> ``arith.acc`` (Amaranth's ``$53`` suffixes dropped); else ``top``."""
     parts = name.lstrip("\\").split(".")[:-1]
     return ".".join(p.split("$")[0] for p in parts) or "top"
 

@@ -144,7 +144,8 @@ def markdown(a: dict) -> str:
     out += ["", "| Part | Function | Cells | Packages | mW each |", "|---|---|---:|---:|---:|"]
     out += [f"| {p['part']} | {p['function']} | {p['cells']} | {p['packages']} | "
             f"{p['mw_per_package']:.0f} |" for p in a["parts"]]
-    out += ["", "| Memory | Organisation | Part | Packages | Power (W) |", "|---|---|---|---:|---:|"]
+    out += ["", "| Memory | Organisation | Part | Packages | Power (W) |",
+            "|---|---|---|---:|---:|"]
     for m in a["memories"]:
         org = f"{m['bits']} bits" if m["kind"] == "shift register" else \
             f"{m['depth']} x {m['width']}"
