@@ -22,6 +22,8 @@ from . import run_dda
 
 __all__ = ["HEADINGS", "register", "build_doc"]
 
+THRESHOLD = 0.1          # deg: a fault "goes wrong" beyond it (sim/fault_inject.py)
+
 HEADINGS = ["## Claims of Section V.4.1", "## Accuracy over the same flights",
             "## Slew rate of the DDA", "## Step response and lag", "## Drift over a long flight",
             "## Faults and recovery", "## Fault campaign", "## Hardware",
@@ -349,8 +351,8 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
       f"reload every 1 s the error is gone "
       f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
-    wt = (f"back within 0.1 deg after {wnc_w['frames_to_recover']} frames"
-          if wnc_w["recovered"] else f"{wnc_w['final_deg']:.3f} deg still there at the end")
+    wt = (f"{wnc_w['final_deg']:.3f} deg still there at the end (above 0.1 deg for "
+          f"the last time {wnc_w['frames_to_recover']} frames after the fault)")
     a(f"| WNC: \"any error ... will be corrected the next cycle\" | ALPHA bit flipped: back "
       f"within 0.1 deg after {wnc_a['frames_to_recover']} frames (the frame's own result); "
       f"WT bit flipped: {wt} | confirmed for words recomputed each frame; not for filtered "
@@ -423,6 +425,16 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
         a(f"| {lab} | {r['first_mean']:+.3f} / {r['first_peak']:.3f} | "
           f"{r['last_mean']:+.3f} / {r['last_peak']:.3f} |")
     a("")
+    moved = {k: dr[k]["last_mean"] - dr[k]["first_mean"] for k in ("trapezoidal",
+                                                                      "rectangular", "wnc")}
+    a(f"Drift (last minute's mean less the first's): DDA trapezoidal "
+      f"{moved['trapezoidal']:+.3f} deg, DDA rectangular {moved['rectangular']:+.3f} deg, WNC "
+      f"{moved['wnc']:+.3f} deg. The report's remedy (3.2: \"the best way to make a DDA unit "
+      "reversible is to mechanize it to perform trapezoidal integration\") is what keeps "
+      "the DDA on its float model for the whole flight; with rectangular integration the "
+      "non-reversible remainders of the product integrators accumulate as alpha wanders back "
+      "and forth.")
+    a("")
     a(HEADINGS[5])
     a("")
     a(f"FC-3 doublet, {FAULT_FLIGHT['seconds']:.0f} s, one fault at t = "
@@ -432,8 +444,10 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a("| fault | peak | wrong (s) | at the end | recovered |")
     a("|---|---|---|---|---|")
     for label, r in flt:
-        rec = ("yes" if r["recovered"] else "no")
-        if r["recovered"] and r.get("recovered_after_s"):
+        # recovered: back below 0.1 deg and, at the end, below half of it
+        ok = r["recovered"] and r["final_deg"] < THRESHOLD / 2
+        rec = "yes" if ok else ("below 0.1 deg, not gone" if r["recovered"] else "no")
+        if ok and r.get("recovered_after_s"):
             rec += f", after {r['recovered_after_s']:.2f} s"
         if "frames_to_recover" in r:
             rec += f" ({r['frames_to_recover']} frames)"
