@@ -429,11 +429,13 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
                                                                       "rectangular", "wnc")}
     a(f"Drift (last minute's mean less the first's): DDA trapezoidal "
       f"{moved['trapezoidal']:+.3f} deg, DDA rectangular {moved['rectangular']:+.3f} deg, WNC "
-      f"{moved['wnc']:+.3f} deg. The report's remedy (3.2: \"the best way to make a DDA unit "
-      "reversible is to mechanize it to perform trapezoidal integration\") is what keeps "
-      "the DDA on its float model for the whole flight; with rectangular integration the "
-      "non-reversible remainders of the product integrators accumulate as alpha wanders back "
-      "and forth.")
+      f"{moved['wnc']:+.3f} deg. "
+      + ("The report's remedy (3.2: \"the best way to make a DDA unit reversible is to "
+         "mechanize it to perform trapezoidal integration\") is what keeps the DDA on its "
+         "float model for the whole flight; with rectangular integration the non-reversible "
+         "remainders of the product integrators accumulate as alpha wanders back and forth."
+         if abs(moved["rectangular"]) > 0.1 and abs(moved["trapezoidal"]) < 0.1 else
+         "Neither rule drifts measurably over this flight."))
     a("")
     a(HEADINGS[5])
     a("")
