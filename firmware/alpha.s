@@ -4,11 +4,12 @@
 ; Every 20 ms the real-time interrupt restarts this program at address 0 (4.3.2). One frame:
 ;   1. airspeed rate by pseudo-differentiation (lead-lag, IV.4.3) and
 ;      K = Vdot/g + hdot/V, the right-hand side of Method II (eq. 33 / 70)
-;   2. the Mach polynomials c0(M), c1(M), cde(M) of the C_z model (alpha69 fit, quartic)
+;   2. the Mach polynomials c0(M), c1(M), cde(M) of the C_z model (alpha69 fit): a quadratic
+;      in u on each side of a split Mach, the side picked by the sign of u
 ;   3. the Z-thrust polynomial (V.1.3) and the measured C_z = (W Az - Z_T)/(q S)
 ;   4. unless |Az| is small (V.1.2-1.3): inertial alpha_i by Method II with the beta terms dropped
 ;      and cos a = 1 - a^2/2, sin a = a - a^3/6 (V.1.3), one chord-Newton step a frame; then the
-;      weight (mass) from the Z-force equation at alpha_i, heavily filtered (tau = 60 s)
+;      weight (mass) from the Z-force equation at alpha_i, heavily filtered (tau = 180 s)
 ;   5. true alpha from Method III (eq. 36) with the estimated weight: invert
 ;      C_z = B0 + B1 s(alpha), B0 = c0 + cde de + F0 df, B1 = c1 + F1 df
 ;   6. idle until the interrupt.
@@ -52,7 +53,7 @@
         .var    WL              ; weight, low part: 2^-7 LSB steps, -64..63
 ; --- this frame
         .var    KH              ; K/2 = (Vdot/g + hdot/V)/2, |KH| < 0.26   FS 8 g
-        .var    U               ; Mach variable u = (M - Mc)/Mr, saturated FS 1
+        .var    U               ; Mach variable u = (M - Ms)/Mr, saturated FS 1
         .var    COEF, 5         ; c0, (t), c1, (t), cde: every other word  FS CZ_FS
         .equ    C0, COEF
         .equ    C1, COEF + 2
@@ -87,29 +88,27 @@ start:  LOAD    VD              ; VD <- (1 - T/tau) VD + sat((V - Vp)/2 / 8)/16:
         ADD     KH              ; |KH| < 0.79/4 + 1/16
         STORE   KH              ; K/2
 
-; --- 2. Mach polynomials (Horner in u, index register steps the three rows) ------------------
-        LOAD    MA              ; u = (M/8 - Mc/8) / (Mr/8): halves cannot wrap, and the Divide
+; --- 2. Mach polynomials: a quadratic in u on each side of the split Mach (alpha69 fit) ------
+        LOAD    MA              ; u = (M/8 - Ms/8) / (Mr/8): halves cannot wrap, and the Divide
         SR      1               ; holds u at +-1 beyond the fitted Mach range
         SUB     K_MC
         DIV     K_MR
         STORE   U
-        LOAD    K_FOUR          ; X = 4, 2, 0: rows cde, c1, c0
+        SR      15              ; X <- 0 for u >= 0, -1 for u < 0 ...
         STORE   INDEX
-cloop:  LOAD    CZ_M4,X         ; every partial sum below 1 for |u| <= 1 (fit)
+        LOAD    XT + 1,X        ; ... picks X_SUP or X_SUB: the table of that side
+        STORE   INDEX
+cloop:  LOAD    CZ_M2 - X_SUB,X ; rows c0, c1, cde at X = X0, X0 + 2, X0 + 4; every partial
+        MUL     U               ; sum below 1 for u on its side (fit)
+        ADD     CZ_M1 - X_SUB,X
         MUL     U
-        ADD     CZ_M3,X
-        MUL     U
-        ADD     CZ_M2,X
-        MUL     U
-        ADD     CZ_M1,X
-        MUL     U
-        ADD     CZ_M0,X
-        STORE   COEF,X
+        ADD     CZ_M0 - X_SUB,X
+        STORE   COEF + 6,X      ; X = 26, 28, 30 mod 32: COEF, COEF + 2, COEF + 4
         LOAD    INDEX
-        SUB     K_TWO
+        ADD     K_TWO
         STORE   INDEX
-        JN      cdone
-        JMP     cloop
+        SL      11              ; bit 4 of X to the sign: set at 28 and 30, clear at 32 (mod 32)
+        JN      cloop
 cdone:  LOAD    CDE             ; B0 = c0 + cde de + F0 df: max|c0| + max|cde| + |F0| < 1/2
         MUL     DE
         ADD     C0
@@ -133,14 +132,13 @@ cdone:  LOAD    CDE             ; B0 = c0 + cde de + F0 df: max|c0| + max|cde| +
         STORE   DEN             ;   q < 256: divide by 16 q
         SUB     K_16TH          ;   else:    numerator / 16, divide by q
         JN      lowq
-        LOAD    K_FOUR
+        LOAD    K_FOUR          ; the numerator's shift count, plus the fit's Q_SHIFT
+        STORE   INDEX
         JMP     qset
-lowq:   LOAD    DEN
+lowq:   LOAD    DEN             ; (X is 0 mod 32 from the Mach loop: shift count 0)
         SL      4               ; 0 <= q < 256, so the rotation is an exact left shift
         STORE   DEN
-        SUB     DEN             ; shift count 0
-qset:   STORE   INDEX           ; the numerator's shift count, plus the fit's Q_SHIFT
-        LOAD    WT
+qset:   LOAD    WT
         MUL     AZ              ; W Az, |.| < 1/2 (W < WT_FS / 2)            FS 8 WT_FS lb
         SUB     ZT              ; less the thrust: q S C_z, |.| < 3/4
         SR      Q_SHIFT,X
@@ -238,7 +236,7 @@ K_HALF: .word   0x4000 >> 6     ; 1/2 = 0x4000
 K_FOUR: .word   0, 4            ; 4
 K_48:   .fix    1.0 / 48.0, 15
 K_QUARTER: .fix 0.25, 15
-K_MF:   .fix    2.0 * (0.02 / 60.0) * 128.0, 15   ; 2 k 2^7, k = T/tau, tau = 60 s
+K_MF:   .fix    2.0 * (0.02 / 180.0) * 128.0, 15  ; 2 k 2^7, k = T/tau, tau = 180 s
 
 ; --- the aircraft: C_z polynomial, thrust polynomial, scales (generated by alpha69 fit) ---------
         .include "generated/appendix.inc"

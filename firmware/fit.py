@@ -11,9 +11,12 @@ The firmware's model of the Z-force coefficient (docs/firmware.md) is
     C_z(alpha, M, de, df) = c0(M) + cde(M) de + F0 df + (c1(M) + F1 df) s(alpha)
     s(alpha) = alpha + s2 alpha^2 + s3 alpha^3
 
-with c0, c1, cde polynomials of degree ``MACH_DEGREE`` in u = (M - Mc) / Mr, the Mach number
-mapped onto [-1, 1] over the fitted range (the firmware forms u with one Divide, saturated);
-separable in alpha and Mach, so Method III inverts it with one division and a short fixed-point
+with c0, c1, cde, for the WNC program, quadratics (``SEG_DEGREE``) in u = (M - Ms) / Mr, one
+for u < 0 and one for u >= 0 (the lift curve's transonic knee falls between them: one
+polynomial cannot follow it), Ms a split Mach chosen by :func:`_choose_split` and Mr the larger
+half of the fitted range (the firmware forms u with one Divide, saturated, and picks the table
+by u's sign); for the DDA patch one quartic (``MACH_DEGREE``) over the whole range. Separable
+in alpha and Mach, so Method III inverts it with one division and a short fixed-point
 iteration, and its coefficients fit the 256-word ROM. This module fits that model to an
 aircraft's own C_z (the reconstructed Appendix aircraft, or a user's table) over the attached-flow
 range, chooses the scales the program's words are held at for that aircraft (:func:`scales`:
@@ -34,7 +37,13 @@ import numpy as np
 from alpha69.errors import UserError
 from alpha69.files import write_text_atomic
 
-MACH_DEGREE = 4          # c0, c1, cde: quartic in the Mach variable u (5 coefficients each)
+MACH_DEGREE = 4          # the DDA patch's c0, c1, cde: quartic in u over the whole range
+SEG_DEGREE = 2           # the WNC program's: quadratic in u on each side of the split Mach
+SEGMENTS = ("sub", "sup")    # u < 0 and u >= 0 (alpha.s picks the row set by u's sign)
+SEG_WORDS = 32           # ROM words from the sub table to the sup table (X differs by 32)
+X_TABLE = (2, 26, 58)    # ROM words whose overlapping constants are the two X start values
+X_SUB = (X_TABLE[0] << 6) | (X_TABLE[1] & 63)      # 154: u < 0
+X_SUP = (X_TABLE[1] << 6) | (X_TABLE[2] & 63)      # 1722 = 186 mod 256: u >= 0
 MACH_FS = 4.0            # firmware scale of the MACH input word (docs/firmware.md)
 ALPHA_FS = 0.5           # rad: scale of alpha words (s per 0.5 rad in the s polynomial)
 S_UNIT = 0.5             # rad: B1 multiplies s per 0.5 rad
@@ -81,12 +90,38 @@ class Fit:
     path: str | None = None                   # the aircraft file, for messages
     df_fs: float = 1.0                        # rad: the flap word's full scale (flap travel)
     scales: Scales | None = None
+    # the WNC program's Mach polynomials: per row, one quadratic in u per side of the split
+    # (u = (M - split) / seg_range; row "c0": array [segment, power], low order first)
+    cw: dict = field(default_factory=dict)
+    split: float = 1.0
+    seg_range: float = 1.0
 
     def cz(self, alpha, mach, de=0.0, df=0.0):
+        """The WNC program's model (the segmented Mach polynomials)."""
         s = alpha + self.s2 * alpha ** 2 + self.s3 * alpha ** 3
-        u = np.clip((np.asarray(mach) - self.mach_center) / self.mach_half_range, -1, 1)
-        poly = {k: np.polynomial.polynomial.polyval(u, v) for k, v in self.c.items()}
+        poly = seg_poly(self.cw, self.split, self.seg_range, mach)
         return poly["c0"] + poly["cde"] * de + self.f0 * df + (poly["c1"] + self.f1 * df) * s
+
+
+def seg_poly(cw: dict, split: float, seg_range: float, mach) -> dict:
+    """Each row's segmented Mach polynomial at ``mach``: the sub side below the split."""
+    u = np.clip((np.asarray(mach, dtype=float) - split) / seg_range, -1, 1)
+    up = u >= 0
+    pv = np.polynomial.polynomial.polyval
+    return {k: np.where(up, pv(u, v[1]), pv(u, v[0])) for k, v in cw.items()}
+
+
+def seg_mach(lo: float, hi: float, split: float) -> tuple[float, float]:
+    """The split Mach and the half range as the ROM reads them: K_MR is one ROM word whose low
+    six bits are the next word's (X_TABLE[0], W5), rounded up so that u covers [lo, hi]; K_MC
+    one word whose low bits are K_MR's word's. Both in Mach/8 at 15 fraction bits."""
+    mr = max(split - lo, hi - split, 1e-3)
+    hi_r = math.ceil((mr / (2 * MACH_FS) * 32768 - X_TABLE[0]) / 64)
+    k_mr = (hi_r << 6) | X_TABLE[0]
+    lo_c = hi_r & 63
+    hi_c = round((split / (2 * MACH_FS) * 32768 - lo_c) / 64)
+    k_mc = (hi_c << 6) | lo_c
+    return k_mc / 32768 * 2 * MACH_FS, k_mr / 32768 * 2 * MACH_FS
 
 
 def _lstsq(cols, y, w=None):
@@ -221,7 +256,8 @@ def _check_aircraft(ac) -> None:
                             file=ac.path)
 
 
-def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") -> Fit:
+def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
+        split=None) -> Fit:
     """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel), over
     ``alpha_range`` (rad; default: the attached-flow range, :func:`attached_range`) and
     ``mach_range`` (default: the flight conditions' +-10 %, or the table's), sampled where the
@@ -282,7 +318,25 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
         s = a + s2 * a ** 2 + s3 * a ** 3
         coef = _lstsq(pw + [s * p for p in pw], y, w)
         c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
+    # the WNC program's two quadratic segments, split where the lift slope bends (the DDA
+    # keeps the single quartic, refitted with the segments' alpha shape)
+    split = _choose_split(aero, a, M, y, w, fit_mach, s2, s3) if split is None else float(split)
+    msplit, mrs = seg_mach(fit_mach[0], fit_mach[1], split)
+    cw, s2, s3 = _fit_segments(a, M, y, w, msplit, mrs, s2, s3, 40)
+    scale2 = 1.0
+    while scale2 > 0 and not _s_fits(s2 * scale2, s3 * scale2):
+        scale2 = round(scale2 - 0.1, 1)
+    if scale2 < 1.0:
+        s2, s3 = s2 * scale2, s3 * scale2
+        cw, s2, s3 = _fit_segments(a, M, y, w, msplit, mrs, s2, s3, 0)
+        shape_scale = min(shape_scale, scale2)
+    s = a + s2 * a ** 2 + s3 * a ** 3
+    coef = _lstsq(pw + [s * p for p in pw], y, w)
+    c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
     cde = np.polyfit((mg - mc) / mr, [aero.cz_de(x) for x in mg], MACH_DEGREE)[::-1]
+    ug = np.clip((mg - msplit) / mrs, -1, 1)
+    cde_de = np.array([aero.cz_de(x) for x in mg])
+    cw["cde"] = np.array([_seg_polyfit(ug, cde_de, side) for side in (0, 1)])
     # flap increment per radian of flap: dCz = df (F0 + F1 s(alpha)), fitted at full flap
     dfr = ac.flap.get("df_ref", math.radians(30))
     sa = al + s2 * al ** 2 + s3 * al ** 3
@@ -298,7 +352,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
     zt = (0.0, float(t1), float(t2))
     f = Fit(ac.name, fit_mach, alpha_range, {"c0": c0, "c1": c1, "cde": cde},
             float(s2), float(s3), float(f0), float(f1), zt, ac.W, ac.S, mc, mr, path=ac.path,
-            df_fs=flap_scale(ac))
+            df_fs=flap_scale(ac), cw=cw, split=msplit, seg_range=mrs)
     err = np.degrees((f.cz(A, M) - cz) / slope_safe)
     f.report = {
         "alpha_error_deg_max": float(np.abs(err).max()),
@@ -317,6 +371,74 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope") ->
     return f
 
 
+def _seg_polyfit(u, y, side: int) -> np.ndarray:
+    """Least squares of degree SEG_DEGREE on one side of u = 0 (low order first); a side with
+    too few points takes the other side's points nearest the split."""
+    m = (u >= 0) if side else (u < 0)
+    if m.sum() <= SEG_DEGREE:
+        m = np.argsort(np.abs(u))[:SEG_DEGREE + 2]
+    return np.polynomial.polynomial.polyfit(u[m], y[m], SEG_DEGREE)
+
+
+def _fit_segments(a, M, y, w, msplit, mrs, s2, s3, iters):
+    """c0, c1 quadratic in u on each side of the split, alternating with the alpha shape
+    s2, s3 (``iters`` rounds; 0: the shape as given)."""
+    u = np.clip((M - msplit) / mrs, -1, 1)
+    sides = [(u < 0).astype(float), (u >= 0).astype(float)]
+    pw = [sd * u ** j for sd in sides for j in range(SEG_DEGREE + 1)]
+    n = len(pw)
+    for k in range(max(iters, 1)):
+        s = a + s2 * a ** 2 + s3 * a ** 3
+        coef = _lstsq(pw + [s * p for p in pw], y, w)
+        c0v, c1v = sum(c * p for c, p in zip(coef[:n], pw)), sum(c * p for c, p in
+                                                                 zip(coef[n:], pw))
+        if iters:
+            s2, s3 = _lstsq([c1v * a ** 2, c1v * a ** 3], y - c0v - c1v * a, w)
+    if iters:
+        s = a + s2 * a ** 2 + s3 * a ** 3
+        coef = _lstsq(pw + [s * p for p in pw], y, w)
+    d = SEG_DEGREE + 1
+    cw = {"c0": np.array([coef[0:d], coef[d:2 * d]]),
+          "c1": np.array([coef[n:n + d], coef[n + d:n + 2 * d]])}
+    return cw, float(s2), float(s3)
+
+
+def _near_trim(aero):
+    """Sample points where each flight condition flies (Mach +-3 %, alpha 3 deg below to 5 deg
+    above trim): (alpha, Mach, C_z, 1/|slope|), or None for an aircraft without any."""
+    pts = []
+    for fc in aero.ac.flight_conditions.values():
+        for m in (fc.mach * 0.97, fc.mach, fc.mach * 1.03):
+            for al in np.linspace(fc.alpha0 - math.radians(3), fc.alpha0 + math.radians(5), 9):
+                cz, sl = aero.cz_basic(al, m)
+                pts.append((al, m, cz, 1.0 / max(abs(sl), 0.1)))
+    return np.array(pts).T if pts else None
+
+
+def _choose_split(aero, a, M, y, w, fit_mach, s2, s3) -> float:
+    """The split Mach from a grid over the middle of the fitted range: the one with the smallest
+    largest alpha error near the flight conditions' trim points (or, for an aircraft without
+    flight conditions, the smallest weighted r.m.s. error over the fit's samples)."""
+    lo, hi = fit_mach
+    near = _near_trim(aero)
+    best, best_m = float("inf"), (lo + hi) / 2
+    for m in np.linspace(lo + 0.15 * (hi - lo), hi - 0.15 * (hi - lo), 41):
+        ms, mr = seg_mach(lo, hi, float(m))
+        cw, q2, q3 = _fit_segments(a, M, y, w, ms, mr, s2, s3, 4)
+        if near is not None:
+            na, nm, ny, nw = near
+            pv = seg_poly(cw, ms, mr, nm)
+            s = na + q2 * na ** 2 + q3 * na ** 3
+            e = float(np.max(np.abs((pv["c0"] + pv["c1"] * s - ny) * nw)))
+        else:
+            pv = seg_poly(cw, ms, mr, M)
+            s = a + q2 * a ** 2 + q3 * a ** 3
+            e = float(np.sqrt(np.mean(((pv["c0"] + pv["c1"] * s - y) * w) ** 2)))
+        if e < best:
+            best, best_m = e, float(m)
+    return best_m
+
+
 # --- scales and fixed-point constants --------------------------------------------------------
 
 _U = np.linspace(-1.0, 1.0, 2001)     # the Mach variable, saturated to [-1, 1] by alpha.s
@@ -328,21 +450,28 @@ def _pow2_at_least(x: float) -> float:
     return float(2.0 ** math.ceil(math.log2(max(x, 1e-30))))
 
 
-def _horner_max(coefs_high_first) -> float:
-    """The largest |partial sum| of Horner's rule for |u| <= 1 (each one a stored A)."""
-    acc = np.zeros_like(_U)
+def _horner_max(coefs_high_first, u=_U) -> float:
+    """The largest |partial sum| of Horner's rule over ``u`` (each one a stored A)."""
+    acc = np.zeros_like(u)
     worst = 0.0
     for k, c in enumerate(coefs_high_first):
-        acc = acc * _U + c if k else np.full_like(_U, c)
-        worst = max(worst, float(np.abs(acc).max()), float(np.abs(acc * _U).max()))
+        acc = acc * u + c if k else np.full_like(u, c)
+        worst = max(worst, float(np.abs(acc).max()), float(np.abs(acc * u).max()))
     return worst
 
 
 def _bounds(f: Fit, cz_fs: float) -> dict[str, tuple[float, float]]:
-    """(value, limit) of every quantity alpha.s adds or subtracts, at C_z scale ``cz_fs``."""
-    rows = {r: np.asarray(f.c[r]) * (S_UNIT if r == "c1" else 1.0) / cz_fs for r in ROWS}
-    out = {f"Horner sum of the {r} row": (_horner_max(rows[r][::-1]), LIMIT) for r in ROWS}
-    mx = {r: float(np.abs(np.polynomial.polynomial.polyval(_U, rows[r])).max()) for r in ROWS}
+    """(value, limit) of every quantity alpha.s adds or subtracts, at C_z scale ``cz_fs``:
+    each row's Horner sums on its own side of the split (alpha.s picks the side by u's sign)."""
+    sides = (_U[_U < 0], _U[_U >= 0])
+    out, mx = {}, {}
+    for r in ROWS:
+        k = (S_UNIT if r == "c1" else 1.0) / cz_fs
+        rows = [np.asarray(f.cw[r][i]) * k for i in (0, 1)]
+        out[f"Horner sum of the {r} row"] = (max(_horner_max(rows[i][::-1], sides[i])
+                                                 for i in (0, 1)), LIMIT)
+        mx[r] = max(float(np.abs(np.polynomial.polynomial.polyval(sides[i], rows[i])).max())
+                    for i in (0, 1))
     out["|B0| = |c0 + cde de + F0 df|"] = (mx["c0"] + mx["cde"] + abs(f.f0) * f.df_fs / cz_fs,
                                            LIMIT / 2)
     out["|B1| = |c1 + F1 df|"] = (mx["c1"] + abs(f.f1) * f.df_fs * S_UNIT / cz_fs, LIMIT / 2)
@@ -427,8 +556,9 @@ def constants(f: Fit) -> dict[str, float]:
     out: dict[str, float] = {}
     for row in ROWS:
         per_rad = {"c0": 1.0, "c1": S_UNIT, "cde": 1.0}[row]     # c1 multiplies s per radian
-        for j, cj in enumerate(f.c[row]):
-            out[f"CZ_{row.upper()}_{j}"] = cj * per_rad / sc.cz_fs
+        for i, side in enumerate(SEGMENTS):
+            for j, cj in enumerate(f.cw[row][i]):
+                out[f"CZ_{row.upper()}_{side.upper()}_{j}"] = cj * per_rad / sc.cz_fs
     out["CZ_S2"] = f.s2 * ALPHA_FS
     out["CZ_S3"] = f.s3 * ALPHA_FS ** 2
     out["CZ_F0"] = f.f0 * sc.df_fs / sc.cz_fs
@@ -436,8 +566,8 @@ def constants(f: Fit) -> dict[str, float]:
     for j in (1, 2):
         out[f"ZT_{j}"] = f.zt[j] / (8.0 * sc.wt_fs)
     out["C_QS"] = sc.c_qs
-    out["K_MC"] = f.mach_center / (2 * MACH_FS)
-    out["K_MR"] = f.mach_half_range / (2 * MACH_FS)
+    out["K_MC"] = f.split / (2 * MACH_FS)
+    out["K_MR"] = f.seg_range / (2 * MACH_FS)
     out["K_CZMIN"] = -0.3 / sc.cz_fs
     for k, v in out.items():
         _q15(k, v, f.path)
@@ -456,11 +586,11 @@ def include_text(f: Fit, source: str) -> str:
         f"; fit error in alpha: max {f.report['alpha_error_deg_max']:.3f} deg, "
         f"rms {f.report['alpha_error_deg_rms']:.3f} deg",
         f"; Scales chosen by the fit: weight/{sc.wt_fs:g} lb, C_z/{sc.cz_fs:g}, numerator shift "
-        f"{sc.q_shift}, flap/{math.degrees(sc.df_fs):.1f} deg; fixed: Mach/4, u = (M - Mc)/Mr, "
+        f"{sc.q_shift}, flap/{math.degrees(sc.df_fs):.1f} deg; fixed: Mach/4, u = (M - Ms)/Mr, "
         f"alpha/0.5 rad, Z thrust/"
         f"(8 x {sc.wt_fs:g} lb) (docs/firmware.md)",
         "",
-        f"        .equ    MACH_DEGREE, {MACH_DEGREE}",
+        f"        .equ    MACH_DEGREE, {SEG_DEGREE}",
         f"        .equ    WT_FS, {sc.wt_fs:.1f}",
         f"        .equ    CZ_FS, {sc.cz_fs:.1f}",
         f"        .equ    Q_SHIFT, {sc.q_shift}",
@@ -468,20 +598,50 @@ def include_text(f: Fit, source: str) -> str:
         f"        .equ    ALPHA_FIT_LO, {f.alpha_range[0]:.6f}   ; rad: the fitted alpha range",
         f"        .equ    ALPHA_FIT_HI, {f.alpha_range[1]:.6f}",
         "",
-        "; C_z coefficient table, column by Mach power (highest first), rows c0, c1, cde two",
-        "; ROM words apart, so that `ADD CZ_Mj,X` with X = 0, 2, 4 reads row X/2 (alpha.s)",
+        f"        .equ    X_SUB, {X_SUB}   ; X at the start of the Mach loop for u < 0 ...",
+        f"        .equ    X_SUP, {X_SUP}   ; ... and u >= 0: {SEG_WORDS} ROM words further "
+        "(mod 256), the same scratchpad words (mod 32)",
+        f"        .equ    MACH_SPLIT, {f.split:.6f}   ; the Mach number at u = 0",
+        "",
+        "; C_z coefficient tables, one per side of the split (sub: u < 0, then sup), column by",
+        "; Mach power (highest first), rows c0, c1, cde two ROM words apart, so that",
+        "; `LOAD CZ_M2 - X_SUB,X` with X = X_SUB, +2, +4 reads row (X - X_SUB)/2 of the sub table",
+        f"; and with X = X_SUP, +2, +4 the sup table, {SEG_WORDS} words on (alpha.s); between",
+        "; them, 14 words of other constants",
     ]
-    for j in range(MACH_DEGREE, -1, -1):
-        for i, row in enumerate(ROWS):
-            label = f"CZ_M{j}:" if i == 0 else ""
-            name = f"CZ_{row.upper()}_{j}"
-            lines.append(f"{label:<8}.fix    {c[name]: .9f}, 15    ; {name}")
-    for name in ("CZ_S2", "CZ_S3", "CZ_F0", "CZ_F1", "ZT_1", "ZT_2", "C_QS", "K_MC", "K_MR",
-                 "K_CZMIN"):
+
+    def table(side, prefix):
+        for j in range(SEG_DEGREE, -1, -1):
+            for i, row in enumerate(ROWS):
+                label = f"{prefix}{j}:" if i == 0 else ""
+                name = f"CZ_{row.upper()}_{side.upper()}_{j}"
+                lines.append(f"{label:<8}.fix    {c[name]: .9f}, 15    ; {name}")
+
+    table("sub", "CZ_M")
+    for name in ("CZ_S2", "CZ_S3", "CZ_F0", "CZ_F1", "ZT_1", "ZT_2", "C_QS"):
         lines.append(f"{name + ':':<8}.fix    {c[name]: .9f}, 15")
+    table("sup", "CZ_P")
+    # one-word constants (W5): each reads its low six bits from the next word
+    w_mr = round(c["K_MR"] * 32768) >> 6
+    w_mc = round(c["K_MC"] * 32768) >> 6
+    v_z = round(c["K_CZMIN"] * 32768)
+    w_z = round((v_z - (w_mc & 63)) / 64) & 0x3FF
+    lines += [
+        "; one-word constants: each one's bits 5..0 are the next word's low six bits (W5)",
+        f"K_CZMIN: .word  {w_z:#05x}   ; {(_signed10(w_z) * 64 + (w_mc & 63)) / 32768:.6f}: "
+        "-0.3 / CZ_FS, the lift gate",
+        f"K_MC:   .word   {w_mc:#05x}   ; {c['K_MC']:.6f}: the split Mach / 8",
+        f"K_MR:   .word   {w_mr:#05x}   ; {c['K_MR']:.6f}: the half range / 8",
+        "; X's two start values, overlapping (W5): XT reads X_SUB, XT + 1 reads X_SUP",
+        f"XT:     .word   {X_TABLE[0]}, {X_TABLE[1]}, {X_TABLE[2]}",
+    ]
     lines.append(f"        .equ    W_INIT_LB, {f.weight:.1f}   ; initial weight (IV.4.8: an "
                  "initial condition input at power-up)")
     return "\n".join(lines) + "\n"
+
+
+def _signed10(w: int) -> int:
+    return w - 1024 if w & 512 else w
 
 
 def write_include(f: Fit, path: Path, source: str) -> None:

@@ -63,8 +63,9 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
     degree = int(sym["MACH_DEGREE"].value)
     q_shift = int(sym["Q_SHIFT"].value)
     k_dv = round(c["K_DV"] * 32768) / 32768.0
-    table = {j: [c[f"CZ_M{j}"], _next(prog.image, f"CZ_M{j}", 2), _next(prog.image, f"CZ_M{j}", 4)]
-             for j in range(degree + 1)}
+    # the two sides' tables (u < 0: CZ_Mj, u >= 0: CZ_Pj), rows c0, c1, cde two words apart
+    table = {side: {j: [_next(prog.image, f"{side}{j}", r) for r in (0, 2, 4)]
+                    for j in range(degree + 1)} for side in ("CZ_M", "CZ_P")}
     vp = x["VT"][0] / 2
     vd = 0.0
     w = min(prog.w_init / prog.outputs["WT"][1], 0.5 - 1 / 32768)
@@ -78,9 +79,10 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         vd = vd * c["K_LAG"] + _div(vh - vp, k_dv) / 16
         vp = vh
         kh = vd / 4 + _div(hd, vt) / 16
-        # 2. Mach polynomials, u saturated at the ends of the fitted range
+        # 2. Mach polynomials, u saturated at the ends of the fitted range; the side by u's sign
         u = _div(ma / 2 - c["K_MC"], c["K_MR"])
-        c0, c1, cde = (_horner([table[j][i] for j in range(degree, -1, -1)], u)
+        side = table["CZ_M" if u < 0 else "CZ_P"]
+        c0, c1, cde = (_horner([side[j][i] for j in range(degree, -1, -1)], u)
                        for i in range(3))
         b0 = c0 + cde * de + c["CZ_F0"] * df
         b1 = c1 + c["CZ_F1"] * df

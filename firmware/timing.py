@@ -6,8 +6,9 @@ value (from ROM constants and the instructions applied to them) or "unknown" (an
 depends on an A/D word). A conditional jump on a known accumulator is followed; on an unknown one
 both ways are explored. Loop counters set from constants (the index register in alpha.s) are
 therefore known, which bounds every loop; a loop whose exit depends on sensor data is reported as
-unbounded. Instruction times do not depend on operand values (W3), so a path's clock count is
-exact.
+unbounded. A right shift by 15 or more of an unknown word leaves its sign, 0 or all ones: both
+are explored (alpha.s picks its Mach table by the sign of u). Instruction times do not depend
+on operand values (W3), so a path's clock count is exact.
 """
 
 from __future__ import annotations
@@ -106,6 +107,10 @@ def worst_case(image, idle: int, max_steps: int = 20000) -> Path:
                 a = 0                                   # x - x
             elif o in (Order.ADD, Order.SUB, Order.MUL, Order.DIV):
                 a = Unknown() if _unknown(a) or _unknown(operand) else _exec_known(o, a, operand)
+            elif o == Order.SR and _unknown(a) and ea >= 15:
+                # a sign word (alpha.s picks a table by it): 0 or all ones, both explored
+                stack.append((nxt, 0xFFFF, tuple(mem), path))
+                a = 0
             elif o == Order.SR:
                 a = Unknown() if _unknown(a) else (fixed.signed(a) >> min(ea, 16)) & 0xFFFF
             elif o == Order.SL:

@@ -156,26 +156,32 @@ def render(still, steady_noise, disturbed, fit_report, engine, diagnosis=None) -
     for fc, (mx, rms) in sorted(fit_report["per_fc"].items()):
         L.append(f"| FC-{fc} | {rms:.3f} | {mx:.3f} |")
     if diagnosis:
-        L += ["", "### Why FC-1, FC-3 and FC-7 miss", "",
+        L += ["", "### The C_z model near each flight condition", "",
               "Near each flight condition (Mach +-3 %, alpha from 3 deg below to 5 deg above "
               "trim), the largest alpha error of the program's C_z model, and of the same model "
               "with its c0 and c1 fitted exactly at each Mach (only the alpha shape s(alpha) "
-              "left): the difference is the quartic Mach polynomials' share.", "",
+              "left): the difference is the Mach polynomials' share.", "",
               "| near | program's model | exact c0(M), c1(M) |", "|---|---|---|"]
         for fc, (me, se) in sorted(diagnosis.items()):
             L.append(f"| FC-{fc} | {me:.3f} | {se:.3f} |")
+    missed = [r["segment"] for r in still if r["peak"] > r["target"]]
     L += ["", "The reconstructed aircraft's C_z slope jumps by 20 % between Mach 0.9 and 1.1 "
           "(Table I's FC-3 and FC-7 cells) and falls to a quarter of that at Mach 2.5; one "
-          "polynomial in Mach cannot follow that knee closely. The misses at FC-3 and FC-7 are "
-          "this polynomial error (table above: with exact Mach coefficients the same program "
-          "form is within a few hundredths of a degree), not the sensors (perfect here) nor the "
-          "fixed point (the twin column). The cure is a second set of Mach polynomials for the "
-          "supersonic side (about 30 more ROM words with its selection code); the 256-word ROM "
-          "is full (256/256) with the overflow protection of alpha.s, so it is not there. "
-          "Re-weighting the fit, a quintic, a Moebius or a kinked Mach variable were tried and "
-          "do not bring FC-3 and FC-7 under 0.2 deg (docs/interpretations.md). At FC-1 "
-          "(a banked turn with side-slip at high alpha) Method II's side-slip error also moves "
-          "the weight estimate, which the 60 s filter only slows.", "",
+          "polynomial in Mach cannot follow that knee (a single quartic missed FC-3 and FC-7 "
+          "by 0.06-0.09 deg, 0.35-0.54 deg of model error near them). The program therefore "
+          "holds two quadratics in Mach, one each side of a split Mach that `alpha69 fit` "
+          "chooses (the one with the smallest model error near the flight conditions' trim "
+          "points), and picks the side by the sign of u with the index register "
+          "(docs/firmware.md). At FC-1 (a banked turn with side-slip at high alpha) Method "
+          "II's dropped side-slip terms (V.1.3: \"permissible because they are dynamic "
+          "terms\") move the weight estimate while the side-slip lasts; the machine has no "
+          "side-force or bank sensor to hold it by, so the weight filter's time constant is "
+          "180 s (measured on the twin, FC-1 peak error: 0.25 deg at 60 s, 0.21 at 90 s, "
+          "0.19 at 120 s, 0.16 at 180 s, 0.15 at 240 s; 0.12 deg with the weight held at "
+          "its initial value).", ""]
+    if missed:
+        L += [f"Flights that miss their target: {', '.join(missed)}.", ""]
+    L += [
           "## Turbulence and sensor errors", "",
           "Machine (Method III, Figure 23) beside the float methods on the same measured sensors "
           "(Methods I and II with side-slip ignored, eq. 45/46, Method II with the airspeed rate "
@@ -193,7 +199,7 @@ def render(still, steady_noise, disturbed, fit_report, engine, diagnosis=None) -
           "figures come from the airspeed rate: a gust changes the air-relative speed, and its "
           "rate enters eq. (33) directly (with the inertial rate, as the report's table seems to "
           "have used, it shows the gust angle only; docs/reproduction.md). The machine's own "
-          "Method II feeds only the weight estimate, which the lift gate and the 60 s filter "
+          "Method II feeds only the weight estimate, which the lift gate and the 180 s filter "
           "shield. With the report's 1 % sensor errors the machine's error is dominated, at "
           "FC-3, by the C_z fit, and at FC-1 by the sensors (eq. 57 gives 0.20 deg RMS there).",
           ""]

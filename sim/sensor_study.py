@@ -138,7 +138,7 @@ def render(tab: dict, mc_runs: int) -> list[str]:
     L += ["", "The machine follows the float Method III wherever the sensor enters both the same "
           "way (Az, q, Mach, elevator). They part where the program differs from eq. (36): the "
           "weight the program holds is its own estimate, which a 1 % error in Az or q does not "
-          "move in 3 s (tau = 60 s), and the thrust and flap terms are the program's fitted "
+          "move in 3 s (tau = 180 s), and the thrust and flap terms are the program's fitted "
           "polynomials. The float Method III's figures for Vt, hdot and Ax are zero: those "
           "sensors feed only Method II, and through it the weight filter.", ""]
     return L

@@ -37,6 +37,24 @@ def test_generated_include_is_current():
     assert strip(have) == strip(text), "run `alpha69 fit` to regenerate the include"
 
 
+def test_mach_tables_are_picked_by_the_index(prog):
+    # the two sides' tables lie 32 ROM words apart, and the overlapping constants at XT are the
+    # loop's two start values of X: equal mod 32 (the same scratchpad words), 32 apart mod 256
+    from alpha69.firmware.fit import X_SUB, X_SUP
+    from alpha69.isa.golden import rom_constant
+    sym, rom = prog.image.symbols, prog.image.rom
+    for j in range(3):
+        assert sym[f"CZ_P{j}"].value - sym[f"CZ_M{j}"].value == 32
+    xt = int(sym["XT"].value)
+    assert (rom_constant(rom, xt), rom_constant(rom, xt + 1)) == (X_SUB, X_SUP)
+    assert X_SUB % 32 == X_SUP % 32 == 26 and (X_SUP - X_SUB) % 256 == 32
+    # the model the twin and the machine use follows the fit's split: u < 0 below it
+    f = fit(AeroModel())
+    assert 0.9 < f.split < 1.1                          # the Appendix aircraft's transonic knee
+    k_mc = rom_constant(rom, int(sym["K_MC"].value)) / 32768 * 8
+    assert k_mc == pytest.approx(f.split, abs=1e-12)
+
+
 def test_word_conversion_saturates_and_round_trips():
     w = to_words([0.5, -1.0, 2.0, -3.0, 1 / 3], 1.0)
     assert list(w) == [0x4000, 0x8000, 0x7FFF, 0x8000, 10923]
@@ -69,7 +87,8 @@ def _run_golden(prog, rec):
     return prog.decode_outputs(frames), words, busy
 
 
-@pytest.mark.parametrize("fc,maneuver,limit", [(8, "doublet", 0.2), (10, "gentle", 0.5)])
+@pytest.mark.parametrize("fc,maneuver,limit", [(8, "doublet", 0.2), (10, "gentle", 0.5),
+                                               (7, "doublet", 0.2)])    # FC-7: u >= 0
 def test_alpha_on_the_golden_model(prog, fc, maneuver, limit):
     rec = _fly(fc, maneuver, 3.0)
     out, words, busy = _run_golden(prog, rec)

@@ -97,7 +97,7 @@ def test_run_with_a_users_aircraft_table(tmp_path, capsys):
     path.write_text(base[:base.index("[cz]")] + table + base[base.index("[flap]"):])
     inc = tmp_path / "mine.inc"
     assert main(["fit", str(path), "-o", str(inc)]) == 0
-    assert "CZ_M4:" in inc.read_text()
+    assert "CZ_M2:" in inc.read_text() and "CZ_P2:" in inc.read_text()
     assert main(["run", "--engine", "golden", "--aircraft", str(path), "--fc", "8",
                  "--maneuver", "doublet", "--seconds", "1.5", "-o", str(tmp_path / "r")]) == 0
     out = capsys.readouterr().out
