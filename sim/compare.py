@@ -255,8 +255,10 @@ def faults(log):
 def campaign(n, workers, work, log):
     from .fault_inject import campaign_specs, fault_run, summarize
     from .sweep import run_sweep
-    dda_units = ["den", "quot", "czs", "cz0_1", "cz1_1", "pa", "pb", "pc", "pd", "sd1", "sd2",
-                 "sum1", "sum3", "aerr", "alpha"]
+    from alpha69.asm.patch import assemble_patch
+    from alpha69.firmware.alpha_dda import ResetPoint, build_patch
+    text = build_patch(None, ResetPoint(-1.0, 1200.0, 0.9, -0.066)).text
+    dda_units = [u.name for u in assemble_patch(text, "alpha.dda").units]
     out = {}
     for machine, reload in (("wnc", None), ("dda", None), ("dda", 1.0)):
         key = machine + ("-reload" if reload else "")
