@@ -83,7 +83,7 @@ def cmd_gates(args) -> int:
     except RuntimeError as exc:
         raise UserError(str(exc)) from None
     text = syn.netlist_text
-    a = analyse(m, text)
+    a = analyse(m, text, syn.mos_modules_text)
     with outs:
         net_out.stage().write_text(text)
         md_out.stage().write_text(markdown(a))

@@ -115,13 +115,17 @@ def test_report_adds_up(machine):
     from alpha69.rtl.synth import synthesise
     from alpha69.rtl.synth.netlist import cells
     from alpha69.rtl.synth.report import analyse, markdown
-    text = synthesise(machine).netlist_text
-    a = analyse(machine, text)
+    syn = synthesise(machine)
+    text = syn.netlist_text
+    a = analyse(machine, text, syn.mos_modules_text)
     assert sum(u["gates"] + u["flip_flops"] for u in a["units"]) == len(cells(text))
     t = a["totals"]
     assert t["ttl_packages"] == sum(p["packages"] for p in a["parts"])
     assert t["gates"] > 500 and t["flip_flops"] > 50          # a machine, not an empty module
     assert {m["kind"] for m in a["memories"]} >= {"ROM", "RAM"}
+    if machine == "dda":            # the data and whole-word memories: MOS shift registers
+        bits = {m["name"]: m["bits"] for m in a["memories"] if m["kind"] == "shift register"}
+        assert bits == {"y_memory": 960, "r_memory": 960, "generator.whole_words": 300}
     md = markdown(a)
     assert f"{a['report']['power_w']:.0f} W" in md and str(t["packages"]) in md
 

@@ -28,6 +28,11 @@ __all__ = ["synthesise", "Synthesis", "LIBRARY", "simulation_source", "SYNTH_FIL
 
 LIBRARY = Path(__file__).parent
 SYNTH_FILES = ("synth.ys", "cells.lib", "cells.v", "map.v")
+# Amaranth modules that are MOS shift-register parts, not TTL: kept whole (report V.3: "The MOS
+# data memory is a pair of long shift registers ... the increment generator, whole-word memory
+# is a long shift register")
+MOS_SHIFT_REGISTERS = {"wnc": (), "dda": ("top.y_memory", "top.r_memory",
+                                          "top.generator.whole_words")}
 
 
 @dataclass(frozen=True)
@@ -42,6 +47,12 @@ class Synthesis:
     @property
     def netlist_text(self) -> str:
         return self.netlist.read_text()
+
+    @property
+    def mos_modules_text(self) -> str:
+        """The RTL of the MOS shift-register parts the netlist instantiates (may be empty)."""
+        path = self.folder / "mos_modules.v"
+        return path.read_text() if path.exists() else ""
 
 
 def _synth_root() -> Path:
@@ -72,8 +83,8 @@ def synthesise(machine: str = "wnc", *, progress=None) -> Synthesis:
     from alpha69.rtl.export import verilog_text
     text = verilog_text(machine)
     h = hashlib.sha256()
-    for part in [machine, text, _yosys_version()] + [(LIBRARY / f).read_text()
-                                                      for f in SYNTH_FILES]:
+    parts = [machine, text, _yosys_version(), repr(MOS_SHIFT_REGISTERS[machine])]
+    for part in parts + [(LIBRARY / f).read_text() for f in SYNTH_FILES]:
         h.update(part.encode())
         h.update(b"\0")
     root = _synth_root()
@@ -86,6 +97,8 @@ def synthesise(machine: str = "wnc", *, progress=None) -> Synthesis:
     work = Path(tempfile.mkdtemp(prefix=f"{final.name}.tmp.", dir=root))
     try:
         (work / "design.v").write_text(text)
+        (work / "mos_parts.ys").write_text("".join(
+            f"blackbox \\{m}\n" for m in MOS_SHIFT_REGISTERS[machine]) or "# none\n")
         for f in SYNTH_FILES:
             shutil.copy(LIBRARY / f, work / f)
         proc = subprocess.run(_yosys() + ["-q", "-l", "yosys.log", "synth.ys"], cwd=work,
@@ -95,6 +108,8 @@ def synthesise(machine: str = "wnc", *, progress=None) -> Synthesis:
             tail = (log or proc.stderr)[-3000:]
             raise RuntimeError(f"Yosys failed on the {machine} RTL:\n{tail}")
         os.replace(work / "stat_top.txt", work / "stat.txt")
+        (work / "mos_modules.v").write_text("".join(
+            rtl_module(text, m) for m in MOS_SHIFT_REGISTERS[machine]))
         try:
             os.rename(work, final)          # atomic; loses if another process got there first
         except OSError:
@@ -105,6 +120,16 @@ def synthesise(machine: str = "wnc", *, progress=None) -> Synthesis:
     return Synthesis(machine, final)
 
 
-def simulation_source(netlist_text: str) -> str:
-    """What Verilator compiles for the gate-level engine: the netlist and the cells' models."""
-    return netlist_text + "\n" + (LIBRARY / "cells.v").read_text()
+def rtl_module(text: str, name: str) -> str:
+    """The text of module ``name`` (``top.y_memory``) in the exported Verilog."""
+    head = f"module \\{name} ("
+    at = text.index(head)
+    start = text.rfind("\n", 0, at) + 1
+    end = text.index("endmodule", at) + len("endmodule\n")
+    return text[start:end]
+
+
+def simulation_source(netlist_text: str, mos_modules_text: str = "") -> str:
+    """What Verilator compiles for the gate-level engine: the netlist, the cells' models and
+    the RTL of the MOS shift-register parts (the DDA's)."""
+    return netlist_text + "\n" + (LIBRARY / "cells.v").read_text() + mos_modules_text

@@ -11,6 +11,7 @@ counted: the 1969 machine had neither.
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 
 from .netlist import cells, memories, unit_path
@@ -73,12 +74,27 @@ def _unit_of(machine: str, path: str) -> str:
     return path
 
 
-def analyse(machine: str, netlist_text: str) -> dict:
-    """Counts per unit, per part and per memory, and the totals (a JSON-able dict)."""
+def _shift_bits(mos_modules_text: str) -> dict[str, int]:
+    """Bits of each MOS shift-register part: its RTL's storage register ``bits`` (or a chain of
+    ``segmentN`` registers, the earlier form of rtl/dda/shiftmem.py)."""
+    out = {}
+    for m in re.finditer(r"^module \\top\.(\S+) \(.*?^endmodule", mos_modules_text, re.M | re.S):
+        out[m.group(1)] = sum(int(w) + 1 for w in
+                              re.findall(r"^\s*reg \[(\d+):0\] (?:bits|segment\d+)\b", m.group(0),
+                                         re.M))
+    return out
+
+
+def analyse(machine: str, netlist_text: str, mos_modules_text: str = "") -> dict:
+    """Counts per unit, per part and per memory, and the totals (a JSON-able dict).
+    ``mos_modules_text``: the RTL of the shift-register parts the netlist keeps whole."""
     table = UNITS[machine]
     per_unit: dict[str, Counter] = {}
     for c in cells(netlist_text):
         per_unit.setdefault(_unit_of(machine, unit_path(c.name)), Counter())[c.kind] += 1
+    shift = _shift_bits(mos_modules_text)
+    for path in shift:
+        per_unit.setdefault(path, Counter())
     units, parts, mems = [], Counter(), []
     for path in list(table) + sorted(set(per_unit) - set(table)):
         if path not in per_unit:
@@ -95,7 +111,7 @@ def analyse(machine: str, netlist_text: str) -> dict:
                 row["mw"] += packages(kind, n) * TTL_PARTS[kind].mw
                 parts[kind] += n
         elif how == "shift register":
-            mems.append(Memory(path, path, "shift register", 1, ffs))
+            mems.append(Memory(path, path, "shift register", 1, shift.get(path, ffs)))
         units.append(row)
     for m in memories(netlist_text):
         path = unit_path(m.name)
@@ -159,6 +175,6 @@ def markdown(a: dict) -> str:
             f"| Weight | not estimated | {r['weight_lb']} lb |",
             f"| Price | not estimated | about ${r['price_usd']} |", ""]
     if t["not_counted_cells"]:
-        out += [f"{t['not_counted_cells']} cells of the netlist are not counted: the check port "
-                "and the shift memories' flip-flops and taps (the MOS parts stand for them).", ""]
+        out += [f"{t['not_counted_cells']} cells of the netlist are not counted: logic that "
+                "exists for checking only (the check port).", ""]
     return "\n".join(out)

@@ -34,14 +34,15 @@ def netlist_of(machine: str, faults: bool = False, progress=None) -> str:
 def gates_library(machine: str, *, trace: bool = False, netlist_text: str | None = None,
                   faults: bool = False, progress=None) -> Path:
     """The Verilator library of ``machine``'s netlist (cached by build.py like the RTL's)."""
-    from alpha69.rtl.synth import simulation_source
+    from alpha69.rtl.synth import simulation_source, synthesise
     text = netlist_text if netlist_text is not None else netlist_of(machine, faults, progress)
+    mos = synthesise(machine).mos_modules_text          # the DDA's shift-register parts' RTL
     tag = "gates-faults" if faults else "gates"
     if netlist_text is not None:      # a test's netlist: its own cache entries
         tag += "-" + hashlib.sha256(netlist_text.encode()).hexdigest()[:6]
     defines = (f"{machine.upper()}_FAULTS",) if faults else ()
-    return _build(machine, trace=trace, source=simulation_source(text), tag=tag, defines=defines,
-                  progress=progress)
+    return _build(machine, trace=trace, source=simulation_source(text, mos), tag=tag,
+                  defines=defines, progress=progress)
 
 
 class GatesEngine(VerilatorEngine):
