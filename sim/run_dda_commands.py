@@ -164,9 +164,9 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
                         "yet): leave out --input")
     if args.vcd:
         raise UserError("--machine dda: --vcd is not supported yet")
-    if args.engine not in ("golden", "verilator", "amaranth"):
-        raise UserError(f"--machine dda runs on the golden, verilator or amaranth engine, not "
-                        f"{args.engine}")
+    if args.engine not in ("golden", "verilator", "amaranth", "gates"):
+        raise UserError(f"--machine dda runs on the golden, verilator, amaranth or gates "
+                        f"engine, not {args.engine}")
     if args.reload_every is not None and not 0.001 <= args.reload_every <= 3600:
         raise UserError(f"--reload-every {args.reload_every:g}: give 0.001 to 3600 seconds")
     inject = parse_inject(args.inject) if args.inject else None
