@@ -65,6 +65,7 @@
         .var    DEN             ; q, or 16 q below 256 lb/ft^2             FS 4096 lb/ft^2
         .var    CZW             ; (W Az - Z_T)/(q S), |CZW| < 1/2          FS CZ_FS
         .var    ZT              ; Z thrust, |ZT| < 1/4 (fit)               FS 8 WT_FS lb
+        .var    HALF            ; 1/2, copied from ROM each frame: a one-word operand
 
 ; --- 1. airspeed rate and K --------------------------------------------------------------------
 start:  LOAD    VD              ; VD <- (1 - T/tau) VD + sat((V - Vp)/2 / 8)/16: the lead-lag
@@ -147,6 +148,8 @@ qset:   LOAD    WT
         STORE   CZW
 
 ; --- 4. Method II and the weight, unless |Az| < 0.5 g ---------------------------------------
+        LOAD    K_HALF          ; five uses below: a scratchpad copy saves a word on each
+        STORE   HALF
         LOAD    AZ              ; |Az| < 0.5 g, as Az^2 < (0.5 g)^2 (-8 g squared reads -1: a
         MUL     AZ              ; hold too)
         SUB     K_AZ2
@@ -155,14 +158,14 @@ qset:   LOAD    WT
         MUL     ALPHAI
         STORE   T1              ; a^2
         MUL     K_48
-        SUB     K_HALF
+        SUB     HALF
         MUL     ALPHAI          ; -sin(alpha) = a^3/48 - a/2, |.| < 0.48
         MUL     AZ
         SR      1
         STORE   T2              ; -Az sin/2
         LOAD    T1
         SR      4
-        SUB     K_HALF          ; -cos(alpha)/2 = a^2/16 - 1/2
+        SUB     HALF            ; -cos(alpha)/2 = a^2/16 - 1/2
         MUL     AX
         SR      1               ; Ax at FS 4 g -> FS 8 g, |.| < 1/4
         ADD     T2
@@ -189,7 +192,7 @@ qset:   LOAD    WT
         SR      1               ; the weight that explains Az: W C_z / (q S C_z measured)
         DIV     CZW             ; ratio/2, near 1/2
         JN      method3         ; a model C_z of the wrong sign tells nothing: hold
-        SUB     K_HALF          ; e/2: relative weight error / 2, in [-1/2, 1/2)
+        SUB     HALF            ; e/2: relative weight error / 2, in [-1/2, 1/2)
         MUL     WT
         MUL     K_MF            ; x 2 k 2^7, k = T/tau: the increment in 2^-7 LSB steps
         ADD     WL
@@ -201,7 +204,7 @@ qset:   LOAD    WT
         SUB     WL
         SR      7               ; ... the rest carries into the high word
         ADD     WT              ; |.| < 1/2 + 6 LSB
-        DIV     K_HALF          ; clamp: twice the weight, saturated, ...
+        DIV     HALF            ; clamp: twice the weight, saturated, ...
         SR      1               ; ... halved: the weight stays below WT_FS / 2
         STORE   WT
 
@@ -218,7 +221,7 @@ method3: LOAD   CZ_S3           ; alpha = s - a^2 (S2 + S3 a): a fixed-point ste
         DIV     B1              ; s(alpha) = (C_z - B0)/B1 per 0.5 rad, saturated
         SR      1
         SUB     T1              ; alpha / 2
-        DIV     K_HALF          ; alpha, saturated at +-0.5 rad (28.6 deg)
+        DIV     HALF            ; alpha, saturated at +-0.5 rad (28.6 deg)
         STORE   ALPHA
 
 ; --- 6. wait for the real-time interrupt ---------------------------------------------------------
