@@ -167,5 +167,6 @@ def test_faults_command_appends_and_resumes(tmp_path, capsys):
     assert len(res.read_text().splitlines()) == 4
     assert "| **All** | **4** |" in md.read_text()
     assert main(args + ["--summary-only"]) == 0
-    assert main(["faults", "--machine", "dda"]) == 1                # not written: one line
-    assert "DDA" in capsys.readouterr().err
+    assert main(["faults", "--summary-only", "--results", str(tmp_path / "none.jsonl"),
+                 "--markdown", str(md)]) == 1                      # nothing to summarise
+    assert "no results" in capsys.readouterr().err

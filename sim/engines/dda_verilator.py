@@ -92,6 +92,9 @@ class DDAVerilatorEngine:
         """The shared library this engine runs (the gate-level engine builds another)."""
         return build(trace=trace, fault=self.fault)
 
+    def prepare(self, lib, handle) -> None:
+        """Called after the images are loaded, before the run (the fault campaign's hook)."""
+
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
             vcd_window=None) -> DDARunResult:
         n = check_cycles(cycles) + CYCLE_LOADS
@@ -104,6 +107,7 @@ class DDAVerilatorEngine:
             lib.dda_load(h, _array(ctypes.c_uint8, (s for s, _, _ in image)),
                          _array(ctypes.c_uint8, (a for _, a, _ in image)),
                          _array(ctypes.c_uint64, (d for _, _, d in image)), len(image))
+            self.prepare(lib, h)
             lib.dda_set_ad(h, _array(ctypes.c_int64, (e[0] for e in events)),
                            _array(ctypes.c_uint8, (e[1] for e in events)),
                            _array(ctypes.c_uint32, (e[2] & 0xFFFFF for e in events)),

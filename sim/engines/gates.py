@@ -12,6 +12,7 @@ chosen at run time) and ``fault_site=(site, value)`` selects a stuck-at fault fo
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 from pathlib import Path
 
@@ -67,6 +68,7 @@ class GatesEngine(VerilatorEngine):
             lib.wnc_set_fault(handle, int(site), int(value))
 
 
+@functools.lru_cache(maxsize=None)
 def _dda_engine_class():
     from .dda_verilator import DDAVerilatorEngine
 
@@ -74,12 +76,22 @@ def _dda_engine_class():
         """The DDA's netlist under Verilator (``get_engine("gates", "dda")``)."""
         name = "gates"
 
-        def __init__(self, netlist_text: str | None = None, trace_build: bool = False):
+        def __init__(self, netlist_text: str | None = None, faults: bool = False,
+                     fault_site: tuple[int, int] | None = None, trace_build: bool = False):
             super().__init__(trace_build=trace_build)
             self.netlist_text = netlist_text
+            self.faults = faults or fault_site is not None
+            self.fault_site = fault_site
 
         def library(self, trace: bool = False) -> Path:
-            return gates_library("dda", trace=trace, netlist_text=self.netlist_text)
+            return gates_library("dda", trace=trace, netlist_text=self.netlist_text,
+                                 faults=self.faults)
+
+        def prepare(self, lib, handle) -> None:
+            if self.faults:
+                lib.dda_set_fault.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+                site, value = self.fault_site or (0, 0)
+                lib.dda_set_fault(handle, int(site), int(value))
 
     return DDAGatesEngine
 

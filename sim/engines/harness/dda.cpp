@@ -154,6 +154,18 @@ void dda_load(void *p, const uint8_t *sel, const uint8_t *addr, const uint64_t *
     t->load_en = 0;
 }
 
+#ifdef DDA_FAULTS
+// the fault-campaign netlist (rtl/synth/faults.py): output of cell ``site`` stuck at ``value``;
+// site 0: no fault. One clock with the machine held latches the selection.
+void dda_set_fault(void *p, int site, int value) {
+    Harness *h = (Harness *)p;
+    h->top->fault_site = site;
+    h->top->fault_value = value;
+    h->top->run = 0;
+    h->tick();
+}
+#endif
+
 void dda_set_ad(void *p, const int64_t *clock, const uint8_t *channel, const uint32_t *value,
                 int n) {
     Harness *h = (Harness *)p;
