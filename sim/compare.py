@@ -204,7 +204,7 @@ def drift(seconds, prog, f, wnc, dda, log):
         d = runmod.Segment(3, "gentle", rec, {})
         run_dda.run_dda_segment(d, raw, dda, f, patch_options={"rule": rule})
         e = np.degrees(d.outputs["ALPHA"] - d.float_outputs["ALPHA"])
-        out[rule] = _drift_row(e, k0, minute)
+        out[rule] = dict(_drift_row(e, k0, minute), alarm=d.dda["alarm"])
     log("drift: WNC")
     w = runmod.Segment(3, "gentle", rec, prog.input_words(rec))
     runmod.run_segment(prog, w, wnc)
@@ -359,8 +359,11 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       f"within 0.1 deg after {wnc_a['frames_to_recover']} frames (the frame's own result); "
       f"WT bit flipped: {wt} | confirmed for words recomputed each frame; not for filtered "
       "or held states (the weight: a 60 s filter, held at low lift) |")
-    a(f"| WNC: no rate limiting | step settles in {step['wnc']['settle_s'] * 1000:.0f} ms "
-      f"(DDA: {step['dda']['settle_s'] * 1000:.0f} ms) | confirmed |")
+    a(f"| WNC: no rate limiting | a {abs(step['wnc']['to_deg'] - step['wnc']['from_deg']):.1f}"
+      f" deg step settles in {step['wnc']['settle_s'] * 1000:.0f} ms on the WNC (its frames, "
+      f"whatever the size), {step['dda']['settle_s'] * 1000:.0f} ms on the DDA (rate-limited "
+      f"at {pred:.0f} deg/s: a 10 deg step takes {10000 / pred:.0f} ms) | confirmed; for steps "
+      f"under about {pred * 0.02:.1f} deg the DDA answers sooner than one 20 ms frame |")
     a(f"| a sequential DDA \"will handle the angle-of-attack problem\" (V.3.5) | DDA peak error "
       f"within 0.5 deg on {sum(r['dda_peak'] <= 0.5 for r in acc)} of {len(acc)} flights "
       f"(all flights' alpha rates are below the slew rate) | "
@@ -383,10 +386,12 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
           f"{'yes' if r['max_rate_dps'] <= pred else 'NO'} |")
     a("")
     a("The DDA's own error (against the same equations in double precision) comes from the "
-      "20-bit word: the C_z increment of its implicit loop must be at least "
-      "4.9 x |C_z,alpha| x 0.025 deg (an integrator sends at most one increment for every "
-      "two dx increments), about 0.011, i.e. 0.1 deg of alpha, and each product's remainder "
-      "holds up to half an increment. The rest is the C_z fit, common to both machines.")
+      "20-bit word: an integrator sends at most one increment for every two dx increments, so "
+      "the C_z increment of the implicit loop must be at least about 2.5 x |C_z,alpha| x "
+      "0.025 deg (with ds split into two half streams, docs/dda-alpha.md), 0.005 to 0.006, "
+      "i.e. 0.05 deg of alpha, and each product's remainder holds up to half an increment; "
+      "the Az count (0.01 to 0.15 g) adds its share. The rest is the C_z fit, common to both "
+      "machines.")
     a("")
     a(HEADINGS[2])
     a("")
@@ -435,7 +440,9 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       + ("The report's remedy (3.2: \"the best way to make a DDA unit reversible is to "
          "mechanize it to perform trapezoidal integration\") is what keeps the DDA on its "
          "float model for the whole flight; with rectangular integration the non-reversible "
-         "remainders of the product integrators accumulate as alpha wanders back and forth."
+         "remainders of the product integrators accumulate as alpha wanders back and forth"
+         + (" until a register overflows (the DDA's overflow alarm rose)."
+            if dr["rectangular"].get("alarm") else ".")
          if abs(moved["rectangular"]) > 0.1 and abs(moved["trapezoidal"]) < 0.1 else
          "Neither rule drifts measurably over this flight."))
     a("")
