@@ -210,8 +210,10 @@ def summary_markdown(sites, got: dict, args, n_sites: int, rate: float) -> str:
         out.append(f"| {label} | {sites.describe(site)} stuck at {value} | "
                    f"{'no output' if err is None else f'{err:.2f}'} |")
     quiet = [r for r in rows if r[3]["class"] == "no effect"]
+    why = {"wnc": "such as the divide's rare cases", "dda": "such as the units and D/A "
+           "channels the alpha patch does not use"}[m]
     out += ["", f"{len(quiet)} faults had no effect on alpha over the flight (logic not "
-            "exercised in these frames, such as the divide's rare cases, or masked).",
+            f"exercised in these frames, {why}, or masked).",
             "", f"Campaign speed: {rate:.2f} faults per second in the run that wrote this file "
             "(local processes)." if rate else "", ""]
     return "\n".join(out)
