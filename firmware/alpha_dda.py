@@ -159,8 +159,6 @@ def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
         need = rng[k + 1] / FILL
         qs[k] = max(2, 2 * math.ceil(P * need * dv / lsb[k] / 2))       # even: trapezoidal
         lsb[k + 1] = qs[k] * lsb[k] / (P * dv)
-    top = n if n >= 1 else 1
-    q_top = ders[top](v0) * dv / lsb[top] if n >= 1 else 0.0    # p^(n+1) = 0: constant Y
     names = {k: f"{name}{k}" for k in range(1, n + 1)}
     for k in range(n, 0, -1):
         y0 = ders[k](v0) / lsb[k]
@@ -170,7 +168,6 @@ def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
         else:
             wr.unit("integrator", names[k], f"{name}^({k}) = const", dx=dx_src, y=_w(y0))
     notes.append(f"{name}: degree {n} in {var}, q {qs}, top |p^(n)| {rng[n]:.3g}")
-    del q_top
     return names[1]
 
 

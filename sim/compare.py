@@ -11,7 +11,6 @@ the hardware used beside the report's estimates.
 from __future__ import annotations
 
 import json
-import math
 import time
 from pathlib import Path
 
@@ -347,7 +346,8 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(f"| the DDA slews at most 130 deg/s with 0.025 deg increments (V.3.5) | "
       f"{slew['measured_dps']:.1f} deg/s on the RTL (predicted {pred:.1f}) | confirmed |")
     a(f"| DDA: \"when an error goes in, it remains in\" (V.3.3) | one wrong increment: "
-      f"{inc['final_deg']:.3f} deg still there {FAULT_FLIGHT['seconds'] - FAULT_FLIGHT['t_fault']:.1f} s "
+      f"{inc['final_deg']:.3f} deg still there "
+      f"{FAULT_FLIGHT['seconds'] - FAULT_FLIGHT['t_fault']:.1f} s "
       f"later | confirmed for open-loop paths; an increment inside the implicit loop "
       f"(the alpha servo) is corrected by the loop (next section) |")
     a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
@@ -390,8 +390,9 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       "the C_z increment of the implicit loop must be at least about 2.5 x |C_z,alpha| x "
       "0.025 deg (with ds split into two half streams, docs/dda-alpha.md), 0.005 to 0.006, "
       "i.e. 0.05 deg of alpha, and each product's remainder holds up to half an increment; "
-      "the Az count (0.01 to 0.15 g) adds its share. The rest is the C_z fit, common to both "
-      "machines.")
+      "the Az count (0.01 to 0.15 g) adds its share. The rest is the C_z fit: the DDA "
+      "evaluates the fit's single quartic in Mach (alpha69 fit's global polynomials), the "
+      "whole-number program its own Mach segments (docs/firmware.md).")
     a("")
     a(HEADINGS[2])
     a("")
@@ -518,5 +519,3 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
 def _fmt(v):
     return "-" if v is None else f"{v:.2f}"
 
-
-del math

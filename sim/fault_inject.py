@@ -16,7 +16,6 @@ and measures how far and how long the machine's alpha departs from its fault-fre
 
 from __future__ import annotations
 
-import math
 import random
 
 import numpy as np
@@ -181,5 +180,3 @@ def summarize(results) -> dict:
             "mean_wrong_s": float(np.mean([r["wrong_s"] for r in wrong])) if wrong else 0.0,
             "max_wrong_s": float(max((r["wrong_s"] for r in wrong), default=0.0))}
 
-
-del math
