@@ -113,36 +113,31 @@ class GoldenEngine:
                                                 machine.clock))
 
 
+# (machine, engine) -> (module in this package, class)
+_ENGINE_CLASSES = {
+    ("wnc", "golden"): ("common", "GoldenEngine"),
+    ("wnc", "amaranth"): ("wnc_amaranth", "AmaranthEngine"),
+    ("wnc", "verilator"): ("wnc_verilator", "VerilatorEngine"),
+    ("wnc", "gates"): ("gates", "GatesEngine"),
+    ("dda", "golden"): ("dda_golden", "DDAGoldenEngine"),
+    ("dda", "amaranth"): ("dda_amaranth", "DDAAmaranthEngine"),
+    ("dda", "verilator"): ("dda_verilator", "DDAVerilatorEngine"),
+    ("dda", "gates"): ("gates", "DDAGatesEngine"),
+}
+
+
 def get_engine(name: str, machine: str = "wnc", **options):
-    """The engine ``name`` (``golden``, ``amaranth``, ``verilator`` or ``gates``: the gate netlist)
-    of ``machine`` (``wnc`` or ``dda``). Options: ``fault=`` for the RTL engines (tests only); ``trace_build=True`` for a
-    Verilator build that can write VCD."""
+    """The engine ``name`` (``golden``, ``amaranth``, ``verilator`` or ``gates``: the gate
+    netlist) of ``machine`` (``wnc`` or ``dda``). Options for the RTL engines: ``fault=`` (tests
+    only); ``trace_build=True`` for a Verilator build that can write VCD."""
     if name not in ENGINES:
         raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINES)}")
-    if machine == "wnc":
-        if name == "golden":
-            return GoldenEngine()
-        if name == "amaranth":
-            from .wnc_amaranth import AmaranthEngine
-            return AmaranthEngine(**options)
-        if name == "gates":                 # the gate netlist (sim/engines/gates.py)
-            from .gates import GatesEngine
-            return GatesEngine(**options)
-        from .wnc_verilator import VerilatorEngine
-        return VerilatorEngine(**options)
-    if machine == "dda":
-        if name == "golden":
-            from .dda_golden import DDAGoldenEngine
-            return DDAGoldenEngine()
-        if name == "amaranth":
-            from .dda_amaranth import DDAAmaranthEngine
-            return DDAAmaranthEngine(**options)
-        if name == "gates":
-            from .gates import DDAGatesEngine
-            return DDAGatesEngine(**options)
-        from .dda_verilator import DDAVerilatorEngine
-        return DDAVerilatorEngine(**options)
-    raise ValueError(f"unknown machine {machine!r}; choose wnc or dda")
+    if machine not in ("wnc", "dda"):
+        raise ValueError(f"unknown machine {machine!r}; choose wnc or dda")
+    import importlib
+    module, cls = _ENGINE_CLASSES[machine, name]
+    engine = getattr(importlib.import_module(f"{__package__}.{module}"), cls)
+    return engine() if name == "golden" else engine(**options)
 
 
 def format_program(rom: Sequence[int], length: int | None = None) -> str:
