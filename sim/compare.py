@@ -105,6 +105,18 @@ def _wnc_prog():
     return build()[0]
 
 
+def _programs_hash(prog, f) -> str:
+    """What the cached sections depend on: the WNC's ROM, the fit (which gives the DDA patch's
+    constants) and the DDA patch generator; a changed program is never mixed with old results."""
+    import hashlib
+    from pathlib import Path
+    from alpha69.firmware import alpha_dda
+    h = hashlib.sha256()
+    for part in (repr(list(prog.image.rom)), repr(f), Path(alpha_dda.__file__).read_text()):
+        h.update(part.encode())
+    return h.hexdigest()[:12]
+
+
 def _engines():
     from alpha69.sim.engines import get_engine
     return get_engine("verilator"), get_engine("verilator", machine="dda")
@@ -293,7 +305,7 @@ def build_doc(seconds, drift_seconds, n_campaign, workers, work) -> str:
     f, prog = _fit(), _wnc_prog()
     wnc, dda = _engines()
     from .run_dda_commands import predicted_slew_dps, slew_test
-    tag = f"{seconds}-{drift_seconds}-{n_campaign}"
+    tag = f"{seconds}-{drift_seconds}-{n_campaign}-{_programs_hash(prog, f)}"
 
     def cached(name, fn):
         path = work / f"{name}-{tag}.json"
@@ -358,7 +370,7 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(f"| WNC: \"any error ... will be corrected the next cycle\" | ALPHA bit flipped: back "
       f"within 0.1 deg after {wnc_a['frames_to_recover']} frames (the frame's own result); "
       f"WT bit flipped: {wt} | confirmed for words recomputed each frame; not for filtered "
-      "or held states (the weight: a 60 s filter, held at low lift) |")
+      "or held states (the weight: a long filter, held at low lift) |")
     a(f"| WNC: no rate limiting | a {abs(step['wnc']['to_deg'] - step['wnc']['from_deg']):.1f}"
       f" deg step settles in {step['wnc']['settle_s'] * 1000:.0f} ms on the WNC (its frames, "
       f"whatever the size), {step['dda']['settle_s'] * 1000:.0f} ms on the DDA (rate-limited "
@@ -476,7 +488,7 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       "follower servo is pulled back by its own feedback. The WNC recomputes ALPHA and "
       "ALPHAI from the inputs every frame (their last values only seed the one-step "
       "iterations), so a flip there is gone within a frame or two; the airspeed-rate filter "
-      "(tau 0.25 s) forgets it in about a second; the weight is filtered with tau 60 s and "
+      "(tau 0.25 s) forgets it in about a second; the weight is heavily filtered (tau 180 s) and "
       "held while the lift is small, so its error stays.")
     a("")
     a(HEADINGS[6])
