@@ -256,7 +256,9 @@ class Machine:
     def _p_div_trial(self):
         dv = self._div
         a, d = fixed.signed(self.a), fixed.signed(self._operand())
-        t = a - d if dv["sa"] == dv["sd"] else a + d
+        # the serial adder's 16-bit sum (W8): it cannot overflow while the divisor keeps the sign
+        # latched in DIV_CLEAR, but an A/D word written into it mid-divide can change that
+        t = fixed.signed((a - d if dv["sa"] == dv["sd"] else a + d) & MASK)
         if t == 0:
             dv["ovf"] = dv["sa"] == dv["sd"]
         else:
@@ -289,7 +291,7 @@ class Machine:
         r = fixed.signed(self.a)
         sr = self.a >> (WORD_BITS - 1)
         s = 1 if sr == dv["sd"] else -1
-        t = r - s * fixed.signed(self._operand())
+        t = (r - s * fixed.signed(self._operand())) & MASK      # the 16-bit serial sum, as above
         dv["correct"] = (r != 0 and sr != dv["sa"]) or t == 0
         dv["adj"] = s if dv["correct"] else 0
         dv["s"] = s

@@ -93,6 +93,11 @@ PINNED = [
     # a backward loop with an A/D word written into the operand every few word times
     _pinned([E(O.ADD, 1), E(O.STORE, 2), E(O.JMP, EXTENDED), 0], [0, 3],
             io=[(c, 1, c & 0xFFFF) for c in range(0, 3000, 40)]),
+    # the divisor's word rewritten by the I/O unit between DIV_CLEAR and DIV_TRIAL: its sign no
+    # longer the latched one, the trial sum wraps in the 16-bit serial adder (found by a fresh
+    # CI run: the golden model had used the exact sum)
+    _pinned([E(O.LOAD, 2), E(O.DIV, 1), E(O.LOAD, 2), E(O.DIV, 3)],
+            [0, 0x8000, 0x8000, 0x8000], clocks=1400, io=[(60, 1, 1), (670, 3, 1)]),
 ]
 
 
