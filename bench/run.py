@@ -175,7 +175,17 @@ def dda_section(row, quick: bool) -> None:
     cps = get_engine("golden", machine="dda").run(program, cycles=cycles // 20,
                                                    ad=ramp).clocks_per_second
     row("DDA golden model (M clocks/s)", f"{cps / 1e6:.3f}",
-        f"= 1/{DDA_HZ / cps:.0f} of real time")
+        f"= 1/{DDA_HZ / cps:.0f} of real time, {cps / CYCLE_CLOCKS:.0f} cycles/s")
+    from alpha69.isa.dda.vector import DDAVector
+    for n in (1, 64, 1024):
+        vec = DDAVector([program] * n)
+        k = 10 if quick else 40
+        t0 = time.perf_counter()
+        vec.run(k)
+        per_s = k * n / (time.perf_counter() - t0)
+        row(f"DDA vectorised golden, {n} DDAs (DDA-cycles/s)", f"{per_s:.0f}",
+            f"= {per_s / n:.0f} cycles/s per DDA, {per_s * CYCLE_CLOCKS / DDA_HZ:.2f} x one "
+            "DDA's real time in all")
     cps = get_engine("amaranth", machine="dda").run(program, cycles=2 if quick else 5,
                                                      records=False).clocks_per_second
     row("DDA Amaranth simulator (k clocks/s)", f"{cps / 1e3:.1f}",
