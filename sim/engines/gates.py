@@ -46,9 +46,11 @@ def gates_library(machine: str, *, trace: bool = False, netlist_text: str | None
                   defines=defines, progress=progress)
 
 
-class GatesEngine(VerilatorEngine):
-    """The WNC's netlist under Verilator (``get_engine("gates")``)."""
+class _GateLevel:
+    """What a gate-level engine adds to its machine's Verilator engine: the netlist as the
+    library, and the fault site chosen at run time (``<machine>_set_fault`` in the harness)."""
     name = "gates"
+    machine = ""
 
     def __init__(self, netlist_text: str | None = None, faults: bool = False,
                  fault_site: tuple[int, int] | None = None, trace_build: bool = False):
@@ -58,40 +60,29 @@ class GatesEngine(VerilatorEngine):
         self.fault_site = fault_site
 
     def library(self, trace: bool = False) -> Path:
-        return gates_library("wnc", trace=trace, netlist_text=self.netlist_text,
+        return gates_library(self.machine, trace=trace, netlist_text=self.netlist_text,
                              faults=self.faults)
 
     def prepare(self, lib, handle) -> None:
         if self.faults:
-            lib.wnc_set_fault.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+            set_fault = getattr(lib, f"{self.machine}_set_fault")
+            set_fault.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
             site, value = self.fault_site or (0, 0)          # site 0: no fault
-            lib.wnc_set_fault(handle, int(site), int(value))
+            set_fault(handle, int(site), int(value))
+
+
+class GatesEngine(_GateLevel, VerilatorEngine):
+    """The WNC's netlist under Verilator (``get_engine("gates")``)."""
+    machine = "wnc"
 
 
 @functools.lru_cache(maxsize=None)
 def _dda_engine_class():
     from .dda_verilator import DDAVerilatorEngine
 
-    class DDAGatesEngine(DDAVerilatorEngine):
+    class DDAGatesEngine(_GateLevel, DDAVerilatorEngine):
         """The DDA's netlist under Verilator (``get_engine("gates", "dda")``)."""
-        name = "gates"
-
-        def __init__(self, netlist_text: str | None = None, faults: bool = False,
-                     fault_site: tuple[int, int] | None = None, trace_build: bool = False):
-            super().__init__(trace_build=trace_build)
-            self.netlist_text = netlist_text
-            self.faults = faults or fault_site is not None
-            self.fault_site = fault_site
-
-        def library(self, trace: bool = False) -> Path:
-            return gates_library("dda", trace=trace, netlist_text=self.netlist_text,
-                                 faults=self.faults)
-
-        def prepare(self, lib, handle) -> None:
-            if self.faults:
-                lib.dda_set_fault.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
-                site, value = self.fault_site or (0, 0)
-                lib.dda_set_fault(handle, int(site), int(value))
+        machine = "dda"
 
     return DDAGatesEngine
 
