@@ -1,6 +1,7 @@
 """`alpha69 run --machine dda` and `alpha69 timing --machine dda`: the alpha patch
 (firmware/alpha_dda.py) on the simulated DDA of report Section V.3, flying the same flights as
-the whole-number program (sim.run) with the same summary, CSV and plot."""
+the whole-number program (sim.run), or a sensor trace (``--input``), with the same summary, CSV
+and plot."""
 
 from __future__ import annotations
 
@@ -158,10 +159,8 @@ def units_used(cp) -> tuple[int, int]:
 def cmd_run_dda(args, console, fly_raw_fn) -> int:
     from alpha69.firmware.alpha_dda import default_fit
     from alpha69.sim.world.aircraft import load_aircraft
-    from .run_commands import _default_output, _segments, _write_csv
-    if args.input:
-        raise UserError("--machine dda flies the built-in flights (a trace has no 400 Hz record "
-                        "yet): leave out --input")
+    from .run_commands import _check_run_options, _default_output, _write_csv
+    _check_run_options(args)
     if args.vcd:
         raise UserError("--machine dda: --vcd is not supported yet")
     if args.engine not in ("golden", "verilator", "amaranth", "gates"):
@@ -188,12 +187,11 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
         f = default_fit()
     segs = []
     with progress("alpha69 run --machine dda") as bar:
-        specs = _segments(args, bar)
+        flights = _flights(args, bar, fly_raw_fn, aircraft)
         bar.set(0)
-        bar.total(len(specs) * 2)
-        for fc, name, secs in specs:
-            bar.describe(f"flying FC-{fc} {name}")
-            raw = fly_raw_fn(fc, name, secs, args, aircraft)
+        bar.total(len(flights) * 2)
+        for fc, name, get_raw in flights:
+            raw = get_raw()
             rec = runmod.frame_samples(raw)
             bar.advance()
             seg = runmod.Segment(fc, name, rec, {})
@@ -226,6 +224,25 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     return 0
 
 
+def _flights(args, bar, fly_raw_fn, aircraft):
+    """``[(fc, name, raw)]``, raw a function giving the flight at its own sample rate (the
+    A/D channels are interpolated per word time from it): the trace of ``--input`` as read,
+    or the built-in flights (sim.run_commands._segments) flown through the sensors."""
+    from .run_commands import _segments
+    if args.input:
+        from pathlib import Path
+        from alpha69.sim.world.trace import read_trace
+        bar.describe(f"reading {args.input}")          # read first, as the WNC run does
+        raw = read_trace(args.input, progress=bar)
+        return [(None, Path(args.input).name, lambda: raw)]
+
+    def flown(fc, name, secs):
+        bar.describe(f"flying FC-{fc} {name}")
+        return fly_raw_fn(fc, name, secs, args, aircraft)
+    return [(fc, name, lambda fc=fc, name=name, secs=secs: flown(fc, name, secs))
+            for fc, name, secs in _segments(args, bar)]
+
+
 def _usage(segs) -> str:
     if not segs:
         return ""
@@ -234,7 +251,9 @@ def _usage(segs) -> str:
 
 
 def alpha_rate_dps(seg) -> np.ndarray:
-    """|d alpha/dt| of the true alpha per frame (deg/s)."""
+    """|d alpha/dt| of the true alpha per frame (deg/s); NaN for a trace without it."""
+    if "alpha" not in seg.record:
+        return np.full(len(seg.record), np.nan)
     a = np.degrees(seg.record["alpha"])
     return np.abs(np.gradient(a, seg.record["t"]))
 
@@ -250,11 +269,14 @@ def summary_table(segs, engine):
         e = runmod.segment_errors(seg)
         vt = e.get("vs_true", (float("nan"),) * 2)
         target = runmod.target_deg(float(np.min(seg.record["vt"])))
-        verdict = f"+-{target} " + ("met" if vt[1] <= target else "missed")
+        # no true alpha (a trace without it): no verdict, as on the WNC (run_commands)
+        verdict = ("-" if np.isnan(vt[1]) else
+                   f"+-{target} " + ("met" if vt[1] <= target else "missed"))
         sc = seg.dda["patch"].scales
+        rate = alpha_rate_dps(seg).max()
         t.add_row(seg.label, str(e["frames"]), f"{vt[0]:.3f} / {vt[1]:.3f}", verdict,
                   f"{e['vs_float'][0]:.3f} / {e['vs_float'][1]:.3f}",
-                  f"{alpha_rate_dps(seg).max():.1f} deg/s", f"{sc.q_fs:g} / {sc.dc:.4f}")
+                  "-" if np.isnan(rate) else f"{rate:.1f} deg/s", f"{sc.q_fs:g} / {sc.dc:.4f}")
     t.caption = (f"errors in degrees after the first {runmod.SETTLE_S} s; slew capability "
                  f"{predicted_slew_dps():.0f} deg/s (one 0.025 deg increment a cycle)")
     return t
@@ -269,10 +291,12 @@ def plot(segs, path):
     for j, seg in enumerate(segs):
         r, o = seg.record, seg.outputs
         t = r["t"]
-        axes[0][j].plot(t, np.degrees(r["alpha"]), "k", lw=1.2, label="true")
+        if "alpha" in r:                # a trace may have no true alpha
+            axes[0][j].plot(t, np.degrees(r["alpha"]), "k", lw=1.2, label="true")
+            axes[1][j].plot(t, np.degrees(o["ALPHA"] - r["alpha"]), "C0", lw=0.8,
+                            label="DDA - true")
         axes[0][j].plot(t, np.degrees(o["ALPHA"]), "C0", lw=0.9, label="DDA (Method III)")
         axes[0][j].set_title(seg.label, fontsize=9)
-        axes[1][j].plot(t, np.degrees(o["ALPHA"] - r["alpha"]), "C0", lw=0.8, label="DDA - true")
         axes[1][j].plot(t, np.degrees(o["ALPHA"] - seg.float_outputs["ALPHA"]), "C3", lw=0.8,
                         label="DDA - float model")
         target = runmod.target_deg(float(np.min(r["vt"])))

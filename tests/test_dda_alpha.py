@@ -144,3 +144,66 @@ def test_golden_and_verilator_agree_on_the_alpha_patch(fc3):
             for name in ("golden", "verilator")]
     assert runs[0].da == runs[1].da and runs[0].state == runs[1].state
     assert runs[0].da[150][0] != runs[0].da[0][0]            # alpha moved
+
+
+def test_run_machine_dda_input_trace(tmp_path, capsys):
+    """A trace written by `alpha69 fly` flies on the DDA like the built-in flight of the same
+    maneuver: FC-8 doublet, whose built-in flight meets the IV.4 target (+-0.2 deg; 0.144 deg
+    peak on the golden model); without its alpha column there is no verdict, as on the WNC."""
+    import csv
+    import json
+    from alpha69.cli import main
+    trace = tmp_path / "fc8.csv"
+    assert main(["fly", "--fc", "8", "--maneuver", "doublet", "--seconds", "1.5", "--seed", "1",
+                 "-o", str(trace)]) == 0
+    out, js = tmp_path / "run", tmp_path / "run.json"
+    assert main(["run", "--machine", "dda", "--engine", "golden", "--input", str(trace), "-o",
+                 str(out), "--json", str(js)]) == 0
+    assert "alpha on the DDA" in capsys.readouterr().out
+    rows = list(csv.DictReader(open(out / "frames.csv")))
+    assert len(rows) == 76 and rows[0]["segment"] == "fc8.csv"
+    err = [abs(float(r["alpha_deg"]) - float(r["alpha_true_deg"])) for r in rows[25:]]
+    assert max(err) < 0.2
+    flight = json.loads(js.read_text())["flights"][0]
+    assert flight["verdict"] == "met" and flight["peak_deg"] < 0.2
+    assert (out / "alpha.png").stat().st_size > 10000
+    # the same trace without true alpha
+    lines = trace.read_text().splitlines()
+    body = [ln for ln in lines if not ln.startswith("#")]
+    drop = body[0].split(",").index("alpha_deg")
+    cut = lambda ln: ",".join(v for k, v in enumerate(ln.split(",")) if k != drop)
+    bare = tmp_path / "bare.csv"
+    bare.write_text("\n".join([ln for ln in lines if ln.startswith("#")]
+                              + [cut(ln) for ln in body]) + "\n")
+    assert main(["run", "--machine", "dda", "--engine", "verilator", "--input", str(bare),
+                 "-o", str(tmp_path / "bare"), "--json", str(js)]) == 0
+    flight = json.loads(js.read_text())["flights"][0]
+    assert flight["verdict"] is None and flight["twin_peak_deg"] < 0.2
+    rows = list(csv.DictReader(open(tmp_path / "bare" / "frames.csv")))
+    assert rows[30]["alpha_true_deg"] == "" and abs(float(rows[30]["alpha_deg"]) - 7.45) < 1
+
+
+def test_run_machine_dda_input_bad_input_one_line(tmp_path, capsys):
+    from alpha69.cli import main
+    assert main(["run", "--machine", "dda", "--input", str(tmp_path / "none.csv"),
+                 "-o", str(tmp_path / "o")]) == 1
+    assert main(["run", "--machine", "dda", "--input", str(tmp_path / "none.csv"), "--fc",
+                 "3"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and "none.csv" in err[0] and "--fc would be ignored" in err[1]
+
+
+def test_run_jsbsim_machine_dda(tmp_path, capsys):
+    """`run --jsbsim MODEL --machine dda`: the JSBSim flight's trace with the extracted
+    aircraft's fit (run --input --aircraft) on the DDA; A-4 doublet at FC-3 (0.135 deg peak)."""
+    import json
+    pytest.importorskip("jsbsim", reason="the jsbsim extra: pip install 'alpha69[jsbsim]'")
+    from alpha69.cli import main
+    js = tmp_path / "run.json"
+    assert main(["run", "--jsbsim", "A4", "--machine", "dda", "--fc", "3", "--maneuver",
+                 "doublet", "--seconds", "3", "-o", str(tmp_path / "r"), "--json",
+                 str(js)]) == 0
+    assert "alpha on the DDA" in capsys.readouterr().out
+    (flight,) = json.loads(js.read_text())["flights"]
+    assert flight["frames"] == 151 and flight["verdict"] == "met"
+    assert flight["peak_deg"] < 0.2 and flight["twin_peak_deg"] < 0.2
