@@ -263,7 +263,7 @@ def faults(log):
     return rows
 
 
-def campaign(n, workers, work, log):
+def campaign(n, workers, work, log, tag=""):
     from .fault_inject import campaign_specs, fault_run, summarize
     from .sweep import run_sweep
     from alpha69.asm.patch import assemble_patch
@@ -277,7 +277,7 @@ def campaign(n, workers, work, log):
         specs = campaign_specs(machine, n, seed=7, seconds=5.0, reload_every_s=reload,
                                units=dda_units)
         tasks = [(f"{key}-{i}", s) for i, s in enumerate(specs)]
-        res = run_sweep(tasks, fault_run, work / f"campaign-{key}.jsonl", workers=workers)
+        res = run_sweep(tasks, fault_run, work / f"campaign-{key}-{tag}.jsonl", workers=workers)
         out[key] = {"summary": summarize(res.values()), "runs": list(res.values())}
     return out
 
@@ -323,7 +323,7 @@ def build_doc(seconds, drift_seconds, n_campaign, workers, work) -> str:
         step = cached("step", lambda: step_response(prog, f, wnc, dda, log))
         dr = cached("drift", lambda: drift(drift_seconds, prog, f, wnc, dda, log))
         flt = cached("faults", lambda: faults(log))
-        camp = cached("campaign", lambda: campaign(n_campaign, workers, work, log))
+        camp = cached("campaign", lambda: campaign(n_campaign, workers, work, log, tag))
         hw = hardware(prog, f)
     (work / "compare.json").write_text(json.dumps(
         {"accuracy": acc, "slew": slew, "step": step, "drift": dr,
