@@ -119,16 +119,7 @@ def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable
             with ProcessPoolExecutor(max_workers=workers) as pool:
                 futs = {pool.submit(fn, a): k for k, a in todo}
                 try:
-                    for fut in as_completed(futs):
-                        k = futs[fut]
-                        try:
-                            r = fut.result()
-                        except Exception as exc:
-                            raise SweepError(k, exc) from exc
-                        log.write(k, r)
-                        done[k] = r
-                        if progress:
-                            progress(k)
+                    _collect(as_completed(futs), futs, log, done, progress)
                 except BaseException:
                     for f in futs:
                         f.cancel()
@@ -136,6 +127,21 @@ def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable
     finally:
         log.close()
     return {k: done[k] for k, _ in items}
+
+
+def _collect(finished, futs, log, done, progress) -> None:
+    """Record each future as it finishes (local processes or Dask alike): written to the log at
+    once, so an interrupted sweep keeps it."""
+    for fut in finished:
+        k = futs[fut]
+        try:
+            r = fut.result()
+        except Exception as exc:
+            raise SweepError(k, exc) from exc
+        log.write(k, r)
+        done[k] = r
+        if progress:
+            progress(k)
 
 
 def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
@@ -153,16 +159,7 @@ def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
         # pure=False: every task runs, even two with equal arguments
         futs = {client.submit(fn, a, key=f"alpha69-{k}", pure=False): k for k, a in todo}
         try:
-            for fut in dask_completed(list(futs)):
-                k = futs[fut]
-                try:
-                    r = fut.result()
-                except Exception as exc:
-                    raise SweepError(k, exc) from exc
-                log.write(k, r)
-                done[k] = r
-                if progress:
-                    progress(k)
+            _collect(dask_completed(list(futs)), futs, log, done, progress)
         except BaseException:
             client.cancel(list(futs))
             raise
