@@ -190,8 +190,12 @@ class _Compiler:
             addr = {f: self.address(c, slots) for f, c in u.conns.items()}
             neg = {f: self.decls[u.name].inputs[f].negate for f in u.conns}
             src = {f: (addr[f], neg[f]) if f in addr else None for f in ("dx",) + _DY}
+            if "check" in u.conns and neg["check"]:
+                c = u.conns["check"]
+                raise self.err("check= takes a source without a sign (the check point is the "
+                               "source's initial value)", c.line, c.col - 1)
             prog.program[u.slot] = encode_program_word(src["dx"], [src[f] for f in _DY],
-                                                       u.trapezoidal)
+                                                       u.trapezoidal, addr.get("check"))
             prog.scale[u.slot], prog.y0[u.slot], prog.r0[u.slot] = u.q, u.y0, u.r0
             prog.unit_names[u.slot] = u.name
         for i in inputs:
@@ -257,10 +261,13 @@ class _Compiler:
 
     def connections(self, d: Decl, channel_of: dict[str, int], start: int) -> list[Conn]:
         out = []
-        for f in ("dx",) + _DY:
+        for f in ("dx",) + _DY + ("check",):
             s = d.inputs.get(f)
             if s is None:
                 continue
+            if s.name == "dt" and f == "check":
+                raise self.err("dt is never at a check point: check= names a unit or an input "
+                               "(3.3, D18)", s.line, s.col)
             if s.name == "dt":
                 src: str | int = "dt"
             elif s.name in channel_of:

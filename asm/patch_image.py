@@ -52,7 +52,8 @@ def _comment(prog: DDAProgram, name: str, i: int) -> str:
         ins = [f"{f}={'-' if d[f][1] else ''}{prog.name_of(d[f][0])}"
                for f in ("dx", "dy1", "dy2", "dy3") if d[f] is not None]
         rule = " trapezoidal" if d["trapezoidal"] else ""
-        return f"{i} {prog.name_of(i)}: {' '.join(ins) or 'no inputs'}{rule}"
+        check = f" check={prog.name_of(d['check'])}" if d["check"] is not None else ""
+        return f"{i} {prog.name_of(i)}: {' '.join(ins) or 'no inputs'}{rule}{check}"
     if name == "da":
         return f"da{i} -> {prog.name_of(prog.da_map[i])}" if prog.da_map[i] != DA_NONE else ""
     v = getattr(prog, name)[i]

@@ -41,7 +41,8 @@ def patch_listing(cp: CompiledPatch) -> str:
         out.append(f"unit {u.slot:2d}  {u.kind:<10} {u.name}{rule}    ; line {u.line}")
         word = decode_program_word(prog.program[u.slot])
         neg = {f: word[f] is not None and word[f][1] for f in ("dx", "dy1", "dy2", "dy3")}
-        for f, c in sorted(u.conns.items(), key=lambda fc: ("dx", "dy1", "dy2", "dy3")
+        neg["check"] = False
+        for f, c in sorted(u.conns.items(), key=lambda fc: ("dx", "dy1", "dy2", "dy3", "check")
                            .index(fc[0])):
             src = ("-" if neg[f] else "") + _source(c, prog)
             where = f" (slot {slot_of[c.src]})" if isinstance(c.src, str) and c.src in slot_of \
@@ -51,6 +52,8 @@ def patch_listing(cp: CompiledPatch) -> str:
                     + (", required" if c.required else "")
             else:
                 when = f"delayed one cycle: {c.reason}"
+            if f == "check":
+                when = "check point (D18): " + when
             out.append(f"    {f:<4} {src + where:<28} {when}")
         out.append(f"    q    {format_word(u.q)}")
         out.append(f"    y0   {format_word(u.y0)}")

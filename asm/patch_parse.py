@@ -5,12 +5,13 @@ A line is one statement (or a comment from ``;``)::
 
     .equ NAME, expr                       a named constant (the WNC expression evaluator)
     .rule rectangular|trapezoidal         default rule of the integrators declared after it
-    integrator NAME [@slot] key=value ... keys dx dy dy1 dy2 q y r rule
-    servo      NAME [@slot] key=value ... keys dx dy dy1 dy2 dy3 q y r
+    integrator NAME [@slot] key=value ... keys dx dy dy1 dy2 q y r rule check
+    servo      NAME [@slot] key=value ... keys dx dy dy1 dy2 dy3 q y r check
     input      NAME ad=CHANNEL [w=value]
     output     NAME da=CHANNEL show=UNIT   (or: output daN = UNIT)
 
-Sources are ``[+|-]name[!]`` (``!``: must be same-cycle), ``dy=`` takes a comma list. Values are
+Sources are ``[+|-]name[!]`` (``!``: must be same-cycle), ``dy=`` takes a comma list;
+``check=SOURCE`` names the unit's check-point source (3.3, D18). Values are
 fractions of full scale (``0.25``) or raw words after ``#`` (``#-12``). This module only parses;
 ``patch.py`` resolves names and values, ``patch_order.py`` chooses the slots.
 """
@@ -30,12 +31,12 @@ KINDS = ("integrator", "servo", "input", "output")
 RULES = ("rectangular", "trapezoidal")
 # The keys each kind of statement takes; "source" keys name units/inputs, "value" keys are words.
 KEYS = {
-    "integrator": ("dx", "dy", "dy1", "dy2", "q", "y", "r", "rule"),
-    "servo": ("dx", "dy", "dy1", "dy2", "dy3", "q", "y", "r"),
+    "integrator": ("dx", "dy", "dy1", "dy2", "q", "y", "r", "rule", "check"),
+    "servo": ("dx", "dy", "dy1", "dy2", "dy3", "q", "y", "r", "check"),
     "input": ("ad", "w"),
     "output": ("da", "show"),
 }
-_SOURCE_KEYS = ("dx", "dy", "dy1", "dy2", "dy3")
+_SOURCE_KEYS = ("dx", "dy", "dy1", "dy2", "dy3", "check")
 _WORD_KEYS = ("q", "y", "r", "w")
 _INT_KEYS = ("ad", "da")
 _NAME_KEYS = ("rule", "show")

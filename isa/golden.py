@@ -312,12 +312,14 @@ class Machine:
     def run(self, *, clocks: int | None = None, instructions: int | None = None,
             frames: int | None = None, io: IOSchedule | None = None,
             frame_hook: Callable[[int, "Machine"], None] | None = None,
-            trace: bool | Callable[[TraceRecord], None] = True) -> list[TraceRecord]:
+            trace: bool | Callable[[TraceRecord], None] = True,
+            word_hook: Callable[["Machine"], None] | None = None) -> list[TraceRecord]:
         """Run until ``clocks`` more clocks, ``instructions`` more retirements or ``frames`` more
         20 ms frames have passed (whichever comes first; at least one must be given).
 
         ``io`` writes A/D words at word boundaries; ``frame_hook(k, machine)`` is called at the
-        start of every frame k (clock 40,000 k, before its first fetch), after the interrupt.
+        start of every frame k (clock 40,000 k, before its first fetch), after the interrupt;
+        ``word_hook(machine)`` at every word boundary, after the A/D writes (fault injection).
         Returns the trace records (retirements and interrupts) unless ``trace`` is a callback.
         """
         if clocks is None and instructions is None and frames is None:
@@ -343,6 +345,8 @@ class Machine:
                 for _, addr, value in io.due(last_io, self.clock):
                     self.io_write(addr, value)
                 last_io = self.clock
+            if word_hook is not None:
+                word_hook(self)
             rec = self.step_word()
             if rec is not None:
                 retired += 1

@@ -239,6 +239,18 @@ FAULTS = [
      {"machine": "dda", "kind": "inc", "unit": "cz0_1", "reload_every_s": 1.0}),
     ("DDA: the same, check-point correction (when Mach is back at its reset value)",
      {"machine": "dda", "kind": "inc", "unit": "cz0_1", "check_points": True}),
+    ("DDA: one wrong increment out of the s''(alpha) unit (sd2) into the s'(alpha) pair",
+     {"machine": "dda", "kind": "inc", "unit": "sd2"}),
+    ("DDA: the same, check-point correction (when alpha is back at its reset value)",
+     {"machine": "dda", "kind": "inc", "unit": "sd2", "check_points": True}),
+    ("DDA: Y bit 17 of the s(alpha) product unit (pb) flipped",
+     {"machine": "dda", "kind": "y", "unit": "pb", "bit": 17}),
+    ("DDA: the same, check-point correction",
+     {"machine": "dda", "kind": "y", "unit": "pb", "bit": 17, "check_points": True}),
+    ("DDA: Y bit 17 of the s'(alpha)/2 unit (sd1a) flipped",
+     {"machine": "dda", "kind": "y", "unit": "sd1a", "bit": 17}),
+    ("DDA: the same, check-point correction",
+     {"machine": "dda", "kind": "y", "unit": "sd1a", "bit": 17, "check_points": True}),
     ("DDA: Y bit 13 of the alpha summer flipped",
      {"machine": "dda", "kind": "y", "unit": "alpha", "bit": 13}),
     ("DDA: the same, periodic reset-and-slew every 1 s",
@@ -250,6 +262,10 @@ FAULTS = [
     ("WNC: scratchpad VD (airspeed-rate filter) bit 12 flipped",
      {"machine": "wnc", "word": "VD", "bit": 12}),
     ("WNC: scratchpad WT (weight) bit 11 flipped", {"machine": "wnc", "word": "WT", "bit": 11}),
+    ("WNC: accumulator bit 14 flipped, 4 ms into the frame",
+     {"machine": "wnc", "word": "A", "bit": 14, "t_fault": 1.504}),
+    ("WNC: M-Q register bit 14 flipped, 4 ms into the frame",
+     {"machine": "wnc", "word": "MQ", "bit": 14, "t_fault": 1.504}),
 ]
 FAULT_FLIGHT = {"fc": 3, "maneuver": "doublet", "seconds": 5.0, "t_fault": 1.5}
 
@@ -271,11 +287,12 @@ def campaign(n, workers, work, log, tag=""):
     text = build_patch(None, ResetPoint(-1.0, 1200.0, 0.9, -0.066)).text
     dda_units = [u.name for u in assemble_patch(text, "alpha.dda").units]
     out = {}
-    for machine, reload in (("wnc", None), ("dda", None), ("dda", 1.0)):
-        key = machine + ("-reload" if reload else "")
+    for machine, reload, check in (("wnc", None, False), ("dda", None, False),
+                                   ("dda", 1.0, False), ("dda", None, True)):
+        key = machine + ("-reload" if reload else "") + ("-check" if check else "")
         log(f"campaign: {key}")
         specs = campaign_specs(machine, n, seed=7, seconds=5.0, reload_every_s=reload,
-                               units=dda_units)
+                               units=dda_units, check_points=check)
         tasks = [(f"{key}-{i}", s) for i, s in enumerate(specs)]
         res = run_sweep(tasks, fault_run, work / f"campaign-{key}-{tag}.jsonl", workers=workers)
         out[key] = {"summary": summarize(res.values()), "runs": list(res.values())}
@@ -289,7 +306,7 @@ def hardware(prog, f):
     c = ResetPoint(-1.0, 1200.0, 0.9, -0.066)
     cp = assemble_patch(build_patch(f, c).text, "alpha.dda")
     kinds = [u.kind for u in cp.units]
-    data_bits = UNITS * 2 * WORD_BITS + CHANNELS * WORD_BITS + INC_ADDRS * 2
+    data_bits = UNITS * 2 * WORD_BITS + CHANNELS * WORD_BITS + INC_ADDRS * 3   # code + flag
     rom_bits = UNITS * (PROG_BITS + 3 * WORD_BITS) + CHANNELS * WORD_BITS
     return {"dda_integrators": kinds.count("integrator"), "dda_servos": kinds.count("servo"),
             "dda_data_bits": data_bits, "dda_rom_bits": rom_bits,
@@ -365,6 +382,18 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
       f"reload every 1 s the error is gone "
       f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
+    cp_i = pick(unit="sd2", check_points=True)
+    cp_ok = bool(cp_i.get("y_restored_at_check_point"))
+    a(f"| check points: \"whenever the angle passes through zero, the sine can be set ... "
+      f"If any errors have been made, they are corrected\" (V.3.3) | a wrong increment held "
+      f"in the s(alpha) chain: "
+      + (f"every Y register exact again at the check point, "
+         f"{_fmt(cp_i.get('alpha_check_point_s'))} s after the fault"
+         if cp_ok else "not restored at the check point")
+      + "; without check points it is still there at the end | "
+      + ("confirmed for errors held in units that are functions of the checked input; an "
+         "error already summed into the implicit loop's servos is out of their reach"
+         if cp_ok else "refuted") + " |")
     wt = (f"{wnc_w['final_deg']:.3f} deg still there at the end (above 0.1 deg for "
           f"the last time {wnc_w['frames_to_recover']} frames after the fault)")
     a(f"| WNC: \"any error ... will be corrected the next cycle\" | ALPHA bit flipped: back "
@@ -462,11 +491,18 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a(HEADINGS[5])
     a("")
     a(f"FC-3 doublet, {FAULT_FLIGHT['seconds']:.0f} s, one fault at t = "
-      f"{FAULT_FLIGHT['t_fault']} s, golden models; the departure of alpha from the same "
-      "machine's fault-free alpha (deg). 'wrong': time more than 0.1 deg away.")
+      f"{FAULT_FLIGHT['t_fault']} s (the WNC's register faults 4 ms later, inside the frame's "
+      "computation), the DDA on its Verilator RTL (the upset inputs: the bit written back at "
+      "the fault's clock inverted, or the unit's increment replaced), the WNC on its golden "
+      "model (a scratchpad word at the frame's start, a register at the first word boundary "
+      "at or after the clock); the departure of alpha from the same machine's fault-free "
+      "alpha (deg). 'wrong': time more than 0.1 deg away. 'state': whether every DDA Y "
+      "register is the fault-free run's again at the end (with check points: already two "
+      "cycles after alpha next passes its reset value, the check point of the s(alpha) "
+      "chain).")
     a("")
-    a("| fault | peak | wrong (s) | at the end | recovered |")
-    a("|---|---|---|---|---|")
+    a("| fault | peak | wrong (s) | at the end | recovered | DDA state |")
+    a("|---|---|---|---|---|---|")
     for label, r in flt:
         # recovered: back below 0.1 deg and, at the end, below half of it
         ok = r["recovered"] and r["final_deg"] < THRESHOLD / 2
@@ -476,12 +512,21 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
         if "frames_to_recover" in r:
             rec += f" ({r['frames_to_recover']} frames)"
         a(f"| {label} | {r['peak_deg']:.3f} | {r['wrong_s']:.2f} | {r['final_deg']:.3f} | "
-          f"{rec} |")
+          f"{rec} | {_state(r)} |")
     a("")
-    a("The check-point correction acts only when its input comes back to the check point: "
-      "in this flight the Mach number never returns to its reset value after the fault, so "
-      "the c0(M) chain keeps its error (a check point at a value the input crosses often, "
-      "such as zero for an angle, is what 3.3 has in mind).")
+    cp_inc = pick(unit="sd2", check_points=True)
+    a("The check-point correction (3.3, D18) acts when its input comes back to the check "
+      "point. In this flight the Mach number never returns to its reset value after the "
+      "fault, so the c0(M) chain keeps its error; alpha passes its reset value "
+      f"{_fmt(cp_inc.get('alpha_check_point_s'))} s after the fault, and there the s(alpha) "
+      "chain and pb are set to their exact values: a wrong increment held in their Y "
+      "registers (sd2 into sd1a and sd1b) or a flipped Y bit is gone "
+      + ("within that period (the state two cycles after the check point is the fault-free "
+         "run's)" if cp_inc.get("y_restored_at_check_point") else "by the end, not at the "
+         "check point") + ". What such an error already sent into the alpha loop's sums "
+      "(the follower servos and the alpha servo's register hold no exact value to check) "
+      "stays there, as any increment does that reaches them: the sd1a flip leaves a few "
+      "hundredths of a degree either way.")
     a("")
     a("Why: a DDA unit outside a closed loop (the c0(M) polynomial chain, the alpha summer) "
       "integrates a wrong increment for ever; a unit inside the implicit alpha loop or a "
@@ -493,14 +538,16 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
     a("")
     a(HEADINGS[6])
     a("")
-    a(f"{n} random single-bit upsets per machine (a Y or R bit of a random unit of alpha.dda; "
-      "a bit of a random state or input word of alpha.s), at random times of an FC-3 doublet, "
-      "golden models, one run each (sim/fault_inject.py, through sim/sweep.py; results in "
+    a(f"{n} random single-bit upsets per machine (a Y or R bit of a random unit of alpha.dda, "
+      "at a random clock, on the Verilator RTL; a bit of a random state or input word, the "
+      "accumulator or the M-Q register of alpha.s on the golden model), at random times of an "
+      "FC-3 doublet, one run each (sim/fault_inject.py, through sim/sweep.py; results in "
       "build/compare/campaign-*.jsonl, written as they come).")
     a("")
     a("| machine | runs | went wrong (> 0.1 deg) | recovered | mean / max time wrong (s) |")
     a("|---|---|---|---|---|")
-    for key, lab in (("wnc", "WNC"), ("dda", "DDA"), ("dda-reload", "DDA, reset every 1 s")):
+    for key, lab in (("wnc", "WNC"), ("dda", "DDA"), ("dda-reload", "DDA, reset every 1 s"),
+                     ("dda-check", "DDA, check points")):
         s = camp[key]["summary"]
         a(f"| {lab} | {s['runs']} | {s['went_wrong']} ({s['went_wrong_pct']:.0f} %) | "
           f"{s['recovered']} of {s['went_wrong']} | {s['mean_wrong_s']:.2f} / "
@@ -526,6 +573,17 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       f"{drift_s:.0f} s, campaign {n} per machine); {wall / 60:.1f} minutes of wall time. "
       "The raw figures are in build/compare/compare.json.")
     return "\n".join(L) + "\n"
+
+
+def _state(r):
+    if r.get("machine") != "dda":
+        return "-"
+    if r.get("y_restored"):
+        if r.get("check_points") and r.get("y_restored_at_check_point"):
+            return (f"restored at the check point, "
+                    f"{_fmt(r.get('alpha_check_point_s'))} s after the fault")
+        return "restored"
+    return "differs: " + ", ".join(r.get("units_differing", []))
 
 
 def _fmt(v):

@@ -21,25 +21,7 @@ from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, CYCLE_SECONDS
 from . import run as runmod
 
 __all__ = ["fly_raw", "reset_point", "ad_events", "run_dda_segment", "float_alpha",
-           "RECORD_CHANNELS", "check_points"]
-
-# the check points of alpha.dda (3.3): a unit whose exact value is known whenever an input (or
-# alpha) is back at its reset value: source -> units set to their initial conditions there
-CHECK_POINTS = {("w", "mach"): ("cz0_", "cz1_", "cze_", "pa1", "pa2", "pc"),
-                ("w", "de"): ("pd",), ("w", "qbar"): ("den",),
-                ("y", "alpha"): ("sd2", "sd1a", "sd1b", "pb")}
-
-
-def check_points(patch, cp):
-    """``[(source, index, slots)]`` of alpha.dda for FaultyGolden's check-point correction."""
-    slots = {u.name: u.slot for u in cp.units}
-    out = []
-    for (src, name), units in CHECK_POINTS.items():
-        idx = patch.channels[name][0] if src == "w" else slots[name]
-        sel = [s for n, s in slots.items() if any(n == u or (u.endswith("_") and
-                                                            n.startswith(u)) for u in units)]
-        out.append((src, idx, sel))
-    return out
+           "RECORD_CHANNELS", "fault_clock"]
 
 # patch input -> (flight record channel, factor to the patch's unit)
 RECORD_CHANNELS = {"az": ("az", 1 / 32.174), "qbar": ("qbar", 1.0), "mach": ("mach", 1.0),
@@ -108,26 +90,42 @@ def float_alpha(f, rec_frames) -> np.ndarray:
     return out
 
 
+def fault_clock(kind: str, slot: int, cycle: int, bit: int) -> int:
+    """The clock of a fault: unit ``slot``'s word of ``cycle`` (0 = the power-up load cycle),
+    Y/R bit ``bit`` as it is written back; an increment at the word's last clock."""
+    return cycle * CYCLE_CLOCKS + slot * BIT_TIMES + (BIT_TIMES - 1 if kind == "inc" else bit)
+
+
 def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
-                    patch_options=None, check=False):
+                    patch_options=None, check=False, faults=(), max_cycles=None):
     """Run the alpha patch over ``raw`` (the flight at the model's rate) on ``engine``; fill
-    ``seg.outputs`` (alpha per 20 ms frame end, rad) like sim.run.run_segment."""
+    ``seg.outputs`` (alpha per 20 ms frame end, rad) like sim.run.run_segment. ``check``: the
+    patch with its check points (D18); ``faults``: ``(kind, unit name, cycle, bit)`` upsets
+    (kind y, r or inc); ``max_cycles``: stop there (the outputs after it repeat the last)."""
     from alpha69.asm.patch import assemble_patch
     from alpha69.firmware.alpha_dda import ALPHA_FS, build_patch
-    patch = build_patch(f, reset_point(raw), **(patch_options or {}))
+    patch = build_patch(f, reset_point(raw), check_points=check, **(patch_options or {}))
     cp = assemble_patch(patch.text, "alpha.dda")
     n = len(seg.record)
     frame_cycles = runmod.FRAME_S / CYCLE_SECONDS
     cycles = int(math.ceil(n * frame_cycles)) + 2
+    if max_cycles is not None:
+        cycles = min(cycles, int(max_cycles))
     ad = ad_events(patch, raw, cycles)
     reload = ()
     if reload_every_s:
         step = max(1, int(round(reload_every_s / CYCLE_SECONDS)))
         reload = set(range(step, cycles + 1, step))
-    if check:
-        from .run_dda_commands import FaultyGolden
-        engine = FaultyGolden(getattr(engine, "faults", ()), check_points(patch, cp))
-    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False)
+    slots = {u.name: u.slot for u in cp.units}
+    upsets = []
+    for kind, unit, cycle, bit in faults:
+        if unit not in slots:
+            from alpha69.errors import UserError
+            raise UserError(f"--inject: no unit {unit!r} in alpha.dda (units: "
+                            f"{', '.join(slots)})")
+        upsets.append((fault_clock(kind, slots[unit], cycle, bit), kind))
+    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False,
+                     **({"upsets": upsets} if upsets else {}))
     da = np.asarray([d[0] for d in res.da], dtype=float) * (ALPHA_FS / (1 << 19))
     # sample k (time k x 20 ms) is cycle k x 20 ms / 192 us + 1 (cycle 0 is the load cycle):
     # alpha at the same instant as the truth it is compared with
@@ -139,5 +137,7 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
     seg.limits = {}
     seg.dda = {"patch": patch, "compiled": cp, "da": da, "cycles": cycles,
                "reload": sorted(reload), "alarm": bool(res.state.get("alarm")),
-               "corrections": getattr(engine, "corrections", 0)}
+               "upsets": upsets, "final_y": dict(zip(slots, (res.state["y"][v]
+                                                             for v in slots.values()))),
+               "alpha_y0": cp.program.y0[slots["alpha"]]}
     return seg

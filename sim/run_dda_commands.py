@@ -26,24 +26,41 @@ def add_options(p) -> None:
                    help="DDA: the periodic reset-and-slew correction (3.3): a reload cycle "
                         "every SECONDS (default: none)")
     p.add_argument("--check-points", action="store_true",
-                   help="DDA: the check-point correction (3.3): units set to their initial "
-                        "conditions whenever their input passes its reset value (golden "
-                        "engine; a proposed RTL addition)")
+                   help="DDA: the check-point correction (3.3, D18): a unit's Y is set to its "
+                        "initial value whenever its input passes its reset value")
     p.add_argument("--inject", metavar="KIND:WHERE:WHEN[:BIT]",
-                   help="a fault (golden engine). DDA: inc:UNIT:CYCLE (a wrong increment out "
-                        "of UNIT), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (a flipped Y/R bit), "
-                        "UNIT a unit name of alpha.dda; WNC: word:NAME:FRAME:BIT (a flipped "
-                        "bit of scratchpad word NAME of alpha.s at the start of FRAME)")
+                   help="a fault. DDA (any engine): inc:UNIT:CYCLE (a wrong increment out of "
+                        "UNIT at the end of its word), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (the "
+                        "Y/R bit written back at clock 960 CYCLE + 20 slot + BIT flipped), UNIT "
+                        "a unit name of alpha.dda; WNC (golden engine): word:NAME:FRAME:BIT (a "
+                        "bit of scratchpad word NAME of alpha.s at the start of FRAME) or "
+                        "reg:A|MQ|X:CLOCK:BIT (a register bit at the first instruction "
+                        "boundary at or after CLOCK)")
 
 
 def wnc_fault_engine(text, prog, engine_name):
-    """The WNC golden model with the ``--inject word:NAME:FRAME:BIT`` fault."""
-    from .fault_inject import _FaultyWNC
+    """The WNC golden model with the ``--inject word:NAME:FRAME:BIT`` or
+    ``reg:A|MQ:CLOCK:BIT`` fault."""
+    from .fault_inject import WNC_REGISTERS, _FaultyWNC
     parts = text.split(":")
-    if len(parts) != 4 or parts[0] != "word":
-        raise UserError(f"--inject {text!r}: on the WNC expected word:NAME:FRAME:BIT")
+    if len(parts) != 4 or parts[0] not in ("word", "reg"):
+        raise UserError(f"--inject {text!r}: on the WNC expected word:NAME:FRAME:BIT or "
+                        "reg:A|MQ:CLOCK:BIT")
     if engine_name != "golden":
-        raise UserError("--inject needs --engine golden")
+        raise UserError("--inject on the WNC needs --engine golden")
+    if parts[0] == "reg":
+        reg = parts[1].upper()
+        if reg not in WNC_REGISTERS:
+            raise UserError(f"--inject {text!r}: register {parts[1]!r} is not one of "
+                            f"{', '.join(WNC_REGISTERS)} (the index register is scratchpad "
+                            "word INDEX: word:INDEX:FRAME:BIT)")
+        try:
+            clock, bit = int(parts[2]), int(parts[3])
+        except ValueError:
+            raise UserError(f"--inject {text!r}: CLOCK and BIT are integers") from None
+        if not (0 <= bit < 16 and clock >= 0):
+            raise UserError(f"--inject {text!r}: BIT 0..15, CLOCK >= 0")
+        return _FaultyWNC(None, bit, None, WNC_REGISTERS[reg], clock)
     sym = prog.image.symbols
     name = parts[1]
     if name in prog.inputs:
@@ -77,76 +94,7 @@ def parse_inject(text):
     return parts[0], parts[1], cycle, bit
 
 
-class FaultyGolden:
-    """The golden DDA with faults applied at cycle starts (a wrong increment written into the
-    increment memory, or a Y/R bit flipped), for the fault experiments (3.3), and optionally
-    the check-point correction (3.3, first method) as proposed for the RTL: ``check_points``
-    is ``[(source, index, slots)]``, source "w" (channel ``index``'s whole word) or "y" (unit
-    ``index``'s Y); whenever the source reaches its initial value again (it moves one step a
-    cycle, so it passes through it), every unit in ``slots`` is set to its initial Y and R,
-    which are exact there."""
-    name = "golden"
-
-    def __init__(self, faults=(), check_points=()):
-        self.faults = list(faults)          # [(kind, slot, cycle, bit)]
-        self.check_points = list(check_points)
-        self.corrections = 0
-
-    def run(self, program, *, cycles, ad=(), reload=(), records=False, **_):
-        from alpha69.isa.dda.golden import DDA
-        from alpha69.isa.dda.tables import wrap
-        from .engines.dda_common import DDARunResult, schedule
-        dda = DDA(program)
-        sched = schedule(ad)
-        da = []
-        last = {}
-
-        def on(d):
-            da.append(list(d.da))
-            for src, idx, slots in self.check_points:
-                now = d.w[idx] if src == "w" else d.y[idx]
-                ref = program.w0[idx] if src == "w" else program.y0[idx]
-                if now == ref and last.get((src, idx), ref) != ref:
-                    for s in slots:
-                        d.y[s], d.r[s] = program.y0[s], program.r0[s]
-                    self.corrections += 1
-                last[(src, idx)] = now
-        done = 0
-        for kind, slot, cyc, bit in sorted(self.faults, key=lambda x: x[2]):
-            dda.run(cyc - done, ad=sched, reload=reload, records=False, on_cycle=on)
-            done = cyc
-            if kind == "inc":
-                _wrong_increment_cycle(dda, sched, slot, on)
-                done += 1
-            elif kind == "y":
-                dda.y[slot] = wrap(dda.y[slot] ^ (1 << bit))
-            else:
-                dda.r[slot] = wrap(dda.r[slot] ^ (1 << bit))
-        dda.run(cycles + 1 - done, ad=sched, reload=reload, records=False, on_cycle=on)
-        return DDARunResult([], dda.state(), da, 0.0, "golden+faults")
-
-
-def _wrong_increment_cycle(dda, sched, slot, on_cycle):
-    """One computing cycle of the golden model (as ``DDA.run``) in which unit ``slot``'s
-    output increment, just written at the end of its word time, is replaced: +1 where it sent 0
-    or -1, 0 where it sent +1 (a one-count error every later reader sees)."""
-    from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, UNITS
-    k = dda.cycle
-    for u in range(UNITS):
-        now = k * CYCLE_CLOCKS + u * BIT_TIMES
-        for _, ch, v in sched.due(dda._last_io, now):
-            dda.ad[ch] = v
-        dda._last_io = now
-        dda._word(k, u)
-        if u == slot:
-            dda.inc[u] = 1 if dda.inc[u] <= 0 else 0
-    dda.cycle += 1
-    on_cycle(dda)
-
-
-def _engine(name, faults=None, check_points=None):
-    if faults or check_points:
-        return FaultyGolden(faults or (), check_points or ())
+def _engine(name):
     from alpha69.sim.engines import get_engine
     return get_engine(name, machine="dda")
 
@@ -169,8 +117,6 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     if args.reload_every is not None and not 0.001 <= args.reload_every <= 3600:
         raise UserError(f"--reload-every {args.reload_every:g}: give 0.001 to 3600 seconds")
     inject = parse_inject(args.inject) if args.inject else None
-    if (inject or args.check_points) and args.engine != "golden":
-        raise UserError("--inject and --check-points on the DDA need --engine golden")
     folder = check_folder(args.output or _default_output(args).replace("build/run",
                                                                        "build/run-dda", 1))
     outputs = OutputSet()
@@ -196,18 +142,9 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
             bar.advance()
             seg = runmod.Segment(fc, name, rec, {})
             bar.describe(f"DDA ({args.engine}): {seg.label}, {len(rec)} frames")
-            faults = None
-            if inject:
-                from alpha69.asm.patch import assemble_patch
-                from alpha69.firmware.alpha_dda import build_patch
-                cp = assemble_patch(build_patch(f, run_dda.reset_point(raw)).text, "alpha.dda")
-                slots = {u.name: u.slot for u in cp.units}
-                if inject[1] not in slots:
-                    raise UserError(f"--inject: no unit {inject[1]!r} in alpha.dda (units: "
-                                    f"{', '.join(slots)})")
-                faults = [(inject[0], slots[inject[1]], inject[2], inject[3])]
-            run_dda.run_dda_segment(seg, raw, _engine(args.engine, faults), f,
-                                    reload_every_s=args.reload_every, check=args.check_points)
+            run_dda.run_dda_segment(seg, raw, _engine(args.engine), f,
+                                    reload_every_s=args.reload_every, check=args.check_points,
+                                    faults=[inject] if inject else ())
             bar.advance()
             segs.append(seg)
         with outputs:

@@ -40,7 +40,9 @@ def programs(draw, max_units: int = UNITS) -> DDAProgram:
         dx = draw(_input())
         dy = [draw(_input()) for _ in range(n_dy)]
         trap = (not is_servo(u)) and draw(st.booleans())
-        p.program[u] = encode_program_word(dx, dy, trap)
+        # a check-point source (D18) on some units: any address, itself and dt included
+        check = draw(st.one_of(st.none(), st.integers(0, INC_ADDRS - 1)))
+        p.program[u] = encode_program_word(dx, dy, trap, check)
         p.scale[u] = draw(scales)
         p.y0[u] = draw(words)
         p.r0[u] = 0 if is_servo(u) else draw(words)

@@ -12,7 +12,7 @@ from alpha69.firmware import alpha_dda
 from alpha69.isa.dda.golden import DDA, ADSchedule
 from alpha69.isa.dda.tables import CYCLE_CLOCKS, INTEGRATORS, SERVOS
 from alpha69.sim import run_dda
-from alpha69.sim.run_dda_commands import FaultyGolden, slew_test, predicted_slew_dps
+from alpha69.sim.run_dda_commands import slew_test, predicted_slew_dps
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -83,9 +83,12 @@ def test_slew_rate_is_what_the_clock_predicts():
     assert abs(predicted_slew_dps() - 130.2) < 0.1
 
 
-def _alpha_after(cp, patch, faults, reload=()):
-    eng = FaultyGolden(faults)
-    res = eng.run(cp.program, cycles=900, ad=_words(patch), reload=reload)
+def _alpha_after(cp, patch, faults, reload=(), ad=None, engine="golden"):
+    from alpha69.sim.engines import get_engine
+    upsets = [(run_dda.fault_clock(kind, slot, cycle, bit), kind)
+              for kind, slot, cycle, bit in faults]
+    res = get_engine(engine, machine="dda").run(cp.program, cycles=900, ad=ad or _words(patch),
+                                                reload=reload, upsets=upsets, records=False)
     return _alpha_deg(res.da[-1][0])
 
 
@@ -97,6 +100,71 @@ def test_a_wrong_increment_stays_until_the_reset_and_slew(fc3):
     assert abs(faulty - clean) > 0.02                         # it went in and remained in
     reloaded = _alpha_after(cp, patch, [("inc", slot, 100, 0)], reload={400})
     assert abs(reloaded - clean) < 1e-9                       # the reload cycle removed it
+
+
+@pytest.fixture(scope="module")
+def fc3_checked(fit):
+    reset = alpha_dda.ResetPoint(-1.0, 1200.0, 0.9, -0.066)
+    patch = alpha_dda.build_patch(fit, reset, check_points=True)
+    return patch, assemble_patch(patch.text, "alpha.dda")
+
+
+def _pull_and_release(patch):
+    """Az to -2.5 g at cycle 20, to -0.5 g at cycle 300 and back to the reset point's -1 g at
+    cycle 500: alpha leaves its reset value and passes it on the way down."""
+    ch = patch.channels["az"][0]
+    return _words(patch) + [(CYCLE_CLOCKS * 20, ch, patch.scales.word("az_g", -2.5)),
+                            (CYCLE_CLOCKS * 300, ch, patch.scales.word("az_g", -0.5)),
+                            (CYCLE_CLOCKS * 500, ch, patch.scales.word("az_g", -1.0))]
+
+
+def _final_state(cp, faults, ad):
+    from alpha69.sim.engines import get_engine
+    upsets = [(run_dda.fault_clock(kind, slot, cycle, bit), kind)
+              for kind, slot, cycle, bit in faults]
+    return get_engine("golden", machine="dda").run(cp.program, cycles=900, ad=ad, upsets=upsets,
+                                                   records=False).state
+
+
+@pytest.mark.parametrize("kind,unit,bit", [("inc", "sd2", 0), ("y", "sd1a", 14),
+                                           ("y", "sd2", 16), ("y", "pb", 16), ("inc", "cz1_2", 0)])
+def test_check_points_remove_an_error_when_its_input_passes_its_reset_value(fc3_checked, fc3,
+                                                                            kind, unit, bit):
+    """Errors held in the Y of a unit that is a function of alpha (or of Mach) are gone once
+    alpha (Mach) passes its reset value: every Y register and D/A word is the fault-free run's
+    again (a remainder may keep a difference below one output increment)."""
+    ad = _pull_and_release(fc3[0])
+    for (patch, cp), corrected in ((fc3, False), (fc3_checked, True)):
+        slot = {u.name: u.slot for u in cp.units}[unit]
+        clean = _final_state(cp, [], ad)
+        faulty = _final_state(cp, [(kind, slot, 150, bit)], ad)
+        same = faulty["y"] == clean["y"] and faulty["da"] == clean["da"]
+        assert same == corrected, (corrected, unit)
+
+
+def test_check_points_do_not_reach_an_error_summed_into_the_alpha_loop(fc3_checked):
+    """A wrong increment out of the c0(M) chain is summed by the followers into the alpha
+    servo's register: no unit's Y holds it, so no check point removes it (it stays, 3.3)."""
+    patch, cp = fc3_checked
+    ad = _pull_and_release(patch)
+    slot = {u.name: u.slot for u in cp.units}["cz0_1"]
+    assert abs(_alpha_after(cp, patch, [("inc", slot, 150, 0)], ad=ad)
+               - _alpha_after(cp, patch, [], ad=ad)) > 0.1
+
+
+def test_check_points_change_nothing_in_a_fault_free_run(fc3_checked, fc3):
+    from alpha69.sim.engines import get_engine
+    ad = _pull_and_release(fc3[0])
+    eng = get_engine("golden", machine="dda")
+    runs = []
+    for _, cp in (fc3, fc3_checked):       # the check sources may move units to other slots
+        name = {u.slot: u.name for u in cp.units}
+        res = eng.run(cp.program, cycles=900, ad=ad)
+        runs.append({(r.cycle, name[r.unit]): (r.y, r.r, r.dz) for r in res.records
+                     if r.unit in name})
+        checked = sum(r.checked for r in res.records)
+    assert checked > 0
+    assert runs[0] == runs[1]
 
 
 def test_the_implicit_loop_corrects_its_own_servo(fc3):
@@ -207,3 +275,18 @@ def test_run_jsbsim_machine_dda(tmp_path, capsys):
     (flight,) = json.loads(js.read_text())["flights"]
     assert flight["frames"] == 151 and flight["verdict"] == "met"
     assert flight["peak_deg"] < 0.2 and flight["twin_peak_deg"] < 0.2
+
+
+def test_golden_and_verilator_agree_with_check_points_and_upsets(fc3_checked):
+    """The check points and the upset inputs are RTL: the same run on both engines."""
+    from alpha69.sim.engines import get_engine
+    patch, cp = fc3_checked
+    slots = {u.name: u.slot for u in cp.units}
+    upsets = [(run_dda.fault_clock("y", slots["sd1a"], 150, 14), "y"),
+              (run_dda.fault_clock("inc", slots["cz0_1"], 160, 0), "inc"),
+              (run_dda.fault_clock("r", slots["pa1"], 170, 19), "r")]
+    runs = [get_engine(name, machine="dda").run(cp.program, cycles=700,
+                                                ad=_pull_and_release(patch), upsets=upsets)
+            for name in ("golden", "verilator")]
+    assert runs[0].records == runs[1].records and runs[0].state == runs[1].state
+    assert sum(r.checked for r in runs[1].records) > 0

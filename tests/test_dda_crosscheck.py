@@ -4,10 +4,11 @@ unit, every cycle, load cycles included), final states and D/A words (report Sec
 
 Programs are hypothesis data (so failures shrink): random wiring of the 32 integrators and 16
 servos (``dda_strategies.programs``), random negations and trapezoidal flags, scale constants
-and initial values with the extremes weighted in, D/A maps; now and then raw 33-bit program words
-(fields the unit does not use must not matter). A/D schedules are ramps, steps and random values
+and initial values with the extremes weighted in, D/A maps, check-point sources (D18); now and
+then raw 40-bit program words (fields the unit does not use must not matter). A/D schedules are ramps, steps and random values
 (``dda_strategies.ad_schedules``) plus random walks and words written at any clock, including the
-power-up cycle and several at one word boundary; some runs have reload cycles. Most examples run
+power-up cycle and several at one word boundary; some runs have reload cycles, some upsets (a
+flipped Y or R bit at any clock, a wrong increment at a word's end). Most examples run
 on Verilator (one build per session), a few short ones on Amaranth's simulator;
 ``test_fault_is_caught`` proves the property has teeth. A failure shows the program as patch text
 (``asm.patch_format.format_patch``), the schedule and the first differing record.
@@ -61,7 +62,13 @@ def cases(draw, max_cycles: int = 30):
     ad += draw(st.lists(st.tuples(st.integers(0, (cycles + 1) * CYCLE_CLOCKS),
                                   st.integers(0, CHANNELS - 1), words), max_size=4))
     reload = draw(st.sets(st.integers(1, cycles), max_size=2)) if draw(st.booleans()) else set()
-    return {"program": program, "cycles": cycles, "ad": ad, "reload": reload}
+    # upsets (the fault experiments): Y/R bits at any clock, increments at a word's last clock
+    upsets = draw(st.lists(st.one_of(
+        st.tuples(st.integers(0, (cycles + 1) * CYCLE_CLOCKS - 1), st.sampled_from(["y", "r"])),
+        st.tuples(st.integers(0, (cycles + 1) * UNITS - 1).map(lambda w: 20 * w + 19),
+                  st.just("inc"))), max_size=4)) if draw(st.integers(0, 2)) == 0 else []
+    return {"program": program, "cycles": cycles, "ad": ad, "reload": reload,
+            "upsets": upsets}
 
 
 def listing(program: DDAProgram) -> str:
@@ -80,7 +87,8 @@ def listing(program: DDAProgram) -> str:
 
 
 def agree(engine, case):
-    args = dict(cycles=case["cycles"], ad=case["ad"], reload=case["reload"])
+    args = dict(cycles=case["cycles"], ad=case["ad"], reload=case["reload"],
+                upsets=case.get("upsets", ()))
     want = get_engine("golden", machine="dda").run(case["program"], **args)
     got = engine.run(case["program"], **args)
     assert len(want.records) == UNITS * (case["cycles"] + 1)
@@ -88,7 +96,7 @@ def agree(engine, case):
     if diff is not None:
         raise AssertionError(f"{diff}\nprogram:\n{listing(case['program'])}\n"
                              f"cycles: {case['cycles']}, reload: {sorted(case['reload'])}\n"
-                             f"ad: {case['ad']}")
+                             f"ad: {case['ad']}\nupsets: {case.get('upsets')}")
 
 
 def _pinned() -> list[dict]:

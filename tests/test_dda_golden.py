@@ -69,7 +69,9 @@ def test_increment_and_program_word_encodings_round_trip():
     w = encode_program_word((DT_ADDR, False), [(3, True), None, (50, False)], True)
     d = decode_program_word(w)
     assert d == {"dx": (DT_ADDR, False), "dy1": (3, True), "dy2": None, "dy3": (50, False),
-                 "trapezoidal": True}
+                 "trapezoidal": True, "check": None}
+    assert decode_program_word(encode_program_word(None, [], False, check=50))["check"] == 50
+    assert decode_program_word(encode_program_word(None, [], False, check=0))["check"] == 0
     assert w < 1 << 33
 
 
@@ -156,14 +158,16 @@ def test_vectorised_model_equals_the_scalar_one(prog, data):
     scalars = [DDA(p) for p in progs]
     seen = []
     vec.run(cycles + 1, ad=ad, reload=reload, on_cycle=lambda v: seen.append(
-        (v.y.copy(), v.r.copy(), v.w.copy(), v.inc.copy(), v.da.copy(), v.alarm.copy())))
+        (v.y.copy(), v.r.copy(), v.w.copy(), v.inc.copy(), v.da.copy(), v.alarm.copy(),
+         v.cp.copy())))
     for i, (d, ev) in enumerate(zip(scalars, events)):
         states = []
         d.run(cycles + 1, ad=ADSchedule(ev), reload=reload, records=False,
               on_cycle=lambda m: states.append(m.state()))
         for k, s in enumerate(states):
-            y, r, w, inc, da, alarm = (a[i] for a in seen[k])
+            y, r, w, inc, da, alarm, cp = (a[i] for a in seen[k])
             assert s["y"] == y.tolist() and s["r"] == r.tolist(), f"machine {i}, cycle {k}"
+            assert s["cp"] == cp.tolist(), f"machine {i}, cycle {k}"
             assert s["w"] == w.tolist() and s["inc"] == inc.tolist(), f"machine {i}, cycle {k}"
             assert s["da"] == da.tolist() and s["alarm"] == bool(alarm)
 
@@ -186,3 +190,65 @@ def test_vector_and_scalar_agree_on_the_circle(trap):
     d.run(400, records=False)
     v.run(400)
     assert v.y[0, :2].tolist() == d.y[:2] == v.y[1, :2].tolist()
+
+
+# --- the check-point correction (3.3, first method; D18) -------------------------------------
+
+def _check_point_program(check: bool) -> DDAProgram:
+    """Channel 0 (an angle, say) drives integrator 0 (Y = its "sine": dx = the channel, a
+    constant Y, so it sends Y/2^20 increments per count) and integrator 1 sums the channel
+    (Y = the angle's count times q): both exact functions of the channel, so both may take the
+    channel's return to its initial word as their check point."""
+    from alpha69.isa.dda.tables import CHANNEL_BASE
+    p = DDAProgram()
+    ch = CHANNEL_BASE
+    p.program[0] = encode_program_word((ch, False), [], True, ch if check else None)
+    p.program[1] = encode_program_word(None, [(ch, False)], True, ch if check else None)
+    p.scale[1] = 1000
+    p.y0[0], p.r0[0] = 300_000, 12_345
+    p.y0[1], p.r0[1] = -7, 3
+    p.w0[0] = 40
+    return p
+
+
+def _excursion(top=60, back=40, hold=20):
+    """The channel's A/D word: up from 40 to ``top``, back to ``back``, held."""
+    out = [(0, 0, 40)]
+    clock = 2 * CYCLE_CLOCKS
+    out.append((clock, 0, top))
+    clock += (top - 40 + 5) * CYCLE_CLOCKS
+    out.append((clock, 0, back))
+    return out, (top - 40) * 2 + 5 + hold + 4
+
+
+def test_channel_check_flag_rises_when_its_increments_return_to_w0():
+    p = _check_point_program(False)
+    ad, n = _excursion()
+    recs = [r for r in DDA(p).run(n, ad=ADSchedule(ad)) if r.unit == 0 and not r.load]
+    for r in recs:      # the flag is W' + the increment just sent == w0, checked independently
+        assert r.ch_cp == (r.w + r.ch_dz == 40)
+    assert [r.ch_cp for r in recs].count(True) >= 2        # at the start and on the way back
+
+
+def test_check_points_change_nothing_when_there_is_no_error():
+    """3.3: "If any errors have been made, they are corrected; if not, no change is made"."""
+    ad, n = _excursion()
+    plain, checked = DDA(_check_point_program(False)), DDA(_check_point_program(True))
+    a = plain.run(n, ad=ADSchedule(ad))
+    b = checked.run(n, ad=ADSchedule(ad))
+    assert any(r.checked for r in b)
+    assert [(r.y, r.r, r.dz) for r in a] == [(r.y, r.r, r.dz) for r in b]
+
+
+@pytest.mark.parametrize("check", [False, True])
+def test_check_point_removes_an_upset_when_the_input_returns(check):
+    ad, n = _excursion()
+    sched = ADSchedule(ad)
+    d = DDA(_check_point_program(check))
+    d.run(10, ad=sched, records=False)             # on the way up
+    d.y[0] ^= 1 << 12                              # an upset in the Y register of both units
+    d.y[1] ^= 1 << 9
+    d.run(n - 10, ad=sched, records=False)
+    ref = DDA(_check_point_program(False))
+    ref.run(n, ad=ADSchedule(ad), records=False)
+    assert (d.y[:2] == ref.y[:2]) == check         # it remains in (3.3) unless corrected

@@ -106,7 +106,7 @@ def test_data_memories_are_shift_registers_not_memories():
     mems = {(mod, name.split("$")[0], int(width), int(size))
             for mod, body in modules.items()
             for width, size, name in re.findall(r"memory width (\d+) size (\d+) \\(\S+)", body)}
-    assert mems == {("top.increments", "storage", 2, 64), ("top.roms", "program", 33, 48),
+    assert mems == {("top.increments", "storage", 3, 64), ("top.roms", "program", 40, 48),
                     ("top.roms", "scale", 20, 48), ("top.roms", "y0", 20, 48),
                     ("top.roms", "r0", 20, 48), ("top.roms", "w0", 20, 15),
                     ("top.io", "ad", 20, 15)}, mems

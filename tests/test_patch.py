@@ -292,7 +292,7 @@ def _image_lines() -> list[str]:
      None),
     (lambda ls: [x.replace("@w0 15 20", "@w1 15 20") for x in ls], "bad memory header", None),
     (lambda ls: ls[:9] + ["XYZ"] + ls[9:], "bad program word 'XYZ'", 10),
-    (lambda ls: ls[:9] + ["200000000"] + ls[9:], "expected 33 bits", 10),
+    (lambda ls: ls[:9] + ["20000000000"] + ls[9:], "expected 40 bits", 10),
     (lambda ls: ls[:3] + ["// @unit 99 a"] + ls[3:], "bad name line", 4),
     (lambda ls: ls[:3] + ["// @bogus 1 a"] + ls[3:], "unknown name line", 4),
     (lambda ls: ls[:ls.index("@da 8 7") + 1] + ["7F"] * 8, "unit 63 is not 0-47", None),

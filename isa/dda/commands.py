@@ -68,9 +68,12 @@ def format_dda_state(state: dict, program: DDAProgram) -> str:
             lines.append(f"  {name:>8s} = {state['da'][j]:8d}   (shows {program.name_of(u)})")
     used = set()
     for u, word in enumerate(program.program):
-        for src in decode_program_word(word).values():
+        d = decode_program_word(word)
+        for src in d.values():
             if isinstance(src, tuple):
                 used.add(src[0])
+        if d["check"] is not None:
+            used.add(d["check"])
         if word or program.y0[u] or program.r0[u] or program.scale[u]:
             used.add(u)
     used |= {u for u in program.da_map if u != DA_NONE}

@@ -7,7 +7,8 @@ from __future__ import annotations
 from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, CYCLE_SECONDS,
                      DA_CHANNELS, DT_ADDR, DY_INPUTS, INC_ADDR_BITS, INC_ADDRS, INPUTS,
                      INTEGRATORS,
-                     InputField, PROG_BITS, SERVOS, TRAP_BIT, UNITS, WORD_BITS)
+                     InputField, PROG_BITS, SERVOS, TRAP_BIT, UNITS, WORD_BITS, CHECK_EN,
+                     CHECK_LSB)
 
 __all__ = ["SECTIONS"]
 
@@ -44,6 +45,10 @@ def program_word_table() -> str:
         rows.append(f"| {lo + InputField.NEG} | {f.name} negate | use minus the increment |")
         rows.append(f"| {lo + InputField.EN} | {f.name} connected | 0: the input is 0 |")
     rows.append(f"| {TRAP_BIT} | trapezoidal | integrators: trapezoidal rule (D7) |")
+    rows.append(f"| {CHECK_LSB + INC_ADDR_BITS - 1}..{CHECK_LSB} | check address | "
+                "increment-memory address of the unit's check-point source (3.3, D18) |")
+    rows.append(f"| {CHECK_EN} | check enable | Y is written back as y0 whenever the source is "
+                "at its check point |")
     return "\n".join(rows)
 
 
@@ -55,7 +60,8 @@ def address_table() -> str:
         f"| {CHANNEL_BASE}-{CHANNEL_BASE + CHANNELS - 1} | increment generator, A/D channels "
         f"0-{CHANNELS - 1} |",
         f"| {DT_ADDR} | `dt`: +1 every cycle |",
-        f"| ({INC_ADDRS} entries of 2 bits: bit 0 nonzero, bit 1 negative) | |",
+        f"| ({INC_ADDRS} entries of 3 bits: bit 0 nonzero, bit 1 negative, bit 2 the "
+        "source's check-point flag, D18) | |",
     ])
 
 

@@ -14,6 +14,13 @@ periodic reset of 3.3's second correction method).
 
 Every word time yields a :class:`UnitRecord`, load cycles included: what the RTL's check port
 shows at the end of the unit's 20 clocks.
+
+Upsets (the fault experiments of 3.3; the RTL's upset inputs): ``(clock, kind)``. Kind "y" or
+"r" inverts the bit the arithmetic unit writes back into the Y or R memory at that clock (unit
+``(clock % 960) // 20``, bit ``clock % 20``), before anything else reads it (the check-point
+comparator, the D/A latch, the check port); kind "inc" replaces the output increment the unit
+writes at the end of its word (the clock must be a word's last, bit 19): +1 where it sent 0 or
+-1, 0 where it sent +1, a one-count error every later reader sees.
 """
 
 from __future__ import annotations
@@ -23,10 +30,30 @@ from dataclasses import dataclass
 from typing import Iterable, NamedTuple
 
 from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, DA_NONE,
-                     DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram, decode_input, generator_step,
+                     DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram, at_check_point,
+                     channel_at_check_point, decode_input, decode_program_word, generator_step,
                      integrator_step, is_servo, servo_step, wrap, TRAP_BIT)
 
-__all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program"]
+__all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program", "UPSET_KINDS", "check_upsets"]
+
+UPSET_KINDS = ("y", "r", "inc")
+
+
+def check_upsets(upsets) -> list[tuple[int, str]]:
+    """``upsets`` sorted by clock, each checked (ValueError naming the bad one); the same
+    upset twice is one upset (an input is high or low at a clock)."""
+    out = []
+    for clock, kind in upsets:
+        clock = int(clock)
+        if kind not in UPSET_KINDS:
+            raise ValueError(f"upset kind {kind!r}: expected one of {', '.join(UPSET_KINDS)}")
+        if clock < 0:
+            raise ValueError(f"upset at clock {clock}: clocks start at 0")
+        if kind == "inc" and clock % BIT_TIMES != BIT_TIMES - 1:
+            raise ValueError(f"an increment upset must be at a word's last clock (bit 19), not "
+                             f"clock {clock} (bit {clock % BIT_TIMES})")
+        out.append((clock, kind))
+    return sorted(set(out))
 
 
 class UnitRecord(NamedTuple):
@@ -40,6 +67,9 @@ class UnitRecord(NamedTuple):
     w: int                  # channel ``unit``'s whole word after the word time (unit < 15), else 0
     ch_dz: int              # channel ``unit``'s increment (unit < 15), else 0
     load: bool              # a load cycle
+    checked: bool = False   # the unit's source was at its check point: Y' set to y0
+    cp: bool = False        # the unit's check-point flag written (Y' == y0)
+    ch_cp: bool = False     # channel ``unit``'s check-point flag written (unit < 15), else 0
 
 
 class ADSchedule:
@@ -63,14 +93,15 @@ class ADSchedule:
 
 
 def decode_program(program: DDAProgram) -> list[tuple]:
-    """Per unit: ``(inputs, trapezoidal)`` with ``inputs`` four ``(addr, sign)`` or None."""
+    """Per unit: ``(inputs, trapezoidal, check)`` with ``inputs`` four ``(addr, sign)`` or None
+    and ``check`` the check-point source's address or None."""
     out = []
     for word in program.program:
         ins = []
         for f in INPUTS:
             d = decode_input(word >> f.lsb & 0xFF)
             ins.append(None if d is None else (d[0], -1 if d[1] else 1))
-        out.append((tuple(ins), bool(word >> TRAP_BIT & 1)))
+        out.append((tuple(ins), bool(word >> TRAP_BIT & 1), decode_program_word(word)["check"]))
     return out
 
 
@@ -99,6 +130,7 @@ class DDA:
         self.ad = [0] * CHANNELS
         self.inc = [0] * INC_ADDRS
         self.inc[DT_ADDR] = 1
+        self.cp = [False] * INC_ADDRS      # check-point flags beside the increments (D18)
         self.da = [0] * DA_CHANNELS
         self.alarm = False
         self.cycle = 0              # the next cycle to run
@@ -114,15 +146,18 @@ class DDA:
 
     def state(self) -> dict:
         return {"clock": self.clock, "cycle": self.cycle, "y": list(self.y), "r": list(self.r),
-                "w": list(self.w), "inc": list(self.inc), "da": list(self.da),
-                "alarm": self.alarm}
+                "w": list(self.w), "inc": list(self.inc), "cp": list(self.cp),
+                "da": list(self.da), "alarm": self.alarm}
 
     def run(self, cycles: int, ad: ADSchedule | None = None, reload: Iterable[int] = (),
-            records: bool = True, on_cycle=None) -> list[UnitRecord]:
+            records: bool = True, on_cycle=None, upsets=()) -> list[UnitRecord]:
         """Run ``cycles`` more cycles (the first call's first cycle is the power-up load cycle,
         so ``DDA(p).run(n + 1)`` is power-up plus ``n`` computing cycles). ``on_cycle(dda)`` is
-        called at every cycle end (D/A readout)."""
+        called at every cycle end (D/A readout). ``upsets``: ``(clock, kind)``, see above."""
         reload = set(reload)
+        self._upsets = {}
+        for clock, kind in check_upsets(upsets):
+            self._upsets.setdefault(clock // BIT_TIMES, []).append((clock % BIT_TIMES, kind))
         out: list[UnitRecord] = []
         for _ in range(cycles):
             k = self.cycle
@@ -140,40 +175,64 @@ class DDA:
                 for a in range(INC_ADDRS):
                     self.inc[a] = 0
                 self.inc[DT_ADDR] = 1
+                self.cp[DT_ADDR] = False
             self.cycle += 1
             if on_cycle is not None:
                 on_cycle(self)
         return out
 
+    def _upset(self, k: int, u: int, y: int, r: int, dz: int) -> tuple[int, int, int]:
+        for bit, kind in self._upsets.get((k * CYCLE_CLOCKS + u * BIT_TIMES) // BIT_TIMES, ()):
+            if kind == "y":
+                y = wrap(y ^ (1 << bit))
+            elif kind == "r":
+                r = wrap(r ^ (1 << bit))
+            else:
+                dz = 1 if dz <= 0 else 0
+        return y, r, dz
+
     def _load_word(self, k: int, u: int) -> UnitRecord:
         p = self.program
-        self.y[u], self.r[u] = p.y0[u], p.r0[u]
+        self.y[u], self.r[u], dz = self._upset(k, u, p.y0[u], p.r0[u], 0)
         w = 0
         if u < CHANNELS:
             self.w[u] = w = p.w0[u]
         for j in self._da_of.get(u, ()):
             self.da[j] = self.y[u]
-        return UnitRecord(k, u, self.y[u], self.r[u], 0, False, False, w, 0, True)
+        # the flags as the load cycle writes them: every unit and channel at its initial value
+        self.cp[u] = at_check_point(self.y[u], p.y0[u])
+        if u < CHANNELS:
+            self.cp[CHANNEL_BASE + u] = True
+        self.inc[u] = dz          # (cleared at the cycle's end but for an upset, D16)
+        return UnitRecord(k, u, self.y[u], self.r[u], dz, False, False, w, 0, True, False,
+                          self.cp[u], u < CHANNELS)
 
     def _word(self, k: int, u: int) -> UnitRecord:
-        inc = self.inc
-        ins, trap = self._decoded[u]
+        inc, cp, p = self.inc, self.cp, self.program
+        ins, trap, check = self._decoded[u]
         # the inputs as the increment memory holds them at the start of the word time
         vals = [0 if i is None else inc[i[0]] * i[1] for i in ins]
-        q = self.program.scale[u]
+        checked = check is not None and cp[check]
+        q = p.scale[u]
         if is_servo(u):
             res = servo_step(self.y[u], self.r[u], q, None if ins[0] is None else vals[0],
                              vals[1], vals[2], vals[3])
         else:
             res = integrator_step(self.y[u], self.r[u], q, vals[0], vals[1], vals[2], trap)
+        y, r = (p.y0[u] if checked else res.y), res.r      # D18: Y written back as y0
+        y, r, dz = self._upset(k, u, y, r, res.dz)
         w = ch = 0
+        ch_cp = False
         if u < CHANNELS:             # the increment generator serves channel u beside unit u
             w, ch = generator_step(self.w[u], inc[CHANNEL_BASE + u], self.ad[u])
             self.w[u] = w
             inc[CHANNEL_BASE + u] = ch
-        self.y[u], self.r[u] = res.y, res.r
-        inc[u] = res.dz
+            cp[CHANNEL_BASE + u] = ch_cp = channel_at_check_point(w, ch, p.w0[u])
+        self.y[u], self.r[u] = y, r
+        inc[u] = dz
+        cp[u] = unit_cp = at_check_point(y, p.y0[u])
         self.alarm = self.alarm or res.y_overflow or res.lost
         for j in self._da_of.get(u, ()):
-            self.da[j] = res.y
-        return UnitRecord(k, u, res.y, res.r, res.dz, res.y_overflow, res.lost, w, ch, False)
+            self.da[j] = y
+        return UnitRecord(k, u, y, r, dz, res.y_overflow, res.lost, w, ch, False, checked,
+                          unit_cp, ch_cp)

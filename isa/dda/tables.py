@@ -30,7 +30,8 @@ __all__ = [
     "CLOCK_HZ", "WORD_BITS", "BIT_TIMES", "INTEGRATORS", "SERVOS", "UNITS", "CYCLE_CLOCKS",
     "CYCLE_SECONDS", "CHANNELS", "CHANNEL_BASE", "DT_ADDR", "INC_ADDRS", "INC_ADDR_BITS",
     "DA_CHANNELS", "WORD_MIN", "WORD_MAX", "WORD_MASK", "DY_INPUTS", "InputField", "INPUTS",
-    "TRAP_BIT", "PROG_BITS", "DA_MAP_BITS", "DA_NONE", "encode_input", "decode_input",
+    "TRAP_BIT", "CHECK_LSB", "CHECK_EN", "PROG_BITS", "DA_MAP_BITS", "DA_NONE",
+    "encode_input", "decode_input", "at_check_point", "channel_at_check_point",
     "encode_program_word", "decode_program_word", "is_servo", "wrap", "signed", "unsigned",
     "encode_increment", "decode_increment", "UnitResult", "integrator_step", "servo_step",
     "generator_step", "DDAProgram", "POWERUP_CYCLES",
@@ -102,7 +103,14 @@ class InputField:
 
 INPUTS = tuple(InputField(n, i * InputField.WIDTH) for i, n in enumerate(("dx", "dy1", "dy2", "dy3")))
 TRAP_BIT = len(INPUTS) * InputField.WIDTH    # bit 32: trapezoidal integration (integrators)
-PROG_BITS = TRAP_BIT + 1                     # 33-bit program words
+# The check-point correction (3.3, first method; D18): bits 33-38 the increment-memory address of
+# the unit's check source, bit 39 its enable. Whenever the source is at its check point (its
+# initial value: the flag stored beside its increment), the unit's Y is written back as its
+# initial value, "the corresponding value", instead of the computed one (R, the remainder below
+# one output increment, keeps its computed value).
+CHECK_LSB = TRAP_BIT + 1
+CHECK_EN = CHECK_LSB + INC_ADDR_BITS
+PROG_BITS = CHECK_EN + 1                     # 40-bit program words
 DY_INPUTS = {"integrator": 2, "servo": 3}    # dy inputs the four adders can serve (D3)
 DA_MAP_BITS = INC_ADDR_BITS + 1              # D/A map word: enable bit 6, unit number bits 0-5
 DA_NONE = -1
@@ -124,9 +132,10 @@ def decode_input(bits: int) -> tuple[int, bool] | None:
     return bits & (INC_ADDRS - 1), bool(bits >> InputField.NEG & 1)
 
 
-def encode_program_word(dx=None, dy=(), trapezoidal: bool = False) -> int:
+def encode_program_word(dx=None, dy=(), trapezoidal: bool = False,
+                        check: int | None = None) -> int:
     """A program word from ``dx`` and up to three ``dy`` inputs, each ``(addr, negate)`` or
-    None."""
+    None, and the check-point source's increment-memory address (or None)."""
     dy = list(dy) + [None] * (3 - len(dy))
     if len(dy) > 3:
         raise ValueError("at most three dy inputs")
@@ -134,13 +143,19 @@ def encode_program_word(dx=None, dy=(), trapezoidal: bool = False) -> int:
     for f, src in zip(INPUTS, [dx] + dy):
         if src is not None:
             word |= encode_input(*src) << f.lsb
+    if check is not None:
+        if not 0 <= check < INC_ADDRS:
+            raise ValueError(f"check-point address {check} out of range 0..{INC_ADDRS - 1}")
+        word |= (1 << CHECK_EN) | (check << CHECK_LSB)
     return word | (int(bool(trapezoidal)) << TRAP_BIT)
 
 
 def decode_program_word(word: int) -> dict:
-    """``{"dx": (addr, neg) | None, "dy1": ..., "dy2": ..., "dy3": ..., "trapezoidal": bool}``."""
+    """``{"dx": (addr, neg) | None, "dy1": ..., "dy2": ..., "dy3": ..., "trapezoidal": bool,
+    "check": addr | None}``."""
     out = {f.name: decode_input(word >> f.lsb & 0xFF) for f in INPUTS}
     out["trapezoidal"] = bool(word >> TRAP_BIT & 1)
+    out["check"] = (word >> CHECK_LSB & (INC_ADDRS - 1)) if word >> CHECK_EN & 1 else None
     return out
 
 
@@ -217,6 +232,20 @@ def servo_step(y: int, r: int, q: int, dx: int | None, dy1: int, dy2: int,
     sign = (y > 0) - (y < 0)
     dz = sign if dx is None else sign * dx
     return UnitResult(y, r, dz, v, False)
+
+
+def at_check_point(y_new: int, y0: int) -> bool:
+    """A unit's check-point flag, stored beside its output increment: its Y' (after any
+    check-point correction of its own) equals its initial value (D18)."""
+    return y_new == y0
+
+
+def channel_at_check_point(w_new: int, dz: int, w0: int) -> bool:
+    """A channel's check-point flag (D18): the value its increments stand for, the whole word
+    W' plus the increment just sent (W' lags its increments by one cycle, D11), equals the
+    channel's initial whole word. A channel moves one count a cycle, so it cannot pass its
+    check point without the flag rising."""
+    return wrap(w_new + dz) == w0
 
 
 def _overflow_direction(v: int) -> int:

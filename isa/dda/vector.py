@@ -43,8 +43,12 @@ class DDAVector:
         self.sign = np.zeros((n, UNITS, 4), np.int64)     # 0: not connected
         self.trap = np.zeros((n, UNITS), bool)
         self.dx_gate = np.zeros((n, UNITS), bool)         # servo dx connected
+        self.check_on = np.zeros((n, UNITS), bool)        # D18: a check-point source
+        self.check_addr = np.zeros((n, UNITS), np.int64)
         for i, p in enumerate(programs):
-            for u, (ins, trap) in enumerate(decode_program(p.check())):
+            for u, (ins, trap, check) in enumerate(decode_program(p.check())):
+                if check is not None:
+                    self.check_on[i, u], self.check_addr[i, u] = True, check
                 for j, src in enumerate(ins):
                     if src is not None:
                         self.addr[i, u, j], self.sign[i, u, j] = src
@@ -61,6 +65,7 @@ class DDAVector:
         self.ad = np.zeros((n, CHANNELS), np.int64)
         self.inc = np.zeros((n, INC_ADDRS), np.int64)
         self.inc[:, DT_ADDR] = 1
+        self.cp = np.zeros((n, INC_ADDRS), bool)
         self.da = np.zeros((n, DA_CHANNELS), np.int64)
         self.alarm = np.zeros(n, bool)
         self.cycle = 0
@@ -87,6 +92,8 @@ class DDAVector:
         self.w[:] = self.w0
         self.inc[:] = 0
         self.inc[:, DT_ADDR] = 1
+        self.cp[:] = True
+        self.cp[:, DT_ADDR] = False
         self._latch_da(range(UNITS))
 
     def _latch_da(self, units) -> None:
@@ -101,6 +108,7 @@ class DDAVector:
         rows, inc = self._rows, self.inc
         for u in range(UNITS):
             vals = inc[rows[:, None], self.addr[:, u, :]] * self.sign[:, u, :]
+            checked = self.check_on[:, u] & self.cp[rows, self.check_addr[:, u]]
             dx, dy1, dy2, dy3 = vals.T
             y, r, q = self.y[:, u], self.r[:, u], self.q[:, u]
             y1 = y + dy1 * q
@@ -128,12 +136,16 @@ class DDAVector:
                 dz = np.where(self.dx_gate[:, u], sgn * dx, sgn)
                 lost = np.zeros(self.n, bool)
                 new_y, new_r = y3, r
+            new_y = np.where(checked, self.y0[:, u], new_y)      # D18
             if u < CHANNELS:
                 w = _wrap(self.w[:, u] + inc[:, CHANNEL_BASE + u])
                 self.w[:, u] = w
-                inc[:, CHANNEL_BASE + u] = np.sign(self.ad[:, u] - w)
+                ch = np.sign(self.ad[:, u] - w)
+                inc[:, CHANNEL_BASE + u] = ch
+                self.cp[:, CHANNEL_BASE + u] = _wrap(w + ch) == self.w0[:, u]
             self.y[:, u], self.r[:, u] = new_y, new_r
             inc[:, u] = dz
+            self.cp[:, u] = new_y == self.y0[:, u]
             self.alarm |= v | lost
             hit = self.da_map == u
             if hit.any():

@@ -24,7 +24,10 @@ overflows upwards leaves a negative sum (+1 to dz), downwards a non-negative one
 same direction are one increment lost (``lost``). Zero detection: a flip-flop ORs the servo's Y'
 bits; the servo sends the sign of a nonzero Y', gated and signed by dx when dx is connected.
 
-In a load cycle the write-back takes the initial-condition bits instead and dz is 0.
+In a load cycle the write-back takes the initial-condition bits instead and dz is 0. A
+check-point correction (``check_hit``, D18) writes back y0 for Y; R and dz are the computed ones. A serial comparator (an
+xor and a flip-flop) sets ``cp`` when the word written back equals the initial value: the unit's
+own check-point flag.
 
 Members
 -------
@@ -34,8 +37,11 @@ q_bit, q_next : In(1)               q's bit t and bit t + 1 (scale memory)
 y0_bit, r0_bit : In(1)              initial-condition bits (load cycles)
 dx, dy1, dy2, dy3 : In(2)           the unit's input increments (negated, gated by enable)
 dx_en, trapezoidal : In(1)          from the program word
+check_hit : In(1)                   the unit's check-point source is at its check point
+upset_y, upset_r, upset_inc : In(1) fault experiments (golden.py "Upsets"): invert the Y / R bit
+                                    written back this clock; replace the increment (bit 19)
 y_in, r_in : Out(1)                 bits written back into the shift memories
-dz : Out(2); y_overflow, lost : Out(1)   valid at bit 19 (``last``)
+dz : Out(2); y_overflow, lost, cp, checked : Out(1)   valid at bit 19 (``last``)
 """
 
 from amaranth import Cat, Module, Mux, Signal
@@ -69,11 +75,17 @@ class ArithmeticUnit(wiring.Component):
     dy3: In(2)
     dx_en: In(1)
     trapezoidal: In(1)
+    check_hit: In(1)
+    upset_y: In(1)
+    upset_r: In(1)
+    upset_inc: In(1)
     y_in: Out(1)
     r_in: Out(1)
     dz: Out(2)
     y_overflow: Out(1)
     lost: Out(1)
+    cp: Out(1)
+    checked: Out(1)
 
     def __init__(self, *, fault: str | None = None):
         self._fault = fault
@@ -124,10 +136,19 @@ class ArithmeticUnit(wiring.Component):
         y_new = Mux(self.servo, a3.sum, a2.sum)
         r_new = Mux(self.servo, self.r_bit, a4.sum)
         dz = Mux(self.servo, _code(sv_nz, sv_neg), _code(int_pos | int_neg, int_neg))
+        initial = self.load | self.check_hit          # write back the initial condition
+        y_in = Signal()
+        differ_cy = Signal()                           # Y' != y0 in bits 0..t-1
+        m.d.sync += differ_cy.eq((y_in ^ self.y0_bit) | (differ_cy & ~self.first))
+        dz_out = Mux(self.load, 0, dz)
         m.d.comb += [
-            self.y_in.eq(Mux(self.load, self.y0_bit, y_new)),
-            self.r_in.eq(Mux(self.load, self.r0_bit, r_new)),
-            self.dz.eq(Mux(self.load, 0, dz)),
+            y_in.eq(Mux(initial, self.y0_bit, y_new) ^ self.upset_y),
+            self.y_in.eq(y_in),
+            self.r_in.eq(Mux(self.load, self.r0_bit, r_new) ^ self.upset_r),
+            self.cp.eq(~((y_in ^ self.y0_bit) | (differ_cy & ~self.first))),
+            self.checked.eq(self.check_hit & ~self.load),
+            # an upset increment: +1 where 0 or -1 was sent, 0 where +1
+            self.dz.eq(Mux(self.upset_inc, Mux(dz_out == 0b01, 0b00, 0b01), dz_out)),
             self.y_overflow.eq(~self.load & (v[0] | v[1] | (self.servo & v[2]))),
             self.lost.eq(~self.load & ~self.servo & ((up3 & up4) | (dn3 & dn4))),
         ]

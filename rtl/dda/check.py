@@ -10,7 +10,7 @@ tail in channel word times (0 otherwise): ``isa.dda.golden.UnitRecord`` field fo
 Members
 -------
 last, channel, load : In(1); word : In(range(48))
-dz, channel_dz : In(2); y_overflow, lost : In(1)   the arithmetic unit's, at bit 19
+dz, channel_dz : In(2); y_overflow, lost, checked, cp, channel_cp : In(1)   at bit 19
 y_tail, r_tail, w_tail : In(20)
 check : Out(CheckSignature); alarm : Out(1)
 """
@@ -26,7 +26,7 @@ __all__ = ["CheckPort", "CheckSignature"]
 CheckSignature = wiring.Signature({
     "valid": Out(1), "unit": Out(range(UNITS)), "y": Out(WORD_BITS), "r": Out(WORD_BITS),
     "dz": Out(2), "y_overflow": Out(1), "lost": Out(1), "w": Out(WORD_BITS), "ch_dz": Out(2),
-    "load": Out(1),
+    "load": Out(1), "checked": Out(1), "cp": Out(1), "ch_cp": Out(1),
 })
 
 
@@ -39,6 +39,9 @@ class CheckPort(wiring.Component):
     channel_dz: In(2)
     y_overflow: In(1)
     lost: In(1)
+    checked: In(1)
+    cp: In(1)
+    channel_cp: In(1)
     y_tail: In(WORD_BITS)
     r_tail: In(WORD_BITS)
     w_tail: In(WORD_BITS)
@@ -55,6 +58,8 @@ class CheckPort(wiring.Component):
             m.d.sync += [ck.unit.eq(self.word), ck.dz.eq(self.dz), ck.lost.eq(self.lost),
                          ck.y_overflow.eq(self.y_overflow), ck.load.eq(self.load),
                          ck.ch_dz.eq(Mux(self.channel, self.channel_dz, 0)),
+                         ck.checked.eq(self.checked), ck.cp.eq(self.cp),
+                         ck.ch_cp.eq(self.channel & self.channel_cp),
                          channel_r.eq(self.channel),
                          alarm.eq(alarm | self.y_overflow | self.lost)]
         m.d.comb += [ck.y.eq(self.y_tail), ck.r.eq(self.r_tail),

@@ -11,6 +11,12 @@ program word, each followed by the field's negate and enable gates (an unconnect
 0); a fifth serves the increment generator (the channel's own last increment), a sixth the
 engines' final-state readout.
 
+Beside each increment the memory keeps its source's check-point flag (D18: the unit's Y' equals
+its initial value, the channel's increments add up to its initial whole word), a third bit per
+entry written with the increment. A seventh read multiplexer serves the unit's check-point
+source (program bits 33-38, enable bit 39): ``check_hit`` while that source is at its check
+point. The constant "dt" is never at a check point.
+
 Writes happen at the end of a word time only (the clock edge ending bit 19): the unit's dz at
 address ``unit``, and in channel word times the channel's increment at 48 + ``unit``. A unit
 therefore reads every increment as it was at the start of its word time (D6). In load cycles the
@@ -20,13 +26,14 @@ Members
 -------
 program : In(33)                      the unit's program word
 dx, dy1, dy2, dy3 : Out(2)            its inputs, negated and gated; dx_en : Out(1)
+check_hit : Out(1)                    the check-point source is at its check point
 channel_data : Out(2)                 entry 48 + ``unit`` (the channel's pending increment)
-peek_addr : In(6); peek_data : Out(2) any entry (check port)
+peek_addr : In(6); peek_data : Out(3) any entry (bit 2: its check-point flag)
 unit : In(6)                          the word time
 write : In(1)                         the word's last clock: write ``dz`` (and ``channel_dz``)
 channel : In(1)                       a channel word time (unit < 15)
 clear : In(1)                         a load cycle: write zeros
-dz, channel_dz : In(2)
+dz, channel_dz : In(2); cp, channel_cp : In(1)   what is written, with the flags
 """
 
 from amaranth import Cat, Const, Module, Mux, Signal
@@ -34,8 +41,8 @@ from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import (CHANNEL_BASE, DT_ADDR, INC_ADDR_BITS, INC_ADDRS, INPUTS,
-                                    PROG_BITS, InputField, encode_increment)
+from alpha69.isa.dda.tables import (CHANNEL_BASE, CHECK_EN, CHECK_LSB, DT_ADDR, INC_ADDR_BITS,
+                                    INC_ADDRS, INPUTS, PROG_BITS, InputField, encode_increment)
 
 __all__ = ["IncrementMemory"]
 _PLUS_ONE = encode_increment(1)
@@ -43,19 +50,20 @@ _PLUS_ONE = encode_increment(1)
 
 class IncrementMemory(wiring.Component):
     def __init__(self):
-        members = {"program": In(PROG_BITS), "dx_en": Out(1)}
+        members = {"program": In(PROG_BITS), "dx_en": Out(1), "check_hit": Out(1)}
         for f in INPUTS:
             members[f.name] = Out(2)
         members.update({
-            "channel_data": Out(2), "peek_addr": In(INC_ADDR_BITS), "peek_data": Out(2),
+            "channel_data": Out(2), "peek_addr": In(INC_ADDR_BITS), "peek_data": Out(3),
             "unit": In(INC_ADDR_BITS), "write": In(1), "channel": In(1), "clear": In(1),
-            "dz": In(2), "channel_dz": In(2),
+            "dz": In(2), "channel_dz": In(2), "cp": In(1), "channel_cp": In(1),
         })
         super().__init__(members)
 
     def elaborate(self, platform):
         m = Module()
-        m.submodules.storage = storage = Memory(shape=2, depth=INC_ADDRS, init=[])
+        # bits 0-1 the increment code, bit 2 the source's check-point flag
+        m.submodules.storage = storage = Memory(shape=3, depth=INC_ADDRS, init=[])
 
         def read(addr, data):
             port = storage.read_port(domain="comb")
@@ -64,20 +72,25 @@ class IncrementMemory(wiring.Component):
 
         for f in INPUTS:
             field = self.program[f.lsb:f.lsb + f.WIDTH]
-            raw = Signal(2, name=f"{f.name}_raw")
+            raw = Signal(3, name=f"{f.name}_raw")
             read(field[f.ADDR:f.ADDR + INC_ADDR_BITS], raw)
             nonzero = raw[0] & field[f.EN]
             m.d.comb += getattr(self, f.name).eq(Cat(nonzero, nonzero & (raw[1] ^ field[f.NEG])))
         m.d.comb += self.dx_en.eq(self.program[INPUTS[0].lsb + InputField.EN])
+        check_raw = Signal(3)
+        read(self.program[CHECK_LSB:CHECK_LSB + INC_ADDR_BITS], check_raw)
+        m.d.comb += self.check_hit.eq(self.program[CHECK_EN] & check_raw[2])
         channel_addr = self.unit + CHANNEL_BASE
-        read(channel_addr, self.channel_data)
+        channel_raw = Signal(3)
+        read(channel_addr, channel_raw)
+        m.d.comb += self.channel_data.eq(channel_raw[:2])
         read(self.peek_addr, self.peek_data)
         unit_w = storage.write_port()
         channel_w = storage.write_port()
         m.d.comb += [
             unit_w.addr.eq(self.unit), unit_w.en.eq(self.write),
-            unit_w.data.eq(Mux(self.clear, Const(0, 2), self.dz)),
+            unit_w.data.eq(Cat(Mux(self.clear, Const(0, 2), self.dz), self.cp)),
             channel_w.addr.eq(channel_addr), channel_w.en.eq(self.write & self.channel),
-            channel_w.data.eq(Mux(self.clear, Const(0, 2), self.channel_dz)),
+            channel_w.data.eq(Cat(Mux(self.clear, Const(0, 2), self.channel_dz), self.channel_cp)),
         ]
         return m

@@ -21,10 +21,13 @@ check : Out(CheckSignature); alarm : Out(1)
     (``isa.dda.golden.UnitRecord``); the sticky overflow / lost-increment alarm.
 word_count, bit_count : Out
     The timing counters.
-peek_addr : In(6); peek_y, peek_r, peek_w : Out(20); peek_inc : Out(2)
+upset_y, upset_r, upset_inc : In(1)
+    Fault experiments only (``isa.dda.golden`` "Upsets"), while running: invert the Y or R bit
+    written back this clock; replace the increment written at this word's end (bit 19).
+peek_addr : In(6); peek_y, peek_r, peek_w : Out(20); peek_inc : Out(3)
     Final-state readout (engines only, machine held at a cycle boundary): word ``peek_addr`` of
     the Y, R and whole-word shift registers (unit or channel ``peek_addr``; 0 while running),
-    increment-memory entry ``peek_addr``.
+    increment-memory entry ``peek_addr`` (bit 2: the check-point flag).
 """
 
 from amaranth import Module
@@ -65,11 +68,14 @@ class DDA(wiring.Component):
     alarm: Out(1)
     word_count: Out(range(UNITS))
     bit_count: Out(range(BIT_TIMES))
+    upset_y: In(1)
+    upset_r: In(1)
+    upset_inc: In(1)
     peek_addr: In(INC_ADDR_BITS)
     peek_y: Out(WORD_BITS)
     peek_r: Out(WORD_BITS)
     peek_w: Out(WORD_BITS)
-    peek_inc: Out(2)
+    peek_inc: Out(3)
 
     def __init__(self, *, fault: str | None = None):
         self.fault = fault          # tests only: see rtl/serial_adder.py
@@ -107,6 +113,9 @@ class DDA(wiring.Component):
             inc.program.eq(rom.program), inc.unit.eq(tm.word), inc.write.eq(tm.last),
             inc.channel.eq(tm.channel), inc.clear.eq(tm.load), inc.dz.eq(au.dz),
             inc.channel_dz.eq(gen.channel_dz), inc.peek_addr.eq(self.peek_addr),
+            inc.cp.eq(au.cp), inc.channel_cp.eq(gen.cp), au.check_hit.eq(inc.check_hit),
+            au.upset_y.eq(self.upset_y), au.upset_r.eq(self.upset_r),
+            au.upset_inc.eq(self.upset_inc),
             self.peek_inc.eq(inc.peek_data),
             # arithmetic unit between the Y and R shift memories
             au.y_bit.eq(ym.dout), au.r_bit.eq(rm.dout), ym.din.eq(au.y_in), rm.din.eq(au.r_in),
@@ -121,7 +130,8 @@ class DDA(wiring.Component):
             io.da_addr.eq(self.da_addr), self.da_data.eq(io.da_data),
             # check port and views
             ck.dz.eq(au.dz), ck.channel_dz.eq(gen.channel_dz), ck.y_overflow.eq(au.y_overflow),
-            ck.lost.eq(au.lost), ck.y_tail.eq(ym.tail), ck.r_tail.eq(rm.tail),
+            ck.lost.eq(au.lost), ck.checked.eq(au.checked), ck.cp.eq(au.cp),
+            ck.channel_cp.eq(gen.cp), ck.y_tail.eq(ym.tail), ck.r_tail.eq(rm.tail),
             ck.w_tail.eq(gen.w_tail),
             self.alarm.eq(ck.alarm), self.word_count.eq(tm.word), self.bit_count.eq(tm.bit),
             ym.peek_addr.eq(self.peek_addr), rm.peek_addr.eq(self.peek_addr),

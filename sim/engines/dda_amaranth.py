@@ -33,9 +33,13 @@ class DDAAmaranthEngine:
         self.fault = fault
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
-            vcd=None) -> DDARunResult:
+            vcd=None, upsets=()) -> DDARunResult:
+        from alpha69.isa.dda.golden import check_upsets
         from alpha69.rtl.dda import DDA
         n = check_cycles(cycles) + CYCLE_LOADS
+        upset_at: dict[int, set] = {}
+        for c, kind in check_upsets(upsets):
+            upset_at.setdefault(c, set()).add(kind)
         image = load_image(program)
         events = schedule(ad)
         reload = set(reload)
@@ -45,7 +49,8 @@ class DDAAmaranthEngine:
         def record(ctx, cycle):
             ck = dut.check
             return record_from_fields(cycle, *(ctx.get(getattr(ck, f)) for f in (
-                "unit", "y", "r", "dz", "y_overflow", "lost", "w", "ch_dz", "load")))
+                "unit", "y", "r", "dz", "y_overflow", "lost", "w", "ch_dz", "load", "checked",
+                "cp", "ch_cp")))
 
         async def bench(ctx):
             ctx.set(dut.run, 0)
@@ -74,16 +79,27 @@ class DDAAmaranthEngine:
                         ctx.set(dut.ad_write_en, 0)
                         ctx.set(dut.run, 1)
                     last_io = clock
-                    await ctx.tick().repeat(BIT_TIMES)
+                    if any(clock + i in upset_at for i in range(BIT_TIMES)):
+                        for i in range(BIT_TIMES):
+                            kinds = upset_at.get(clock + i, ())
+                            for kind in ("y", "r", "inc"):
+                                ctx.set(getattr(dut, f"upset_{kind}"), kind in kinds)
+                            await ctx.tick()
+                        for kind in ("y", "r", "inc"):
+                            ctx.set(getattr(dut, f"upset_{kind}"), 0)
+                    else:
+                        await ctx.tick().repeat(BIT_TIMES)
                     clock += BIT_TIMES
                 out["da"].append(read_da(ctx))
             if records and ctx.get(dut.check.valid):
                 out["records"].append(record(ctx, n - 1))
             ctx.set(dut.run, 0)             # the shift registers' words show while held
-            peek = {"y": [], "r": [], "w": [], "inc": []}
+            peek = {"y": [], "r": [], "w": [], "inc": [], "cp": []}
             for a in range(INC_ADDRS):
                 ctx.set(dut.peek_addr, a)
-                peek["inc"].append(decode_increment(ctx.get(dut.peek_inc)))
+                code = ctx.get(dut.peek_inc)
+                peek["inc"].append(decode_increment(code & 3))
+                peek["cp"].append(bool(code >> 2 & 1))
                 for name, n_words in (("y", UNITS), ("r", UNITS), ("w", CHANNELS)):
                     if a < n_words:
                         peek[name].append(signed(ctx.get(getattr(dut, f"peek_{name}"))))
@@ -104,7 +120,8 @@ class DDAAmaranthEngine:
         if vcd:
             ck = dut.check
             traces = [dut.word_count, dut.bit_count, dut.run, dut.reload, dut.alarm, ck.valid,
-                      ck.unit, ck.y, ck.r, ck.dz, ck.w, ck.ch_dz, ck.load, dut.da_data]
+                      ck.unit, ck.y, ck.r, ck.dz, ck.w, ck.ch_dz, ck.load, ck.checked, ck.cp,
+                      ck.ch_cp, dut.da_data]
             with sim.write_vcd(vcd, traces=traces):
                 sim.run()
             rename_dollar_vars(vcd)

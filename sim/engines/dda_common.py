@@ -8,8 +8,9 @@ everywhere:
 
 - ``records``: one ``isa.dda.golden.UnitRecord`` per word time (load cycles included), what the
   RTL's check port shows at the end of each unit's 20 clocks;
-- ``state``: ``{"clock", "cycle", "y"[48], "r"[48], "w"[15], "inc"[64], "da"[8], "alarm"}`` at
-  the end (as ``golden.DDA.state()``; ``inc`` decoded to -1/0/+1, the words signed);
+- ``state``: ``{"clock", "cycle", "y"[48], "r"[48], "w"[15], "inc"[64], "cp"[64], "da"[8],
+  "alarm"}`` at the end (as ``golden.DDA.state()``; ``inc`` decoded to -1/0/+1, ``cp`` the
+  check-point flags, the words signed);
 - ``da``: at every cycle end, the 8 D/A words (signed);
 - ``clocks_per_second``: simulated clocks per second of wall time.
 
@@ -66,10 +67,12 @@ def schedule(ad) -> ADSchedule:
     return ad if isinstance(ad, ADSchedule) else ADSchedule(ad or [])
 
 
-def record_from_fields(cycle, unit, y, r, dz, y_overflow, lost, w, ch_dz, load) -> UnitRecord:
+def record_from_fields(cycle, unit, y, r, dz, y_overflow, lost, w, ch_dz, load, checked, cp,
+                       ch_cp) -> UnitRecord:
     """A UnitRecord from the check port's raw fields (unsigned words, two-bit codes)."""
     return UnitRecord(cycle, unit, signed(y), signed(r), decode_increment(dz), bool(y_overflow),
-                      bool(lost), signed(w), decode_increment(ch_dz), bool(load))
+                      bool(lost), signed(w), decode_increment(ch_dz), bool(load), bool(checked),
+                      bool(cp), bool(ch_cp))
 
 
 def rename_dollar_vars(path: str) -> None:

@@ -17,7 +17,7 @@ class DDAGoldenEngine:
     name = "golden"
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
-            vcd=None) -> DDARunResult:
+            vcd=None, upsets=()) -> DDARunResult:
         if vcd:
             raise ValueError("the golden model writes no VCD; use the amaranth or verilator "
                              "engine")
@@ -26,7 +26,7 @@ class DDAGoldenEngine:
         da: list[list[int]] = []
         t0 = time.perf_counter()
         recs = dda.run(n, ad=schedule(ad), reload=set(reload), records=records,
-                       on_cycle=lambda d: da.append(list(d.da)))
+                       on_cycle=lambda d: da.append(list(d.da)), upsets=upsets)
         dt = time.perf_counter() - t0
         return DDARunResult(recs, dda.state(), da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0,
                             self.name)

@@ -15,7 +15,7 @@ import gc
 import time
 from pathlib import Path
 
-from alpha69.isa.dda.golden import UnitRecord
+from alpha69.isa.dda.golden import UnitRecord, check_upsets
 from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, INC_ADDRS, UNITS,
                                     decode_increment, signed)
 
@@ -49,6 +49,7 @@ def _load(path: str):
     lib.dda_load.argtypes = [P, u8p, u8p, ctypes.POINTER(U64), I]
     lib.dda_set_ad.argtypes = [P, ctypes.POINTER(ctypes.c_int64), u8p, u32p, I]
     lib.dda_set_reload.argtypes = [P, u8p, I]
+    lib.dda_set_upsets.argtypes = [P, ctypes.POINTER(U64), u8p, I]
     lib.dda_run.argtypes = [P, I, I, ctypes.POINTER(Record), ctypes.POINTER(ctypes.c_int32)]
     lib.dda_state.argtypes = [P, ctypes.POINTER(U64), u32p, u32p, u32p, u8p, u32p,
                               ctypes.POINTER(I)]
@@ -61,6 +62,7 @@ def _array(ctype, values):
 
 
 _CODES = [decode_increment(c) for c in range(4)]
+_UPSET_CODE = {"y": 1, "r": 2, "inc": 3}          # dda.h
 
 
 def _records(recs, n: int) -> list[UnitRecord]:
@@ -76,7 +78,9 @@ def _records(recs, n: int) -> list[UnitRecord]:
     cols = (arr["cycle"].tolist(), arr["unit"].tolist(), sign(arr["y"]), sign(arr["r"]),
             [_CODES[c] for c in arr["dz"].tolist()], (flags & 1).astype(bool).tolist(),
             (flags & 2).astype(bool).tolist(), sign(arr["w"]),
-            [_CODES[c] for c in arr["ch_dz"].tolist()], (flags & 4).astype(bool).tolist())
+            [_CODES[c] for c in arr["ch_dz"].tolist()], (flags & 4).astype(bool).tolist(),
+            (flags & 8).astype(bool).tolist(), (flags & 16).astype(bool).tolist(),
+            (flags & 32).astype(bool).tolist())
     return list(map(UnitRecord._make, zip(*cols)))
 
 
@@ -96,8 +100,9 @@ class DDAVerilatorEngine:
         """Called after the images are loaded, before the run (the fault campaign's hook)."""
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
-            vcd_window=None) -> DDARunResult:
+            vcd_window=None, upsets=()) -> DDARunResult:
         n = check_cycles(cycles) + CYCLE_LOADS
+        upsets = check_upsets(upsets)
         image = load_image(program)
         events = schedule(ad).events
         lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
@@ -117,6 +122,9 @@ class DDAVerilatorEngine:
                 if 0 <= k <= n:
                     flags[k] = 1
             lib.dda_set_reload(h, _array(ctypes.c_uint8, flags), len(flags))
+            lib.dda_set_upsets(h, _array(ctypes.c_uint64, (c for c, _ in upsets)),
+                               _array(ctypes.c_uint8, (_UPSET_CODE[k] for _, k in upsets)),
+                               len(upsets))
             chunk = min(self.CHUNK, n) or 1
             recs = (Record * (chunk * UNITS))()
             da_buf = (ctypes.c_int32 * (chunk * DA_CHANNELS))()
@@ -149,6 +157,7 @@ class DDAVerilatorEngine:
             rename_dollar_vars(vcd)
         state = {"clock": clock.value, "cycle": clock.value // CYCLE_CLOCKS,
                  "y": [signed(v) for v in y], "r": [signed(v) for v in r],
-                 "w": [signed(v) for v in w], "inc": [decode_increment(c) for c in inc],
+                 "w": [signed(v) for v in w], "inc": [decode_increment(c & 3) for c in inc],
+                 "cp": [bool(c >> 2 & 1) for c in inc],
                  "da": [signed(v) for v in da_now], "alarm": bool(alarm.value)}
         return DDARunResult(out, state, da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0, self.name)

@@ -34,6 +34,9 @@ struct Harness {
     std::vector<uint32_t> ad_value;
     size_t ad_next = 0;
     std::vector<uint8_t> reload;
+    std::vector<uint64_t> upset_clock;      // sorted; kind 1 Y bit, 2 R bit, 3 increment
+    std::vector<uint8_t> upset_kind;
+    size_t upset_next = 0;
 #ifdef DDA_TRACE
     VerilatedVcdC *vcd = nullptr;
     uint64_t vcd_from = 0, vcd_to = 0;
@@ -94,6 +97,7 @@ struct Harness {
         r->dz = top->CHECK(dz);
         r->ch_dz = top->CHECK(ch_dz);
         r->flags = top->CHECK(y_overflow) | top->CHECK(lost) << 1 | top->CHECK(load) << 2
+                   | top->CHECK(checked) << 3 | top->CHECK(cp) << 4 | top->CHECK(ch_cp) << 5
                    | (top->CHECK(valid) ? 0 : 0x80);          // bit 7: no record shown
         r->y = top->CHECK(y); r->r = top->CHECK(r); r->w = top->CHECK(w);
     }
@@ -136,6 +140,7 @@ void *dda_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to) {
 #endif
     Vtop *t = h->top;
     t->run = 0; t->reload = 0; t->load_en = 0; t->ad_write_en = 0; t->clk = 0;
+    t->upset_y = 0; t->upset_r = 0; t->upset_inc = 0;
     t->eval();                       // initial and settle, through the public entry point
     t->rst = 1; h->tick(); t->rst = 0;
     return h;
@@ -179,6 +184,13 @@ void dda_set_reload(void *p, const uint8_t *reload, int n) {
     ((Harness *)p)->reload.assign(reload, reload + n);
 }
 
+void dda_set_upsets(void *p, const uint64_t *clock, const uint8_t *kind, int n) {
+    Harness *h = (Harness *)p;
+    h->upset_clock.assign(clock, clock + n);
+    h->upset_kind.assign(kind, kind + n);
+    h->upset_next = 0;
+}
+
 void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
     Harness *h = (Harness *)p;
     Vtop *t = h->top;
@@ -201,8 +213,28 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
                 t->run = 1;
             }
             h->last_io = now;
-            h->tick();                         // the inputs may have changed: a full evaluation
-            for (int i = 1; i < BIT_TIMES; i++) h->clock_edge();
+            while (h->upset_next < h->upset_clock.size()
+                   && h->upset_clock[h->upset_next] < h->clock) h->upset_next++;
+            if (h->upset_next < h->upset_clock.size()
+                    && h->upset_clock[h->upset_next] < h->clock + BIT_TIMES) {
+                // a word with upsets: every clock a full evaluation, the upset inputs set for
+                // the clocks they name
+                for (int i = 0; i < BIT_TIMES; i++) {
+                    t->upset_y = t->upset_r = t->upset_inc = 0;
+                    while (h->upset_next < h->upset_clock.size()
+                           && h->upset_clock[h->upset_next] == h->clock + i) {
+                        uint8_t k = h->upset_kind[h->upset_next++];
+                        if (k == 1) t->upset_y = 1;
+                        else if (k == 2) t->upset_r = 1;
+                        else t->upset_inc = 1;
+                    }
+                    h->tick();
+                }
+                t->upset_y = t->upset_r = t->upset_inc = 0;
+            } else {
+                h->tick();                     // the inputs may have changed: a full evaluation
+                for (int i = 1; i < BIT_TIMES; i++) h->clock_edge();
+            }
             h->clock += BIT_TIMES;
             if (keep) h->record(&rec[nr++]);
         }

@@ -11,7 +11,8 @@ extern "C" {
 // (isa.dda.golden.UnitRecord); words are raw 20-bit, increments two-bit codes.
 struct dda_record {
     uint32_t cycle;
-    uint8_t unit, dz, ch_dz, flags;    // flags: bit 0 y_overflow, bit 1 lost, bit 2 load
+    uint8_t unit, dz, ch_dz, flags;    // flags: bit 0 y_overflow, bit 1 lost, bit 2 load,
+                                       // bit 3 checked, bit 4 cp, bit 5 ch_cp
     uint32_t y, r, w;
 };
 
@@ -25,10 +26,13 @@ void dda_set_ad(void *h, const int64_t *clock, const uint8_t *channel, const uin
                 int n);
 // reload[k] != 0: cycle k is a load cycle (the reload input is set during cycle k - 1)
 void dda_set_reload(void *h, const uint8_t *reload, int n);
+// upsets (isa.dda.golden "Upsets"), sorted by clock: kind 1 Y bit, 2 R bit, 3 increment
+void dda_set_upsets(void *h, const uint64_t *clock, const uint8_t *kind, int n);
 // Run ``cycles`` more whole cycles; records (48 per cycle, if keep) and D/A words (8 per cycle)
 // go to the buffers, which the caller sizes for ``cycles``.
 void dda_run(void *h, int cycles, int keep, dda_record *rec, int32_t *da);
-// state at the cycle boundary: clock, Y[48], R[48], W[15] (raw 20-bit), increment codes[64],
+// state at the cycle boundary: clock, Y[48], R[48], W[15] (raw 20-bit), increment codes[64]
+// (bit 2: the entry's check-point flag),
 // D/A words[8] (raw), alarm
 void dda_state(void *h, uint64_t *clock, uint32_t *y, uint32_t *r, uint32_t *w, uint8_t *inc,
                uint32_t *da, int *alarm);
