@@ -65,6 +65,9 @@ class ResetPoint:
     de: float
     df: float = 0.0
     throttle: float = 0.0
+    ax_g: float = 0.0             # Method II's inputs (alpha_dda_m2)
+    vt: float = 0.0               # ft/s; 0: from Mach at sea level
+    hdot: float = 0.0
 
 
 @dataclass
@@ -77,6 +80,10 @@ class DDAScales:
     dc: float               # C_z increment of the alpha loop
     dc_div: float           # C_z increment of the divider's quotient
     q_fs: float             # dynamic pressure the q register holds at 2^19
+    azf_g: float = 0.0      # Method II's channels (alpha_dda_m2.Method2Scales)
+    ax_g: float = 0.0
+    vt: float = 0.0
+    hdot: float = 0.0
 
     def word(self, name: str, value: float) -> int:
         return int(round(value / getattr(self, name)))
@@ -90,6 +97,7 @@ class AlphaPatch:
     alpha0: float                       # rad: alpha at the reset point (the model's solution)
     channels: dict = field(default_factory=dict)    # input name -> (ad channel, scale name)
     notes: list = field(default_factory=list)
+    method2: object = None              # alpha_dda_m2.Method2Scales, or None (Method III only)
 
 
 def default_fit():
@@ -101,6 +109,20 @@ def default_fit():
 
 def _poly(coef_low_first):
     return np.polynomial.Polynomial(np.asarray(coef_low_first, dtype=float))
+
+
+def _alpha_per_lb(b0, b1, s, W, S, reset, zt) -> float:
+    """d alpha / d W at the reset point (rad per lb), by the model's own solution."""
+    def alpha_at(w):
+        czw = (w * reset.az_g - zt) / (reset.qbar * S)
+        return _solve_alpha(lambda a: b0 + b1 * s(a) - czw)
+    return abs(alpha_at(W * 1.001) - alpha_at(W * 0.999)) / (0.002 * W)
+
+
+def _taylor(p, u0: float, degree: int):
+    """p's Taylor polynomial of ``degree`` about u0, as a polynomial in u."""
+    coef = [float(p.deriv(k)(u0)) / math.factorial(k) for k in range(degree + 1)]
+    return np.polynomial.Polynomial(coef)(np.polynomial.Polynomial([-u0, 1.0]))
 
 
 def _pow2_at_least(x):
@@ -187,17 +209,21 @@ def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
 def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = None,
                 dc: float | None = None, dc_div: float | None = None,
                 rule: str = "trapezoidal", mach_inc: float | None = None,
-                check_points: bool = False) -> AlphaPatch:
+                check_points: bool = False, method2: bool = True) -> AlphaPatch:
     """The patch text for fit ``f`` (default: the Appendix aircraft's), with every register
     initialised at ``reset`` (default: level flight at the fit's centre Mach). The Mach count
     is the coarsest of 2^-12 .. 2^-15 whose polynomial chains fit their registers.
-    ``check_points``: the units of ``CHECK_POINTS`` get their check-point source (3.3)."""
+    ``check_points``: the units of ``CHECK_POINTS`` get their check-point source (3.3).
+    ``method2``: the whole of Figure 23, alpha_i by Method II and the weight estimate
+    (``alpha_dda_m2``), the Mach polynomials as quadratics about the reset Mach (the units they
+    free carry Method II); else Method III alone with the fixed weight and quartics in Mach."""
     f = f or default_fit()
     if mach_inc is None:
         err = None
         for k in range(12, 16):
             try:
-                return build_patch(f, reset, q_fs, dc, dc_div, rule, 2.0 ** -k, check_points)
+                return build_patch(f, reset, q_fs, dc, dc_div, rule, 2.0 ** -k, check_points,
+                                   method2)
             except UserError as exc:
                 err = exc
         raise err
@@ -206,6 +232,9 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
     mc, mr = f.mach_center, f.mach_half_range
     if reset is None:
         reset = ResetPoint(-1.0, 300.0, mc, 0.0)
+    if method2 and reset.vt <= 0:
+        from dataclasses import replace
+        reset = replace(reset, vt=1116.4 * reset.mach)      # sea-level speed of sound
     q_fs = q_fs or Q_MARGIN * reset.qbar
     notes = []
     da = ALPHA_FS / (1 << 19) * ALPHA_Q            # rad per alpha increment
@@ -270,8 +299,10 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
             y=_w(reset.qbar / (dq / qd)))
     wr.unit("integrator", "quot", "Y = CZW; sends CZW dq", dx="qbar", dy="czs", q=f"#{qd}",
             y=_w(czw0 / (dc_div / qd)))
-    wr.unit("servo", "czs", "register W Az/S - q CZW (weight dF)", dy="az, -den, -quot",
-            q="#1")
+    wr.unit("servo", "czs", "register W Az/S - q CZW (weight dF)",
+            dy=("fw" if method2 else "az") + ", -den, -quot", q="#1")
+    if method2:     # W Az/S: the reset weight's W dAz and the weight loop's Az dW (azw)
+        wr.unit("servo", "fw", "follows W0 dAz + Az dW", dy="az, azw, -fw", q="#1")
     # the quotient's increments at the loop's weight: an integrator with a constant Y
     wr.unit("integrator", "czp", "constant Y: CZW at the loop's C_z increment", dx="czs",
             y=_w(P * dc_div / dc))
@@ -285,12 +316,16 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
     l_b = ds / q_b
     w_c1 = dc * q_b / (P * ds)
     q_a = w_c1 / l_a
-    c0n = _chain(wr, "cz0_", c0, "u", du, u0, urange, dc, "mach", urange, notes)
-    c1n = _chain(wr, "cz1_", c1, "u", du, u0, urange, w_c1, "mach", urange, notes)
+    # with Method II the chains are quadratics about the reset Mach (V.1.3: "a functional
+    # relationship ... expressing C_z as a function of powers of alpha and Mach"): over the
+    # +-0.15 Mach window they differ from the quartics by at most 0.03 deg of alpha
+    ch = (lambda p: _taylor(p, u0, 2)) if method2 else (lambda p: p)
+    c0n = _chain(wr, "cz0_", ch(c0), "u", du, u0, urange, dc, "mach", urange, notes)
+    c1n = _chain(wr, "cz1_", ch(c1), "u", du, u0, urange, w_c1, "mach", urange, notes)
     l_d = dde / max(2, 2 * math.floor(dde * FILL / DE_MAX / 2))
     q_d = dde / l_d
     w_cde = dc * q_d / (P * dde)
-    cden = _chain(wr, "cze_", cde, "u", du, u0, urange, w_cde, "mach", urange, notes)
+    cden = _chain(wr, "cze_", ch(cde), "u", du, u0, urange, w_cde, "mach", urange, notes)
     wr.raw("; --- products c1 s and cde de by integrator pairs")
     for k, src in enumerate(s_names):
         wr.unit("integrator", f"pa{k + 1}", f"Y = c1 + F1 df; sends (c1 + F1 df) ds/2 ({src})",
@@ -311,11 +346,23 @@ def build_patch(f=None, reset: ResetPoint | None = None, q_fs: float | None = No
             dy="sum1, sum2, sum3", q="#1")
     wr.unit("integrator", "alpha", f"Y = alpha, 2^19 = {math.degrees(ALPHA_FS):.1f} deg",
             dy="aerr", q=f"#{ALPHA_Q}", y=_w(alpha0 / (ALPHA_FS / (1 << 19))))
-    wr.raw()
-    wr.raw("output da0 = alpha")
-    notes.append(f"units: {wr.integrators} integrators, {wr.servos} servos")
     chans = {"az": (0, "az_g"), "qbar": (1, "qbar"), "mach": (2, "mach"), "de": (3, "de")}
-    return AlphaPatch("\n".join(wr.lines) + "\n", sc, reset, alpha0, chans, notes)
+    outputs = ["output da0 = alpha"]
+    if method2:
+        from .alpha_dda_m2 import M2_CHANNELS, write_method2
+        m2, ai0 = write_method2(
+            wr, _w, reset, weight=W, wing_area=S, dF=dF, daz_iii=daz, alpha0=alpha0,
+            alpha_step=da, alpha_per_lb=_alpha_per_lb(b0, b1, s, W, S, reset, zt),
+            notes=notes)
+        for name, (c, scale) in M2_CHANNELS.items():
+            setattr(sc, scale, getattr(m2, scale))
+            chans[name] = (c, scale)
+        outputs += ["output da1 = alphai", "output da2 = wt"]
+    wr.raw()
+    wr.lines += outputs
+    notes.append(f"units: {wr.integrators} integrators, {wr.servos} servos")
+    return AlphaPatch("\n".join(wr.lines) + "\n", sc, reset, alpha0, chans, notes,
+                      m2 if method2 else None)
 
 
 def _s_chain(wr, s, da, alpha0, ds, notes):

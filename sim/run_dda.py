@@ -25,7 +25,8 @@ __all__ = ["fly_raw", "reset_point", "ad_events", "run_dda_segment", "float_alph
 
 # patch input -> (flight record channel, factor to the patch's unit)
 RECORD_CHANNELS = {"az": ("az", 1 / 32.174), "qbar": ("qbar", 1.0), "mach": ("mach", 1.0),
-                   "de": ("de", 1.0)}
+                   "de": ("de", 1.0), "azf": ("az", 1 / 32.174), "ax": ("ax", 1 / 32.174),
+                   "vt": ("vt", 1.0), "hd": ("hdot", 1.0)}
 
 
 def fly_raw(fc, maneuver, seconds, turbulence, sensor_errors, seed, aircraft):
@@ -40,7 +41,8 @@ def reset_point(rec):
     """The inputs of the first sample: the reset point every register is set to (3.3)."""
     from alpha69.firmware.alpha_dda import ResetPoint
     v = lambda ch: float(rec[ch][0]) if ch in rec else 0.0
-    return ResetPoint(v("az") / 32.174, v("qbar"), v("mach"), v("de"), v("df"), v("throttle"))
+    return ResetPoint(v("az") / 32.174, v("qbar"), v("mach"), v("de"), v("df"), v("throttle"),
+                      v("ax") / 32.174, v("vt"), v("hdot"))
 
 
 def ad_events(patch, rec, cycles: int) -> list[tuple[int, int, int]]:
@@ -67,27 +69,34 @@ def ad_events(patch, rec, cycles: int) -> list[tuple[int, int, int]]:
     return out
 
 
-_RESET = {"az": "az_g", "qbar": "qbar", "mach": "mach", "de": "de"}
+_RESET = {"az": "az_g", "qbar": "qbar", "mach": "mach", "de": "de", "azf": "az_g",
+          "ax": "ax_g", "vt": "vt", "hd": "hdot"}
 
 
-def float_alpha(f, rec_frames) -> np.ndarray:
-    """The patch's equations in double precision on the frame samples: the alpha where the
-    model's C_z meets (W Az - Z_T)/(q S) (the DDA's float twin)."""
+def float_alpha(f, rec_frames, m2=None):
+    """The patch's equations in double precision on the frame samples (the DDA's float twin):
+    the alpha where the model's C_z meets (W Az - Z_T)/(q S), W the aircraft's, or (``m2``, the
+    patch's Method II scales) the weight loop's estimate from Method II's alpha_i. Returns
+    alpha, or (alpha, alpha_i, weight) with ``m2``."""
     from alpha69.firmware.alpha_dda import _poly, _solve_alpha
     c0, c1, cde = (_poly(f.c[k]) for k in ("c0", "c1", "cde"))
     s = _poly([0.0, 1.0, f.s2, f.s3])
-    out = np.empty(len(rec_frames))
     df = float(rec_frames["df"][0]) if "df" in rec_frames else 0.0
     th = float(rec_frames["throttle"][0]) if "throttle" in rec_frames else 0.0
     zt = f.zt[0] + f.zt[1] * th + f.zt[2] * th * th
-    for k in range(len(out)):
+
+    def alpha_at(k, weight):
         u = (rec_frames["mach"][k] - f.mach_center) / f.mach_half_range
-        czw = (f.weight * rec_frames["az"][k] / 32.174 - zt) / (rec_frames["qbar"][k]
-                                                                  * f.wing_area)
+        czw = (weight * rec_frames["az"][k] / 32.174 - zt) / (rec_frames["qbar"][k]
+                                                                * f.wing_area)
         b0 = c0(u) + cde(u) * rec_frames["de"][k] + f.f0 * df
         b1 = c1(u) + f.f1 * df
-        out[k] = _solve_alpha(lambda a: b0 + b1 * s(a) - czw)
-    return out
+        return _solve_alpha(lambda a: b0 + b1 * s(a) - czw)
+
+    if m2 is not None:
+        from alpha69.firmware.alpha_dda_m2 import float_method2
+        return float_method2(m2, rec_frames, alpha_at, f.weight)
+    return np.array([alpha_at(k, f.weight) for k in range(len(rec_frames))])
 
 
 def fault_clock(kind: str, slot: int, cycle: int, bit: int) -> int:
@@ -131,7 +140,15 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
     # alpha at the same instant as the truth it is compared with
     idx = np.clip(np.rint(np.arange(n) * frame_cycles).astype(int) + 1, 0, len(da) - 1)
     seg.outputs = {"ALPHA": da[idx], "ALPHAI": np.full(n, np.nan), "WT": np.full(n, f.weight)}
-    seg.float_outputs = {"ALPHA": float_alpha(f, seg.record)}
+    m2 = patch.method2
+    if m2 is not None:           # D/A 1: alpha_i (Method II), D/A 2: the weight estimate
+        seg.outputs["ALPHAI"] = np.asarray([d[1] for d in res.da], float)[idx] * m2.alpha_i_lsb
+        seg.outputs["WT"] = np.asarray([d[2] for d in res.da], float)[idx] * m2.weight_lsb
+    if m2 is not None:
+        fa, fai, fw = float_alpha(f, seg.record, m2)
+        seg.float_outputs = {"ALPHA": fa, "ALPHAI": fai, "WT": fw}
+    else:
+        seg.float_outputs = {"ALPHA": float_alpha(f, seg.record)}
     seg.busy = [None] * n
     seg.clocks_per_second = res.clocks_per_second
     seg.limits = {}

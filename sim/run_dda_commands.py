@@ -183,8 +183,7 @@ def _flights(args, bar, fly_raw_fn, aircraft):
 def _usage(segs) -> str:
     if not segs:
         return ""
-    i, s = units_used(segs[0].dda["compiled"])
-    return f"integrators {i}/32, servos {s}/16, A/D channels 4/15, D/A 1/8"
+    return segs[0].dda["compiled"].usage()
 
 
 def alpha_rate_dps(seg) -> np.ndarray:

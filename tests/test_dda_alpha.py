@@ -290,3 +290,84 @@ def test_golden_and_verilator_agree_with_check_points_and_upsets(fc3_checked):
             for name in ("golden", "verilator")]
     assert runs[0].records == runs[1].records and runs[0].state == runs[1].state
     assert sum(r.checked for r in runs[1].records) > 0
+
+
+# --- Method II, the Az hold and the weight loop (firmware/alpha_dda_m2.py, D19) ---------------
+
+def _m2_run(patch, cp, events, cycles, engine="verilator"):
+    from alpha69.sim.engines import get_engine
+    res = get_engine(engine, machine="dda").run(cp.program, cycles=cycles, ad=events,
+                                                records=False)
+    m2 = patch.method2
+    return [(d[0] * alpha_dda.ALPHA_FS / (1 << 19), d[1] * m2.alpha_i_lsb, d[2] * m2.weight_lsb)
+            for d in res.da], res.state
+
+
+@pytest.fixture(scope="module")
+def m2_patch(fit):
+    reset = alpha_dda.ResetPoint(-1.0, 1200.0, 0.9, -0.066, ax_g=0.04, vt=1000.0, hdot=0.0)
+    patch = alpha_dda.build_patch(fit, reset)
+    return patch, assemble_patch(patch.text, "alpha.dda")
+
+
+def _m2_words(patch, **override):
+    out = []
+    for name, (ch, scale) in patch.channels.items():
+        v = override.get(name, getattr(patch.reset, run_dda._RESET[name]))
+        out.append((0, ch, patch.scales.word(scale, v)))
+    return out
+
+
+def test_method2_patch_uses_the_whole_machine(m2_patch):
+    patch, cp = m2_patch
+    assert run_dda_units(cp) == (32, 16)
+    assert patch.method2 is not None and {"azf", "ax", "vt", "hd"} <= set(patch.channels)
+
+
+def run_dda_units(cp):
+    kinds = [u.kind for u in cp.units]
+    return kinds.count("integrator"), kinds.count("servo")
+
+
+def test_alpha_i_solves_method_ii_after_a_climb_and_an_acceleration(m2_patch):
+    """hdot to 100 ft/s and Ax to 0.2 g at cycle 10 (a climb, thrust): alpha_i settles on the
+    root of eq. (46) with Vdot = 0 (V constant), within the patch's resolution."""
+    from alpha69.firmware.alpha_dda_m2 import solve_alpha_i
+    patch, cp = m2_patch
+    ev = _m2_words(patch) + [(CYCLE_CLOCKS * 10 + 20 * patch.channels[n][0],
+                              patch.channels[n][0], patch.scales.word(s, v))
+                             for n, s, v in (("hd", "hdot", 100.0), ("ax", "ax_g", 0.2))]
+    out, state = _m2_run(patch, cp, ev, 6000)
+    want = solve_alpha_i(0.2, -1.0, 100.0 / 1000.0)
+    got = [a_i for _, a_i, _ in out[-600:]]
+    assert abs(math.degrees(sum(got) / len(got) - want)) < 0.1
+    assert abs(math.degrees(want - solve_alpha_i(0.04, -1.0, 0.0))) > 3     # it moved
+    assert not state["alarm"]
+
+
+def test_alpha_i_is_held_while_az_is_small(m2_patch):
+    """V.1.2: inside +-0.5 g the two polarity detectors' outputs cancel: alpha_i stays put
+    while hdot changes; outside, the same change moves it."""
+    patch, cp = m2_patch
+    held = []
+    for az in (-0.3, -1.0):
+        ev = _m2_words(patch, azf=az, az=az)
+        out0, _ = _m2_run(patch, cp, ev, 3000)
+        ev += [(CYCLE_CLOCKS * 3000, patch.channels["hd"][0],
+                patch.scales.word("hdot", 100.0))]
+        out, _ = _m2_run(patch, cp, ev, 5000)
+        held.append(abs(math.degrees(out[-1][1] - out0[-1][1])))
+    assert held[0] < 0.01 and held[1] > 3
+
+
+def test_the_weight_moves_alpha_towards_alpha_i(m2_patch):
+    """The weight loop (V.1.3): where Method III's alpha is above alpha_i the weight falls."""
+    for ax in (0.2, -0.1):          # alpha_i about 11 deg above alpha / 4 deg below it
+        _, cp_ = m2_patch
+        reset = alpha_dda.ResetPoint(-1.0, 1200.0, 0.9, -0.066, ax_g=ax, vt=1000.0)
+        patch = alpha_dda.build_patch(alpha_dda.default_fit(), reset)
+        cp = assemble_patch(patch.text, "alpha.dda")
+        out, _ = _m2_run(patch, cp, _m2_words(patch), 20000)
+        a0, ai0, w0 = out[1]
+        a, ai, w = out[-1]
+        assert (a0 - ai0) * (w - w0) < 0, (ax, a0, ai0, w0, w)
