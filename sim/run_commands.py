@@ -189,8 +189,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.machine == "dda":
         from .run_dda_commands import cmd_run_dda
         return cmd_run_dda(args, console, _fly_raw)
-    if args.reload_every or args.check_points:
-        raise UserError("--reload-every and --check-points are for --machine dda")
+    if args.reload_every or args.check_points or args.vcd_cycles != "1:3":
+        raise UserError("--reload-every, --check-points and --vcd-cycles are for --machine dda")
     _check_run_options(args)
     window = _vcd_window(args.vcd_frames) if args.vcd else None
     folder = check_folder(args.output or _default_output(args))    # all outputs before the work

@@ -106,11 +106,12 @@ def fault_clock(kind: str, slot: int, cycle: int, bit: int) -> int:
 
 
 def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
-                    patch_options=None, check=False, faults=(), max_cycles=None):
+                    patch_options=None, check=False, faults=(), max_cycles=None, vcd=None):
     """Run the alpha patch over ``raw`` (the flight at the model's rate) on ``engine``; fill
     ``seg.outputs`` (alpha per 20 ms frame end, rad) like sim.run.run_segment. ``check``: the
     patch with its check points (D18); ``faults``: ``(kind, unit name, cycle, bit)`` upsets
-    (kind y, r or inc); ``max_cycles``: stop there (the outputs after it repeat the last)."""
+    (kind y, r or inc); ``max_cycles``: stop there (the outputs after it repeat the last);
+    ``vcd``: ``{"vcd": path, "vcd_window": (clock, clock)}`` for the engine."""
     from alpha69.asm.patch import assemble_patch
     from alpha69.firmware.alpha_dda import ALPHA_FS, build_patch
     patch = build_patch(f, reset_point(raw), check_points=check, **(patch_options or {}))
@@ -133,8 +134,10 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
             raise UserError(f"--inject: no unit {unit!r} in alpha.dda (units: "
                             f"{', '.join(slots)})")
         upsets.append((fault_clock(kind, slots[unit], cycle, bit), kind))
-    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False,
-                     **({"upsets": upsets} if upsets else {}))
+    extra = dict(vcd or {})
+    if upsets:
+        extra["upsets"] = upsets
+    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False, **extra)
     da = np.asarray([d[0] for d in res.da], dtype=float) * (ALPHA_FS / (1 << 19))
     # sample k (time k x 20 ms) is cycle k x 20 ms / 192 us + 1 (cycle 0 is the load cycle):
     # alpha at the same instant as the truth it is compared with

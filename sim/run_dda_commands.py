@@ -25,6 +25,10 @@ def add_options(p) -> None:
     p.add_argument("--reload-every", type=float, metavar="SECONDS",
                    help="DDA: the periodic reset-and-slew correction (3.3): a reload cycle "
                         "every SECONDS (default: none)")
+    p.add_argument("--vcd-cycles", default="1:3", metavar="FIRST:LAST",
+                   help="DDA: the cycle window for --vcd (default 1:3, the first two computing "
+                        "cycles; a cycle is 960 clocks, about 4 MB of VCD: every shift-register "
+                        "bit is traced)")
     p.add_argument("--check-points", action="store_true",
                    help="DDA: the check-point correction (3.3, D18): a unit's Y is set to its "
                         "initial value whenever its input passes its reset value")
@@ -109,8 +113,10 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     from alpha69.sim.world.aircraft import load_aircraft
     from .run_commands import _check_run_options, _default_output, _write_csv
     _check_run_options(args)
-    if args.vcd:
-        raise UserError("--machine dda: --vcd is not supported yet")
+    window = _vcd_cycles(args.vcd_cycles) if args.vcd else None
+    if args.vcd and args.engine != "verilator":
+        raise UserError("--machine dda --vcd needs --engine verilator (it traces a window of "
+                        "cycles; the Amaranth simulator would trace the whole flight)")
     if args.engine not in ("golden", "verilator", "amaranth", "gates"):
         raise UserError(f"--machine dda runs on the golden, verilator, amaranth or gates "
                         f"engine, not {args.engine}")
@@ -123,6 +129,7 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     csv_out = outputs.add(folder / "frames.csv", folder=folder)
     png_out = outputs.add(folder / "alpha.png", ".png", folder=folder)
     json_out = outputs.add(args.json, ".json") if args.json else None
+    vcd_out = outputs.add(args.vcd, ".vcd") if args.vcd else None
     aircraft = load_aircraft(args.aircraft) if args.aircraft else None
     if args.aircraft:
         from alpha69.firmware.fit import fit
@@ -142,9 +149,12 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
             bar.advance()
             seg = runmod.Segment(fc, name, rec, {})
             bar.describe(f"DDA ({args.engine}): {seg.label}, {len(rec)} frames")
+            vcd = None
+            if vcd_out is not None and not segs:       # the first flight's window
+                vcd = {"vcd": str(vcd_out.stage()), "vcd_window": window}
             run_dda.run_dda_segment(seg, raw, _engine(args.engine), f,
                                     reload_every_s=args.reload_every, check=args.check_points,
-                                    faults=[inject] if inject else ())
+                                    faults=[inject] if inject else (), vcd=vcd)
             bar.advance()
             segs.append(seg)
         with outputs:
@@ -158,7 +168,23 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
     console.print(summary_table(segs, args.engine))
     console.print(f"wrote {folder / 'frames.csv'} and {folder / 'alpha.png'}"
                   + (f", {args.json}" if args.json else ""))
+    if args.vcd:
+        console.print(f"wrote {args.vcd} (cycles {args.vcd_cycles} of {segs[0].label}, "
+                      "200 ns a clock; word_count / bit_count give the unit and bit)")
     return 0
+
+
+def _vcd_cycles(text):
+    """``FIRST:LAST`` cycles -> the clock window ``[960 FIRST, 960 LAST)``."""
+    from alpha69.isa.dda.tables import CYCLE_CLOCKS
+    try:
+        a, b = (int(x) for x in text.split(":"))
+    except ValueError:
+        raise UserError(f"--vcd-cycles {text!r}: expected FIRST:LAST, e.g. 100:102") from None
+    if not 0 <= a < b or b - a > 1000:
+        raise UserError(f"--vcd-cycles {text!r}: need 0 <= FIRST < LAST, at most 1000 cycles "
+                        "(about 4 MB of VCD a cycle)")
+    return a * CYCLE_CLOCKS, b * CYCLE_CLOCKS
 
 
 def _flights(args, bar, fly_raw_fn, aircraft):

@@ -91,3 +91,29 @@ def test_exec_vcd_real_clock_and_names(tmp_path, capsys, engine):
     periods = {b - a for a, b in zip(rising, rising[1:])}
     assert periods == {500}                               # 2 MHz, Section V.4
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.hex", "p.vcd"]   # no side files
+
+
+def test_run_machine_dda_writes_a_window_of_cycles(tmp_path, capsys):
+    """`alpha69 run --machine dda --vcd`: cycles 10-11 of the flight, 200 ns a DDA clock, with
+    the timing counters that name each word's unit and bit."""
+    out = tmp_path / "dda.vcd"
+    assert cli.main(["run", "--machine", "dda", "--fc", "8", "--maneuver", "doublet",
+                     "--seconds", "0.5", "--vcd", str(out), "--vcd-cycles", "10:12", "-o",
+                     str(tmp_path / "run")]) == 0
+    assert "cycles 10:12" in capsys.readouterr().out
+    scale, names, changes = read(out)
+    flat = {n for v in names.values() for n in v}
+    assert {"word_count", "bit_count", "clk"} <= flat
+    assert not any(n.startswith("$") for n in flat)
+    times = [t for t, _, _ in changes]
+    per_clock = 200e-9 / (scale.magnitude.value * {"ns": 1e-9, "ps": 1e-12, "us": 1e-6}[
+        scale.unit.value])
+    first = min(t for t in times if t > 0)
+    assert first >= 10 * 960 * per_clock * 0.99       # (held clocks of A/D writes add time)
+    assert 2 * 960 * per_clock * 0.99 <= max(times) - first <= 2 * 960 * per_clock * 1.1
+
+
+def test_run_machine_dda_vcd_window_is_checked(tmp_path):
+    assert cli.main(["run", "--machine", "dda", "--fc", "8", "--vcd", str(tmp_path / "x.vcd"),
+                     "--vcd-cycles", "5:2"]) == 1
+    assert not (tmp_path / "x.vcd").exists()
