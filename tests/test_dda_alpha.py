@@ -310,23 +310,11 @@ def m2_patch(fit):
     return patch, assemble_patch(patch.text, "alpha.dda")
 
 
-def _m2_words(patch, **override):
-    out = []
-    for name, (ch, scale) in patch.channels.items():
-        v = override.get(name, getattr(patch.reset, run_dda._RESET[name]))
-        out.append((0, ch, patch.scales.word(scale, v)))
-    return out
-
-
 def test_method2_patch_uses_the_whole_machine(m2_patch):
     patch, cp = m2_patch
-    assert run_dda_units(cp) == (32, 16)
+    from alpha69.sim.run_dda_commands import units_used
+    assert units_used(cp) == (32, 16)
     assert patch.method2 is not None and {"azf", "ax", "vt", "hd"} <= set(patch.channels)
-
-
-def run_dda_units(cp):
-    kinds = [u.kind for u in cp.units]
-    return kinds.count("integrator"), kinds.count("servo")
 
 
 def test_alpha_i_solves_method_ii_after_a_climb_and_an_acceleration(m2_patch):
@@ -334,7 +322,7 @@ def test_alpha_i_solves_method_ii_after_a_climb_and_an_acceleration(m2_patch):
     root of eq. (46) with Vdot = 0 (V constant), within the patch's resolution."""
     from alpha69.firmware.alpha_dda_m2 import solve_alpha_i
     patch, cp = m2_patch
-    ev = _m2_words(patch) + [(CYCLE_CLOCKS * 10 + 20 * patch.channels[n][0],
+    ev = _words(patch) + [(CYCLE_CLOCKS * 10 + 20 * patch.channels[n][0],
                               patch.channels[n][0], patch.scales.word(s, v))
                              for n, s, v in (("hd", "hdot", 100.0), ("ax", "ax_g", 0.2))]
     out, state = _m2_run(patch, cp, ev, 6000)
@@ -351,7 +339,7 @@ def test_alpha_i_is_held_while_az_is_small(m2_patch):
     patch, cp = m2_patch
     held = []
     for az in (-0.3, -1.0):
-        ev = _m2_words(patch, azf=az, az=az)
+        ev = _words(patch, azf=az, az=az)
         out0, _ = _m2_run(patch, cp, ev, 3000)
         ev += [(CYCLE_CLOCKS * 3000, patch.channels["hd"][0],
                 patch.scales.word("hdot", 100.0))]
@@ -360,14 +348,13 @@ def test_alpha_i_is_held_while_az_is_small(m2_patch):
     assert held[0] < 0.01 and held[1] > 3
 
 
-def test_the_weight_moves_alpha_towards_alpha_i(m2_patch):
+def test_the_weight_moves_alpha_towards_alpha_i(fit):
     """The weight loop (V.1.3): where Method III's alpha is above alpha_i the weight falls."""
     for ax in (0.2, -0.1):          # alpha_i about 11 deg above alpha / 4 deg below it
-        _, cp_ = m2_patch
         reset = alpha_dda.ResetPoint(-1.0, 1200.0, 0.9, -0.066, ax_g=ax, vt=1000.0)
-        patch = alpha_dda.build_patch(alpha_dda.default_fit(), reset)
+        patch = alpha_dda.build_patch(fit, reset)
         cp = assemble_patch(patch.text, "alpha.dda")
-        out, _ = _m2_run(patch, cp, _m2_words(patch), 20000)
+        out, _ = _m2_run(patch, cp, _words(patch), 20000)
         a0, ai0, w0 = out[1]
         a, ai, w = out[-1]
         assert (a0 - ai0) * (w - w0) < 0, (ax, a0, ai0, w0, w)
