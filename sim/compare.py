@@ -111,11 +111,12 @@ def _programs_hash(prog, f) -> str:
     experiments; a changed input is never mixed with old results."""
     import hashlib
     from pathlib import Path
-    from alpha69.firmware import alpha_dda
+    from alpha69.firmware import alpha_dda, alpha_dda_m2
     from alpha69.rtl.export import verilog_text
-    from . import fault_inject
+    from . import fault_inject, run_dda
     h = hashlib.sha256()
     for part in (repr(list(prog.image.rom)), repr(f), Path(alpha_dda.__file__).read_text(),
+                 Path(alpha_dda_m2.__file__).read_text(), Path(run_dda.__file__).read_text(),
                  verilog_text("wnc"), verilog_text("dda"), repr(FAULTS), repr(FAULT_FLIGHT),
                  Path(fault_inject.__file__).read_text()):
         h.update(part.encode())
