@@ -221,7 +221,15 @@ def drift(seconds, prog, f, wnc, dda, log):
         d = runmod.Segment(3, "gentle", rec, {})
         run_dda.run_dda_segment(d, raw, dda, f, patch_options={"rule": rule})
         e = np.degrees(d.outputs["ALPHA"] - d.float_outputs["ALPHA"])
-        out[rule] = dict(_drift_row(e, k0, minute), alarm=d.dda["alarm"])
+        out[rule] = dict(_drift_row(e, k0, minute), alarm=d.dda["alarm"],
+                         weight=[float(d.outputs["WT"][0]), float(d.outputs["WT"][-1])],
+                         float_weight=float(d.float_outputs.get("WT", [np.nan])[-1]),
+                         alpha_i_err=float(np.mean(np.degrees(d.outputs["ALPHAI"]
+                                                              - rec["alpha"])[k0:])),
+                         alpha_err=float(np.mean(np.degrees(d.outputs["ALPHA"]
+                                                            - rec["alpha"])[-minute:])),
+                         alpha_err_first=float(np.mean(np.degrees(d.outputs["ALPHA"]
+                                                                  - rec["alpha"])[k0:k0 + minute])))
     log("drift: WNC")
     w = runmod.Segment(3, "gentle", rec, prog.input_words(rec))
     runmod.run_segment(prog, w, wnc)
@@ -440,7 +448,9 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
       "i.e. 0.05 deg of alpha, and each product's remainder holds up to half an increment; "
       "the Az count (0.01 to 0.15 g) adds its share. The rest is the C_z fit: the DDA "
       "evaluates the fit's single quartic in Mach (alpha69 fit's global polynomials), the "
-      "whole-number program its own Mach segments (docs/firmware.md).")
+      "whole-number program its own Mach segments (docs/firmware.md); the DDA's chains are the "
+      "fit's quartics as quadratics about the reset Mach (at most 0.03 deg apart over their "
+      "window, D19).")
     a("")
     a(HEADINGS[2])
     a("")
@@ -494,6 +504,19 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
             if dr["rectangular"].get("alarm") else ".")
          if abs(moved["rectangular"]) > 0.1 and abs(moved["trapezoidal"]) < 0.1 else
          "Neither rule drifts measurably over this flight."))
+    tr = dr["trapezoidal"]
+    if "weight" in tr:
+        w0, w1 = tr["weight"]
+        a("")
+        a(f"The weight loop (D19) over the same flight, trapezoidal: the estimate went from "
+          f"{w0:.0f} to {w1:.0f} lb ({100 * (w1 / w0 - 1):+.1f} %; its float model "
+          f"{tr['float_weight']:.0f} lb), pulling Method III's alpha towards alpha_i (whose "
+          f"mean error against true alpha is {tr['alpha_i_err']:+.3f} deg): alpha's mean "
+          f"error against true alpha was {tr['alpha_err_first']:+.3f} deg in the first "
+          f"minute and {tr['alpha_err']:+.3f} deg in the last. At this flight condition alpha "
+          "moves 0.005 deg per 1 % of weight, so a time constant of about 30 minutes (chosen "
+          "so that Method II's manoeuvre errors stay out of the weight) closes little of the "
+          "model's static error in ten minutes.")
     a("")
     a(HEADINGS[5])
     a("")
