@@ -513,10 +513,15 @@ def _page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -
           f"{tr['float_weight']:.0f} lb), pulling Method III's alpha towards alpha_i (whose "
           f"mean error against true alpha is {tr['alpha_i_err']:+.3f} deg): alpha's mean "
           f"error against true alpha was {tr['alpha_err_first']:+.3f} deg in the first "
-          f"minute and {tr['alpha_err']:+.3f} deg in the last. At this flight condition alpha "
-          "moves 0.005 deg per 1 % of weight, so a time constant of about 30 minutes (chosen "
-          "so that Method II's manoeuvre errors stay out of the weight) closes little of the "
-          "model's static error in ten minutes.")
+          f"minute and {tr['alpha_err']:+.3f} deg in the last"
+          + (f" ({100 * (1 - tr['alpha_err'] / tr['alpha_err_first']):.0f} % of it closed)"
+             if abs(tr["alpha_err_first"]) > 1e-3 else "")
+          + ". The true weight does not change: the estimate absorbs the C_z model's static "
+          "error, which is Figure 23's design (V.1.3: \"Statically, the resulting angle of "
+          "attack can be no better than the previously computed, independent angle of attack "
+          "used in computing mass\"). At this flight condition alpha moves 0.005 deg per 1 % of "
+          "weight, so the loop's time constant of about 30 minutes (chosen so that Method II's "
+          "manoeuvre errors stay out of the weight, D19) needs many minutes to close it.")
     a("")
     a(HEADINGS[5])
     a("")
