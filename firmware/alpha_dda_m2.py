@@ -123,7 +123,8 @@ def write_method2(wr, w, reset, *, weight: float, wing_area: float, dF: float, d
     l_zw = daz_iii / q_zw
     dW = dF * wing_area / (P * l_zw)                # lb per weight increment (Az dW/S = dF)
     alpha_w = max(alpha_per_lb, 1e-12)               # rad of alpha per lb
-    q_w = _int(alpha_step * P * CYCLE_S / (WEIGHT_TAU_S * dW * alpha_w), "the weight loop's q")
+    q_w = max(1, _int(alpha_step * P * CYCLE_S / (WEIGHT_TAU_S * dW * alpha_w), "the weight "
+                          "loop's q", lo=0))      # at least 1: a shorter time constant
     l_w = alpha_step / q_w
     tau_w = P * CYCLE_S * l_w / (dW * alpha_w)
     k_crs = P * da / alpha_step                      # alpha_i increments -> alpha's increments

@@ -55,6 +55,11 @@ def register(sub) -> None:
                                                        "trim (default: 3)")
     p.add_argument("-o", "--output", default=None,
                    help="patch to write (default: firmware/alpha.dda)")
+    p.add_argument("--check-points", action="store_true",
+                   help="with the check points of 3.3 (D18)")
+    p.add_argument("--method3-only", action="store_true",
+                   help="Method III alone with the aircraft's weight (no Method II, no weight "
+                        "loop; quartic Mach polynomials)")
     p.set_defaults(func=cmd_dda_alpha)
 
 
@@ -72,7 +77,12 @@ def cmd_dda_alpha(args) -> int:
         raise UserError(f"--fc {args.fc}: the aircraft has flight conditions "
                         f"{', '.join(map(str, ac.flight_conditions))}")
     c = ac.flight_conditions[args.fc]
-    patch = build_patch(fit(AeroModel(ac)), ResetPoint(-1.0, c.q, c.mach, c.de0, c.df))
+    import math
+    # level trim: theta = alpha, so Ax = g sin(alpha0) (A1), hdot = 0
+    reset = ResetPoint(-math.cos(c.alpha0), c.q, c.mach, c.de0, c.df, 0.0,
+                       math.sin(c.alpha0), c.va, 0.0)
+    patch = build_patch(fit(AeroModel(ac)), reset, check_points=args.check_points,
+                        method2=not args.method3_only)
     cp = assemble_patch(patch.text, "alpha.dda")
     out = Path(args.output) if args.output else firmware.ROOT / "alpha.dda"
     write_text_atomic(out, patch.text)
