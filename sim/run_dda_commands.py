@@ -58,12 +58,7 @@ def wnc_fault_engine(text, prog, engine_name):
             raise UserError(f"--inject {text!r}: register {parts[1]!r} is not one of "
                             f"{', '.join(WNC_REGISTERS)} (the index register is scratchpad "
                             "word INDEX: word:INDEX:FRAME:BIT)")
-        try:
-            clock, bit = int(parts[2]), int(parts[3])
-        except ValueError:
-            raise UserError(f"--inject {text!r}: CLOCK and BIT are integers") from None
-        if not (0 <= bit < 16 and clock >= 0):
-            raise UserError(f"--inject {text!r}: BIT 0..15, CLOCK >= 0")
+        clock, bit = _when_and_bit(text, parts, "CLOCK", 0)
         return _FaultyWNC(None, bit, None, WNC_REGISTERS[reg], clock)
     sym = prog.image.symbols
     name = parts[1]
@@ -73,13 +68,19 @@ def wnc_fault_engine(text, prog, engine_name):
         addr = int(sym[name].value)
     else:
         raise UserError(f"--inject: alpha.s has no scratchpad word {name!r}")
-    try:
-        frame, bit = int(parts[2]), int(parts[3])
-    except ValueError:
-        raise UserError(f"--inject {text!r}: FRAME and BIT are integers") from None
-    if not (0 <= bit < 16 and frame >= 1):
-        raise UserError(f"--inject {text!r}: BIT 0..15, FRAME >= 1")
+    frame, bit = _when_and_bit(text, parts, "FRAME", 1)
     return _FaultyWNC(int(addr), bit, frame)
+
+
+def _when_and_bit(text, parts, when: str, first: int) -> tuple[int, int]:
+    """The WNC fault's time (a FRAME or a CLOCK, at least ``first``) and BIT 0..15."""
+    try:
+        t, bit = int(parts[2]), int(parts[3])
+    except ValueError:
+        raise UserError(f"--inject {text!r}: {when} and BIT are integers") from None
+    if not (0 <= bit < 16 and t >= first):
+        raise UserError(f"--inject {text!r}: BIT 0..15, {when} >= {first}")
+    return t, bit
 
 
 def parse_inject(text):

@@ -358,3 +358,29 @@ def test_the_weight_moves_alpha_towards_alpha_i(fit):
         a0, ai0, w0 = out[1]
         a, ai, w = out[-1]
         assert (a0 - ai0) * (w - w0) < 0, (ax, a0, ai0, w0, w)
+
+
+def test_cli_injects_on_both_machines(tmp_path):
+    """`run --inject`: a DDA upset on the Verilator RTL changes alpha; a WNC accumulator flip at
+    a clock runs on the golden model; bad specifications exit 1 without outputs."""
+    import csv
+    from alpha69.cli import main
+    base = ["run", "--fc", "3", "--maneuver", "doublet", "--seconds", "1.5"]
+
+    def alpha(folder):
+        return [float(r["alpha_deg"]) for r in csv.DictReader(open(folder / "frames.csv"))]
+
+    assert main(base + ["--machine", "dda", "-o", str(tmp_path / "clean")]) == 0
+    assert main(base + ["--machine", "dda", "--inject", "y:alpha:3000:15",
+                        "-o", str(tmp_path / "hit")]) == 0
+    assert max(abs(a - b) for a, b in zip(alpha(tmp_path / "clean"),
+                                          alpha(tmp_path / "hit"))) > 1.0
+    assert main(base + ["--engine", "golden", "--inject", "reg:A:1008000:14",
+                        "-o", str(tmp_path / "wnc")]) == 0
+    for bad in (["--engine", "golden", "--inject", "reg:Q:1:1"],
+                ["--engine", "golden", "--inject", "word:WT:0:3"],
+                ["--machine", "dda", "--inject", "y:alpha:10:20"],
+                ["--machine", "dda", "--inject", "y:nosuch:10:3"]):
+        out = tmp_path / "bad"
+        assert main(base + bad + ["-o", str(out)]) == 1, bad
+        assert not (out / "frames.csv").exists()
