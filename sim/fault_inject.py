@@ -96,6 +96,12 @@ class _FaultyWNC:
 
         m.run(frames=frames, io=io, frame_hook=hook, trace=watch,
               word_hook=word if self.register is not None else None)
+        if pending[0] or (self.register is None and not 0 <= self.frame < frames):
+            from alpha69.errors import UserError
+            when = (f"clock {self.clock}" if self.register is not None
+                    else f"frame {self.frame}")
+            raise UserError(f"--inject: the fault at {when} is after the flight's end "
+                            f"({frames} frames, {frames * 40_000} clocks)")
         return RunResult([], m.state(), got, 0.0, "golden+fault",
                          [seen.get(k) for k in range(len(got))])
 

@@ -216,7 +216,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                       f"{report['alpha_error_deg_rms']:.3f} deg, max "
                       f"{report['alpha_error_deg_max']:.3f} deg")
     engine = _engine(args.engine)
-    if args.inject:                                  # a scratchpad bit flip (issue 9)
+    if args.inject is not None:                      # a scratchpad bit flip (issue 9)
         from .run_dda_commands import wnc_fault_engine
         engine = wnc_fault_engine(args.inject, prog, args.engine)
     segs = []

@@ -133,6 +133,10 @@ def run_dda_segment(seg, raw, engine, f, *, reload_every_s: float | None = None,
             from alpha69.errors import UserError
             raise UserError(f"--inject: no unit {unit!r} in alpha.dda (units: "
                             f"{', '.join(slots)})")
+        if cycle >= cycles + 1:
+            from alpha69.errors import UserError
+            raise UserError(f"--inject: cycle {cycle} is after the flight's end ({cycles} "
+                            f"cycles after the power-up cycle)")
         upsets.append((fault_clock(kind, slots[unit], cycle, bit), kind))
     extra = dict(vcd or {})
     if upsets:

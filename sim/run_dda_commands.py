@@ -123,7 +123,7 @@ def cmd_run_dda(args, console, fly_raw_fn) -> int:
                         f"engine, not {args.engine}")
     if args.reload_every is not None and not 0.001 <= args.reload_every <= 3600:
         raise UserError(f"--reload-every {args.reload_every:g}: give 0.001 to 3600 seconds")
-    inject = parse_inject(args.inject) if args.inject else None
+    inject = parse_inject(args.inject) if args.inject is not None else None
     folder = check_folder(args.output or _default_output(args).replace("build/run",
                                                                        "build/run-dda", 1))
     outputs = OutputSet()

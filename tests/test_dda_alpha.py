@@ -380,7 +380,11 @@ def test_cli_injects_on_both_machines(tmp_path):
     for bad in (["--engine", "golden", "--inject", "reg:Q:1:1"],
                 ["--engine", "golden", "--inject", "word:WT:0:3"],
                 ["--machine", "dda", "--inject", "y:alpha:10:20"],
-                ["--machine", "dda", "--inject", "y:nosuch:10:3"]):
+                ["--machine", "dda", "--inject", "y:nosuch:10:3"],
+                ["--machine", "dda", "--inject", ""],                  # empty: not "none"
+                ["--machine", "dda", "--inject", "inc:aerr:99999999"],  # after the flight
+                ["--engine", "golden", "--inject", "reg:A:999999999:3"],
+                ["--engine", "golden", "--inject", "word:WT:500:3"]):
         out = tmp_path / "bad"
         assert main(base + bad + ["-o", str(out)]) == 1, bad
         assert not (out / "frames.csv").exists()
