@@ -181,9 +181,20 @@ class Output:
         return self.name
 
 
-def check_writable(path: str | os.PathLike, suffix: str = "") -> Output:
-    """Check now that ``path`` can be written (raise :class:`UserError` if not); return the
-    :class:`Output` that writes it later."""
+def _identity(path) -> tuple | None:
+    """(device, inode) of the file ``path`` names, through symlinks; None if there is none."""
+    try:
+        st = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    return (st.st_dev, st.st_ino)
+
+
+def check_writable(path: str | os.PathLike, suffix: str = "", inputs=()) -> Output:
+    """Check now that ``path`` can be written and is none of ``inputs`` (raise
+    :class:`UserError` if not); return the :class:`Output` that writes it later."""
+    if inputs:
+        return OutputSet(inputs).add(path, suffix)
     return Output(path, suffix)
 
 
@@ -235,11 +246,18 @@ class OutputSet:
     Leaving the ``with`` normally commits every staged file; an exception removes them all and
     leaves every existing output as it was. Files in folders not yet made are added with
     ``add(path, folder=...)``: the folder is checked now and made at the commit.
+
+    ``inputs``: the files the command reads. An output that is the same file as one of them, or
+    as another output (the same device and inode, through symlinks; for a file not made yet, the
+    same resolved path), is refused when added: a command never writes over its own input.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, inputs=()) -> None:
         self.outputs: list[Output] = []
         self._folders: list[Path] = []
+        self._inputs = {k: str(p) for p in inputs if p is not None
+                        for k in [_identity(p)] if k is not None}
+        self._seen: dict[tuple, str] = {}
 
     def add(self, path: str | os.PathLike, suffix: str = "", *,
             folder: str | os.PathLike | None = None) -> Output:
@@ -248,11 +266,23 @@ class OutputSet:
             if not f.is_dir():
                 self._folders.append(f)
                 out = _Deferred(Path(path), suffix, f)
+                self._distinct(out, ("new", str(Path(path).absolute())))
                 self.outputs.append(out)
                 return out
         out = Output(path, suffix)
+        if not out.special:                  # a device or a FIFO may take several outputs
+            self._distinct(out, _identity(out.target) or ("new", str(out.target)))
         self.outputs.append(out)
         return out
+
+    def _distinct(self, out: Output, key: tuple) -> None:
+        if key in self._inputs:
+            raise out._err(f"is also an input of this command ({self._inputs[key]}): refusing to "
+                           "write over it")
+        if key in self._seen:
+            raise out._err(f"is named as two outputs of this command (also "
+                           f"{self._seen[key]}): give each its own file")
+        self._seen[key] = out.name
 
     def __enter__(self) -> "OutputSet":
         for f in self._folders:

@@ -7,12 +7,13 @@
   the identical ROM.
 """
 
-from .assembler import assemble_file, assemble_text, fix_quantize, join_constant, split_constant
-from .disasm import disassemble
-from .hexfile import format_hex, parse_hex, read_hex, write_hex
-from .image import Image, SourceLoc, Symbol, WordInfo
-from .lexer import AsmError
-from .listing import listing
+from alpha69.asm.wnc.assembler import (assemble_file, assemble_text, fix_quantize, join_constant,
+                                       split_constant)
+from alpha69.asm.wnc.disasm import disassemble
+from alpha69.asm.wnc.hexfile import format_hex, parse_hex, read_hex, write_hex
+from alpha69.asm.wnc.image import Image, SourceLoc, Symbol, WordInfo
+from alpha69.asm.lexer import AsmError
+from alpha69.asm.wnc.listing import listing
 
 __all__ = ["assemble_text", "assemble_file", "AsmError", "Image", "Symbol", "WordInfo",
            "SourceLoc", "write_hex", "read_hex", "format_hex", "parse_hex", "listing",

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
-from .lexer import AsmError, Token
+from alpha69.asm.lexer import AsmError, Token
 
 __all__ = ["Num", "Sym", "Unary", "Binary", "Expr", "Value", "Parser", "evaluate", "symbols_in",
            "MAX_DEPTH", "LIMIT"]

@@ -22,7 +22,7 @@ import sys
 import tempfile
 import time
 
-from alpha69.isa.tables import CLOCK_HZ, EXTENDED, FRAME_CLOCKS, Order, encode
+from alpha69.isa.wnc.tables import CLOCK_HZ, EXTENDED, FRAME_CLOCKS, Order, encode
 
 O = Order
 
@@ -59,7 +59,7 @@ def main(argv=None) -> int:
                     help="one machine's figures only, or the gate level's")
     args = ap.parse_args(argv)
     from alpha69.sim.engines import get_engine
-    from alpha69.sim.engines import wnc_verilator as verilator
+    from alpha69.sim.engines.wnc import verilator
 
     rows = []
 
@@ -145,7 +145,7 @@ def dda_section(row, quick: bool) -> None:
     """The DDA's figures (report Section V.3: 5 MHz, 960 clocks a cycle)."""
     from alpha69.isa.dda.tables import CLOCK_HZ as DDA_HZ, CYCLE_CLOCKS
     from alpha69.sim.engines import get_engine
-    from alpha69.sim.engines import dda_verilator
+    from alpha69.sim.engines.dda import verilator as dda_verilator
     program = busy_patch()
     ramp = [(k * CYCLE_CLOCKS, k % 15, (k // 15) % 200 - 100) for k in range(2000)]
     row("DDA Verilator build or cache lookup (s)", f"{timed(dda_verilator.build):.2f}")
@@ -196,7 +196,7 @@ def gates_section(row, quick: bool) -> None:
     """Gate level: the netlists of ``alpha69 gates`` (issue 10 floor: 1 M clocks/s for the WNC)."""
     from alpha69.sim.engines import get_engine
     from alpha69.sim.engines.gates import gates_library
-    from alpha69.sim.stuck_at import run_fault
+    from alpha69.sim.studies.stuck_at import run_fault
     row("gate-level builds or cache lookup (s)",
         f"{timed(lambda: (gates_library('wnc'), gates_library('dda'))):.2f}")
     frames = 25 if quick else 100

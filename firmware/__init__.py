@@ -1,7 +1,12 @@
-"""Programs for the whole-number computer, shipped as package data (assembler sources).
+"""The programs the machines run, shipped as package data, one folder per machine:
 
-``examples/`` holds small programs that show the instruction set (polynomial evaluation with the
-index register, fractional multiply/divide, the idle loop that waits for the 20 ms interrupt).
+- ``firmware.wnc``: the whole-number computer's assembler sources (the alpha program of Figure 23,
+  ``alpha.s``, its generated C_z include, ``examples/``), their interface to the world's words and
+  their double-precision twin;
+- ``firmware.dda``: the DDA's patches (the classic programs of Section V.3 and the alpha patch,
+  written by ``firmware.dda.alpha`` from the fit);
+- ``firmware.fit``: the C_z(alpha, Mach) and thrust fit both machines' programs are built from
+  (Section V.1.3).
 """
 
 from __future__ import annotations
@@ -9,16 +14,3 @@ from __future__ import annotations
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent
-EXAMPLES = ROOT / "examples"
-
-
-def source(name: str) -> Path:
-    """Path of a packaged source, e.g. ``source("examples/poly.s")``."""
-    path = ROOT / name
-    if not path.is_file():
-        raise FileNotFoundError(f"no firmware source {name!r} in {ROOT}")
-    return path
-
-
-def examples() -> list[Path]:
-    return sorted(EXAMPLES.glob("*.s"))

@@ -1,5 +1,6 @@
-"""Generates the tables of docs/isa.md from ``isa.tables``, so the manual cannot drift from the
-machine. ``alpha69 docs`` rewrites the marked sections; a test checks they are current."""
+"""The generated parts of the documentation, shared by both machines: a document's sections
+between ``<!-- BEGIN GENERATED: name -->`` and ``<!-- END GENERATED -->`` are rewritten from the
+machine's tables (``isa.wnc.docgen``, ``isa.dda.docgen``), the text around them left alone."""
 
 from __future__ import annotations
 
@@ -8,105 +9,21 @@ from pathlib import Path
 
 from alpha69.files import write_text_atomic
 
-from .tables import (BIT_TIMES, CLOCK_HZ, EXTENDED, FIELDS, FRAME_CLOCKS, INDEX_ADDR, ORDERS,
-                     ROM_WORDS, SCRATCH_WORDS, OperandKind, clocks, encode, phases)
+__all__ = ["render", "update"]
 
-_US = 1e6 / CLOCK_HZ
-
-
-def _phase_summary(seq) -> str:
-    out, prev, n = [], None, 0
-    for p in list(seq) + [None]:
-        if p == prev:
-            n += 1
-            continue
-        if prev is not None:
-            out.append(prev.name if n == 1 else f"{prev.name} x{n}")
-        prev, n = p, 1
-    return ", ".join(out)
-
-
-def _pairs(seq) -> str:
-    # compress the divide's alternating SHIFT/STEP pairs for the table
-    s = _phase_summary(seq)
-    pair = "DIV_SHIFT, DIV_STEP"
-    k = s.count(pair)
-    if k > 1:
-        s = s.replace(", ".join([pair] * k), f"({pair}) x{k}")
-    return s
-
-
-def instruction_table() -> str:
-    rows = ["| code | mnemonic | report name (Table III) | field names | short form | extended "
-            "form | semantics |", "|---|---|---|---|---|---|---|"]
-    kind = {OperandKind.DATA: "operand address", OperandKind.STORE: "destination address",
-            OperandKind.TARGET: "jump target", OperandKind.COUNT: "shift count"}
-    for info in ORDERS.values():
-        short = encode(info.order, 1)
-        c = clocks(short)
-        sf = f"{c} clocks, {c * _US:g} us"
-        if info.extendable:
-            ce = clocks(encode(info.order, EXTENDED))
-            ef = f"{ce} clocks, {ce * _US:g} us"
-        else:
-            ef = "none (31 is a count)"
-        rows.append(f"| {info.order.value} (0o{info.order.value:02o}) | `{info.mnemonic}` | "
-                    f"{info.name} | {kind[info.operand]} | {sf} | {ef} | {info.summary} |")
-    rows.append("| 0, 11-15 | (none) | not an order | - | 16 clocks, 8 us (no-op) | - | nothing |")
-    return "\n".join(rows)
-
-
-def phase_table() -> str:
-    rows = ["| order | form | word times (phases, in order) | count | clocks |",
-            "|---|---|---|---|---|"]
-    for info in ORDERS.values():
-        forms = [("short", encode(info.order, 1))]
-        if info.extendable:
-            forms.append(("extended", encode(info.order, EXTENDED)))
-        for name, word in forms:
-            ph = phases(word)
-            rows.append(f"| `{info.mnemonic}` | {name} | {_pairs(ph)} | {len(ph)} | "
-                        f"{len(ph) * BIT_TIMES} |")
-    return "\n".join(rows)
-
-
-def field_table() -> str:
-    rows = ["| field | report bits | word bits | width |", "|---|---|---|---|"]
-    for f in FIELDS.values():
-        rows.append(f"| {f.name} | {f.report_bits} | {f.lsb + f.width - 1}..{f.lsb} | {f.width} |")
-    return "\n".join(rows)
-
-
-def memory_table() -> str:
-    return "\n".join([
-        "| space | addresses | contents |", "|---|---|---|",
-        f"| scratchpad | {INDEX_ADDR} | index register X (read by the index adder) |",
-        f"| scratchpad | 1..{SCRATCH_WORDS - 1} | program variables, A/D and D/A words |",
-        f"| (address field) | {EXTENDED} | extended form: the next ROM word is the operand's ROM "
-        "address; reached by indexing, a word that does not exist (reads 0, stores lost) |",
-        f"| ROM | 0..{ROM_WORDS - 1} | program and constants, 10 bits a word; execution starts "
-        "at 0 after reset and after every real-time interrupt |",
-        f"| real-time clock | every {FRAME_CLOCKS} clocks | {FRAME_CLOCKS * _US / 1000:g} ms "
-        "frame |",
-    ])
-
-
-SECTIONS = {"fields": field_table, "instructions": instruction_table, "phases": phase_table,
-            "memory": memory_table}
 _MARK = re.compile(r"(<!-- BEGIN GENERATED: (\w+) -->\n)(.*?)(<!-- END GENERATED -->)", re.S)
 
 
-def render(text: str, sections: dict | None = None) -> str:
+def render(text: str, sections: dict) -> str:
     """Replace every generated section of a document with fresh tables (``sections``: name ->
-    function giving the text; default the whole-number computer's)."""
-    sections = SECTIONS if sections is None else sections
+    function giving the text)."""
 
     def sub(m):
         return m.group(1) + sections[m.group(2)]() + "\n" + m.group(4)
     return _MARK.sub(sub, text)
 
 
-def update(path: Path, sections: dict | None = None) -> bool:
+def update(path: Path, sections: dict) -> bool:
     """Rewrite the generated sections of ``path``; return True if it changed."""
     old = path.read_text()
     new = render(old, sections)
@@ -114,5 +31,3 @@ def update(path: Path, sections: dict | None = None) -> bool:
         write_text_atomic(path, new)
     return new != old
 
-
-__all__ = ["render", "update", "SECTIONS"]

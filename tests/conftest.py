@@ -23,7 +23,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 @pytest.fixture(scope="session")
 def verilator_engine():
     from alpha69.sim.engines import get_engine
-    from alpha69.sim.engines.wnc_verilator import build
+    from alpha69.sim.engines.wnc.verilator import build
     build()                      # build (or find) once per session, before any test times out
     return get_engine("verilator")
 

@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.firmware import model
+from alpha69.firmware.wnc import model
 from alpha69.firmware.fit import fit, include_text, scales
-from alpha69.firmware.interface import build
-from alpha69.firmware.model import STATE_BOUNDS, TwinError, run_float
-from alpha69.isa.golden import IOSchedule
-from alpha69.isa.tables import FRAME_CLOCKS
-from alpha69.sim import run as runmod
+from alpha69.firmware.wnc.interface import build
+from alpha69.firmware.wnc.model import STATE_BOUNDS, TwinError, run_float
+from alpha69.isa.wnc.golden import IOSchedule
+from alpha69.isa.wnc.tables import FRAME_CLOCKS
+from alpha69.sim.loop import run as runmod
 from alpha69.sim.world.aero import AeroModel
 from alpha69.sim.world.aircraft import DEFAULT_PATH, load_aircraft
 

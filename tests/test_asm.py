@@ -6,13 +6,14 @@ import os
 
 import pytest
 
-from alpha69.asm import AsmError, assemble_file, assemble_text, listing, read_hex
-from alpha69.asm.assembler import fix_quantize, join_constant, split_constant
+from alpha69.asm import AsmError, assemble_file, assemble_text, read_hex
+from alpha69.asm.wnc.listing import listing
+from alpha69.asm.wnc.assembler import fix_quantize, join_constant, split_constant
 from alpha69.cli import main
-from alpha69.isa.tables import (BY_MNEMONIC, EXTENDED, FIELDS, ORDERS, ROM_WORDS, OperandKind,
-                                clocks, encode)
+from alpha69.isa.wnc.tables import (BY_MNEMONIC, EXTENDED, FIELDS, ORDERS, ROM_WORDS, OperandKind,
+                                    clocks, encode)
 
-EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "firmware", "examples")
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "firmware", "wnc", "examples")
 
 
 def rom_of(src: str) -> list[int]:

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from alpha69.asm import AsmError, assemble_text, parse_hex
-from alpha69.asm.image import Image
+from alpha69.asm.wnc.image import Image
 
 _SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
 SETTINGS = settings(deadline=None, max_examples=_SCALE * 300,

@@ -17,9 +17,9 @@ import os
 import pytest
 from hypothesis import Phase, example, given, settings, strategies as st
 
-from alpha69.isa.golden import IOSchedule
-from alpha69.isa.tables import (EXTENDED, FRAME_CLOCKS, ORDERS, ROM_WORDS, SCRATCH_WORDS,
-                                OperandKind, Order, encode)
+from alpha69.isa.wnc.golden import IOSchedule
+from alpha69.isa.wnc.tables import (EXTENDED, FRAME_CLOCKS, ORDERS, ROM_WORDS, SCRATCH_WORDS,
+                                    OperandKind, Order, encode)
 from alpha69.sim.engines import first_difference, format_program, get_engine
 
 

@@ -24,7 +24,7 @@ from hypothesis import Phase, example, given, settings, strategies as st
 from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DT_ADDR, INTEGRATORS, PROG_BITS,
                                     UNITS, WORD_MAX, WORD_MIN, DDAProgram, encode_program_word)
 from alpha69.sim.engines import get_engine
-from alpha69.sim.engines.dda_common import first_difference
+from alpha69.sim.engines.dda.common import first_difference
 
 from dda_strategies import ad_schedules, programs, words
 
@@ -33,7 +33,7 @@ SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
 
 @pytest.fixture(scope="module")
 def dda_verilator():
-    from alpha69.sim.engines.dda_verilator import build
+    from alpha69.sim.engines.dda.verilator import build
     build()                      # build (or find) once, before any example's time counts
     return get_engine("verilator", machine="dda")
 
@@ -74,7 +74,7 @@ def cases(draw, max_cycles: int = 30):
 def listing(program: DDAProgram) -> str:
     """The program as patch text, or as raw memories where the patch language cannot say it."""
     try:
-        from alpha69.asm.patch_format import format_patch
+        from alpha69.asm.dda.format import format_patch
         return format_patch(program)
     except (ImportError, ValueError):
         pass

@@ -9,7 +9,7 @@ import math
 
 import pytest
 
-from alpha69.firmware.classic import at_cycles, circle, compiled, powered, reversal, slots
+from alpha69.firmware.dda.classic import at_cycles, circle, compiled, powered, reversal, slots
 
 @pytest.fixture(scope="module")
 def circles():
@@ -105,8 +105,8 @@ def test_docs_dda_is_current():
     """docs/dda.md's generated tables and measured figures are what the code gives now."""
     from pathlib import Path
 
-    from alpha69.isa import docgen
-    from alpha69.isa.commands import doc_sections
+    from alpha69.isa.wnc import docgen
+    from alpha69.cli.exec import doc_sections
     path = Path(__file__).resolve().parents[1] / "docs" / "dda.md"
     text = path.read_text()
     sections = doc_sections()["dda.md"]

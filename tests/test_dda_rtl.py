@@ -287,7 +287,7 @@ def busy_program() -> DDAProgram:
 
 @pytest.fixture(scope="module")
 def dda_verilator():
-    from alpha69.sim.engines.dda_verilator import build
+    from alpha69.sim.engines.dda.verilator import build
     build()
     return get_engine("verilator", machine="dda")
 
@@ -374,7 +374,7 @@ def test_amaranth_vcd_parses_and_has_200ns_clock(tmp_path):
 
 
 def test_verilog_export_and_cli(tmp_path, capsys):
-    from alpha69.sim import rtl_commands
+    from alpha69.cli import rtl as rtl_commands
     parser = argparse.ArgumentParser()
     rtl_commands.register(parser.add_subparsers())
     args = parser.parse_args(["verilog", "--machine", "dda", "-o", str(tmp_path)])
@@ -386,7 +386,7 @@ def test_verilog_export_and_cli(tmp_path, capsys):
 
 
 def test_cli_exec_dda_image_same_on_every_engine(tmp_path, dda_verilator, capsys):
-    from alpha69.asm.patch_image import write_image
+    from alpha69.asm.dda.image import write_image
     from alpha69.cli import main
     image = tmp_path / "busy.img"
     write_image(busy_program(), image)
@@ -450,7 +450,7 @@ def test_fast_path_needs_the_dda_phases(dda_verilator):
     build compiles it only where they exist (else the public eval(): slower, never broken)."""
     import ctypes
     from alpha69.sim.engines.build import fast_path_available
-    from alpha69.sim.engines.dda_verilator import build
+    from alpha69.sim.engines.dda.verilator import build
     wnc_only = "__Vtrigprevexpr___TOP__clk__0 Vtop___024root___eval"
     both = wnc_only + " Vtop___024root___eval_phase__act Vtop___024root___eval_phase__nba"
     assert fast_path_available(wnc_only, "wnc") and not fast_path_available(wnc_only, "dda")

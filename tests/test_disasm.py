@@ -8,10 +8,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from alpha69.asm import assemble_file, assemble_text, disassemble, format_hex, parse_hex
-from alpha69.asm.image import Image
-from alpha69.isa.tables import BY_MNEMONIC, ROM_WORDS, OperandKind
+from alpha69.asm.wnc.image import Image
+from alpha69.isa.wnc.tables import BY_MNEMONIC, ROM_WORDS, OperandKind
 
-EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "firmware", "examples")
+EXAMPLES = os.path.join(os.path.dirname(__file__), "..", "firmware", "wnc", "examples")
 _SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
 SETTINGS = settings(deadline=None, max_examples=_SCALE * 150,
                     suppress_health_check=[HealthCheck.too_slow])

@@ -7,8 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from alpha69.sim.engines.build import build, fast_path_available
-from alpha69.sim.engines.dda_verilator import DDAVerilatorEngine
-from alpha69.sim.engines.wnc_verilator import VerilatorEngine
+from alpha69.sim.engines.dda.verilator import DDAVerilatorEngine
+from alpha69.sim.engines.wnc.verilator import VerilatorEngine
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,15 +35,15 @@ def test_public_api_build_is_cached_apart_and_says_so():
 
 
 def test_wnc_public_api_build_runs_identically():
-    from alpha69.asm.assembler import assemble_file
-    image = assemble_file(str(ROOT / "firmware" / "examples" / "poly.s"))
+    from alpha69.asm.wnc.assembler import assemble_file
+    image = assemble_file(str(ROOT / "firmware" / "wnc" / "examples" / "poly.s"))
     a = VerilatorEngine().run(image.rom, frames=2)
     b = _PublicWNC().run(image.rom, frames=2)
     assert a.trace and a.trace == b.trace and a.state == b.state
 
 
 def test_dda_public_api_build_runs_identically():
-    from alpha69.asm.patch import assemble_patch_file
+    from alpha69.asm.dda.patch import assemble_patch_file
     prog = assemble_patch_file(ROOT / "firmware" / "dda" / "divide.dda").program
     ad = [(960, 0, 100), (960, 1, 800), (960 * 50 + 7, 1, 400)]
     a = DDAVerilatorEngine().run(prog, cycles=120, ad=ad)

@@ -5,15 +5,16 @@ the aircraft, it meets its frame, and its alpha follows true alpha and its float
 import numpy as np
 import pytest
 
+import alpha69.firmware.wnc
 from alpha69 import firmware
 from alpha69.errors import UserError
 from alpha69.firmware.fit import fit, include_text
-from alpha69.firmware.interface import build, to_words, from_words
-from alpha69.firmware.model import run_float
-from alpha69.firmware.timing import worst_case
-from alpha69.isa.golden import IOSchedule, Machine
-from alpha69.isa.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
-from alpha69.sim import run as runmod
+from alpha69.firmware.wnc.interface import build, to_words, from_words
+from alpha69.firmware.wnc.model import run_float
+from alpha69.firmware.wnc.timing import worst_case
+from alpha69.isa.wnc.golden import IOSchedule, Machine
+from alpha69.isa.wnc.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
+from alpha69.sim.loop import run as runmod
 from alpha69.sim.world.aero import AeroModel
 
 
@@ -32,7 +33,7 @@ def test_fits_the_machine(prog):
 def test_generated_include_is_current():
     # firmware/generated/appendix.inc is what `alpha69 fit` writes for the Appendix aircraft
     text = include_text(fit(AeroModel()), "(Appendix aircraft)")
-    have = (firmware.ROOT / "generated" / "appendix.inc").read_text()
+    have = (firmware.wnc.INCLUDE).read_text()
     strip = lambda t: [l for l in t.splitlines() if not l.startswith("; Generated")]
     assert strip(have) == strip(text), "run `alpha69 fit` to regenerate the include"
 
@@ -41,7 +42,7 @@ def test_mach_tables_are_picked_by_the_index(prog):
     # the two sides' tables lie 32 ROM words apart, and the overlapping constants at XT are the
     # loop's two start values of X: equal mod 32 (the same scratchpad words), 32 apart mod 256
     from alpha69.firmware.fit import X_SUB, X_SUP
-    from alpha69.isa.golden import rom_constant
+    from alpha69.isa.wnc.golden import rom_constant
     sym, rom = prog.image.symbols, prog.image.rom
     for j in range(3):
         assert sym[f"CZ_P{j}"].value - sym[f"CZ_M{j}"].value == 32

@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 
 from alpha69 import cli
 from alpha69.asm import assemble_text, format_hex
-from alpha69.asm.assembler import assemble_file
-from alpha69.asm.hexfile import read_hex
+from alpha69.asm.wnc.assembler import assemble_file
+from alpha69.asm.wnc.hexfile import read_hex
 from alpha69.errors import UserError
 from alpha69.sim.world import sensors, trace
 from alpha69.sim.world.aircraft import DEFAULT_PATH, load_aircraft
@@ -29,7 +29,7 @@ LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
 FUZZ = settings(max_examples=10_000 if LONG else 300)
 FUZZ_SLOW = settings(max_examples=10_000 if LONG else 100)     # each example runs the CLI
 
-POLY = Path(__file__).parents[1] / "firmware" / "examples" / "poly.s"
+POLY = Path(__file__).parents[1] / "firmware" / "wnc" / "examples" / "poly.s"
 
 # --- mutations of a text file -------------------------------------------------------------------
 
@@ -251,8 +251,8 @@ OPTION_VALUE = st.one_of(ODD_TEXT, st.integers(-10, 10 ** 20).map(str),
        frames=OPTION_VALUE, turbulence=OPTION_VALUE, engine=OPTION_VALUE)
 def test_run_and_fly_option_values(fc, maneuver, seconds, seed, frames, turbulence, engine):
     """Parsing and the pre-work checks of run and fly (the work itself is not fuzzed)."""
-    from alpha69.sim import commands as sim_commands
-    from alpha69.sim import run_commands
+    from alpha69.cli import world as sim_commands
+    from alpha69.cli import run as run_commands
     parser = cli.build_parser()
     for argv in (["run", "--fc", fc, "--maneuver", maneuver, "--seconds", seconds, "--seed", seed,
                   "--vcd", "x.vcd", "--vcd-frames", frames, "--engine", engine],
@@ -275,7 +275,7 @@ def test_run_and_fly_option_values(fc, maneuver, seconds, seed, frames, turbulen
 @FUZZ
 @given(st.lists(OPTION_VALUE, min_size=1, max_size=3))
 def test_exec_set_values(values):
-    from alpha69.isa.commands import _initial_scratch
+    from alpha69.cli.exec import _initial_scratch
     image = assemble_text(POLY_TEXT, "poly.s")
     settings_ = [f"ALPHA={v}" for v in values] + list(values)
     for item in settings_:

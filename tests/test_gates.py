@@ -14,8 +14,8 @@ from __future__ import annotations
 import pytest
 from hypothesis import Phase, given, settings
 
-from alpha69.isa.golden import IOSchedule
-from alpha69.isa.tables import FRAME_CLOCKS
+from alpha69.isa.wnc.golden import IOSchedule
+from alpha69.isa.wnc.tables import FRAME_CLOCKS
 from alpha69.sim.engines import first_difference, format_program, get_engine
 
 from test_crosscheck import CONST_BASE, PINNED, cases
@@ -79,7 +79,7 @@ def test_changed_gate_is_caught(verilator_engine):
 
 @pytest.fixture(scope="module")
 def dda_pair():
-    from alpha69.sim.engines.dda_verilator import build
+    from alpha69.sim.engines.dda.verilator import build
     from alpha69.sim.engines.gates import gates_library
     build()
     gates_library("dda")
@@ -100,7 +100,7 @@ def _dda_cases():
 @settings(max_examples=8)
 @given(case=_dda_cases())
 def test_dda_gates_match_rtl(dda_pair, case):
-    from alpha69.sim.engines.dda_common import first_difference as dda_difference
+    from alpha69.sim.engines.dda.common import first_difference as dda_difference
     rtl, gates = dda_pair
     want = rtl.run(case["program"], cycles=case["cycles"], ad=case["ad"])
     got = gates.run(case["program"], cycles=case["cycles"], ad=case["ad"])
@@ -132,7 +132,7 @@ def test_report_adds_up(machine):
 
 def test_fault_sites_inject_what_they_are_told():
     from alpha69.sim.engines.gates import GatesEngine
-    from alpha69.sim.stuck_at import site_table
+    from alpha69.sim.studies.stuck_at import site_table
     sites = site_table()
     case = PINNED[0]
     args = dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])))

@@ -4,10 +4,10 @@ formulas of the documented semantics (docs/isa.md, docs/interpretations.md W3-W1
 import pytest
 from hypothesis import assume, example, given, settings, strategies as st
 
-from alpha69.isa import fixed
-from alpha69.isa.golden import IOSchedule, Machine, rom_constant
-from alpha69.isa.tables import (BIT_TIMES, EXTENDED, FRAME_CLOCKS, ORDERS, Order, Phase, clocks,
-                                encode, phases)
+from alpha69.isa.wnc import fixed
+from alpha69.isa.wnc.golden import IOSchedule, Machine, rom_constant
+from alpha69.isa.wnc.tables import (BIT_TIMES, EXTENDED, FRAME_CLOCKS, ORDERS, Order, Phase,
+                                    clocks, encode, phases)
 
 words16 = st.integers(-32768, 32767)
 

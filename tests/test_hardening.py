@@ -13,11 +13,12 @@ from pathlib import Path
 
 import pytest
 
-from alpha69 import argtypes, cli
+from alpha69 import cli
+from alpha69.cli import options as argtypes
 from alpha69.errors import UserError
 
 ROOT = Path(__file__).parents[1]
-POLY = ROOT / "firmware" / "examples" / "poly.s"
+POLY = ROOT / "firmware" / "wnc" / "examples" / "poly.s"
 
 
 def one_line_error(capsys, argv, *, rc=1):
@@ -203,7 +204,7 @@ def test_implausible_traces_warn(tmp_path):
 
 
 def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
-    from alpha69.sim import run_commands
+    from alpha69.cli import run as run_commands
     out = tmp_path / "r"
     out.mkdir()
     (out / "frames.csv").write_text("old frames\n")
@@ -221,7 +222,7 @@ def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
 
 def test_one_flight_run_has_its_own_folder():
     from argparse import Namespace
-    from alpha69.sim.run_commands import _default_output
+    from alpha69.cli.run import _default_output
     assert _default_output(Namespace(input=None, fc=None, maneuver=None)) == "build/run"
     assert _default_output(Namespace(input=None, fc=3, maneuver="pullup")) == \
         "build/run/fc3-pullup"
@@ -271,7 +272,7 @@ def test_trace_with_bom(tmp_path):
 
 def test_assembly_messages(tmp_path):
     from alpha69.asm import AsmError, assemble_text
-    from alpha69.asm.assembler import assemble_file
+    from alpha69.asm.wnc.assembler import assemble_file
     with pytest.raises(AsmError) as ei:
         assemble_text(".fix 1e300, 15\n", "x.s")
     assert len(str(ei.value)) < 200 and "1e+300" in str(ei.value)
@@ -319,9 +320,9 @@ def test_choice_lists_match_the_simulation():
 
 
 def test_timing_states_the_requirement_and_counts_every_class(capsys):
-    from alpha69.firmware.interface import build
-    from alpha69.firmware.timing import report
-    from alpha69.sim.run_commands import _print_timing, requirement
+    from alpha69.firmware.wnc.interface import build
+    from alpha69.firmware.wnc.timing import report
+    from alpha69.cli.run import _print_timing, requirement
     prog, _ = build()
     rep = report(prog.image, prog.idle)
     rep["requirement"] = requirement(rep)

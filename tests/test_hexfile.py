@@ -9,7 +9,7 @@ import pytest
 from alpha69.errors import UserError
 
 from alpha69.asm import AsmError, assemble_text, format_hex, parse_hex, read_hex, write_hex
-from alpha69.asm.image import Image
+from alpha69.asm.wnc.image import Image
 
 SRC = """
         .input  AZ, 1

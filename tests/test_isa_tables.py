@@ -5,9 +5,9 @@ from pathlib import Path
 
 import pytest
 
-from alpha69.isa import docgen
-from alpha69.isa.tables import (EXTENDED, FIELDS, ORDERS, Order, decode, encode, format_instruction,
-                                is_extended, phases)
+from alpha69.isa.wnc import docgen
+from alpha69.isa.wnc.tables import (EXTENDED, FIELDS, ORDERS, Order, decode, encode,
+                                    format_instruction, is_extended, phases)
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -13,10 +13,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from alpha69.asm.patch import assemble_patch, assemble_patch_file
-from alpha69.asm.patch_format import format_patch
-from alpha69.asm.patch_image import format_image, parse_image, read_image, write_image
-from alpha69.asm.patch_listing import patch_listing
+from alpha69.asm.dda.patch import assemble_patch, assemble_patch_file
+from alpha69.asm.dda.format import format_patch
+from alpha69.asm.dda.image import format_image, parse_image, read_image, write_image
+from alpha69.asm.dda.listing import patch_listing
 from alpha69.cli import main
 from alpha69.errors import UserError
 from alpha69.isa.dda.golden import DDA, ADSchedule

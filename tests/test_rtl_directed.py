@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import pytest
 
-from alpha69.isa.golden import IOSchedule
-from alpha69.isa.tables import EXTENDED, FRAME_CLOCKS, Order, encode
+from alpha69.isa.wnc.golden import IOSchedule
+from alpha69.isa.wnc.tables import EXTENDED, FRAME_CLOCKS, Order, encode
 from alpha69.sim.engines import first_difference, format_program, get_engine
 
 O = Order
@@ -142,20 +142,16 @@ def test_interrupt_on_amaranth(amaranth_engine):
 
 
 def _examples():
-    from pathlib import Path
-
-    from alpha69 import firmware
-    return sorted(p.name for p in (Path(firmware.__file__).parent / "examples").glob("*.s"))
+    from alpha69.firmware.wnc import EXAMPLES
+    return sorted(p.name for p in EXAMPLES.glob("*.s"))
 
 
 @pytest.mark.parametrize("name", _examples())
 def test_firmware_examples(verilator_engine, name):
     """The shipped example programs, two frames, with every scratchpad word read out."""
-    from pathlib import Path
-
-    from alpha69 import firmware
-    from alpha69.asm.assembler import assemble_file
-    image = assemble_file(Path(firmware.__file__).parent / "examples" / name)
+    from alpha69.asm.wnc.assembler import assemble_file
+    from alpha69.firmware.wnc import EXAMPLES
+    image = assemble_file(EXAMPLES / name)
     scratch = [0, 0x4000, 0x1234, 0xC000] + [0x0101 * i for i in range(4, 31)]
     check(verilator_engine, image.rom, scratch, frames=2, instructions=None,
           readout=list(range(31)), io=IOSchedule([(50_000, 1, 0x2000), (90_000, 2, 0x7000)]))

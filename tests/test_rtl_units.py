@@ -13,7 +13,7 @@ from amaranth.back import rtlil
 from amaranth.sim import Simulator
 from hypothesis import example, given, settings, strategies as st
 
-from alpha69.isa.tables import EXTENDED, FIELDS, ORDER_FIELD_BITS, Phase, phases
+from alpha69.isa.wnc.tables import EXTENDED, FIELDS, ORDER_FIELD_BITS, Phase, phases
 from alpha69.rtl.wnc.arith import ArithmeticUnit
 from alpha69.rtl.wnc.sequencer import STEP_BITS, phase_chart, sequence_table
 from alpha69.rtl.serial_adder import SerialAdder
@@ -106,7 +106,7 @@ def test_verilog_export(tmp_path):
 
 
 def test_cli_registers_verilog(tmp_path, capsys):
-    from alpha69.sim import rtl_commands
+    from alpha69.cli import rtl as rtl_commands
     parser = argparse.ArgumentParser()
     rtl_commands.register(parser.add_subparsers())
     args = parser.parse_args(["verilog", "-o", str(tmp_path)])
@@ -119,7 +119,7 @@ def test_engine_api(name, request):
     from alpha69.sim.engines import get_engine
     if name == "verilator":
         request.getfixturevalue("verilator_engine")
-    from alpha69.isa.tables import Order, encode
+    from alpha69.isa.wnc.tables import Order, encode
     rom = [encode(Order.LOAD, 1), encode(Order.STORE, 2)]
     r = get_engine(name).run(rom, [0, 7], instructions=2, readout=[2])
     assert [t.kind for t in r.trace] == ["retire", "retire"]

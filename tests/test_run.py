@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from alpha69.cli import main
-from alpha69.firmware.interface import build
-from alpha69.firmware.timing import worst_case
-from alpha69.sim import run as runmod
+from alpha69.firmware.wnc.interface import build
+from alpha69.firmware.wnc.timing import worst_case
+from alpha69.sim.loop import run as runmod
 from alpha69.sim.engines import get_engine
 
 

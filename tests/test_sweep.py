@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from alpha69.sim.sweep import SweepError, load_results, run_sweep
+from alpha69.sim.studies.sweep import SweepError, load_results, run_sweep
 
 CALLS = []
 

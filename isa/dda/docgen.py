@@ -4,11 +4,10 @@ the manual cannot drift from the machine; ``alpha69 docs`` rewrites the marked s
 
 from __future__ import annotations
 
-from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, CYCLE_SECONDS,
-                     DA_CHANNELS, DT_ADDR, DY_INPUTS, INC_ADDR_BITS, INC_ADDRS, INPUTS,
-                     INTEGRATORS,
-                     InputField, PROG_BITS, SERVOS, TRAP_BIT, UNITS, WORD_BITS, CHECK_EN,
-                     CHECK_LSB)
+from alpha69.isa.dda.tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS,
+                                    CYCLE_SECONDS, DA_CHANNELS, DT_ADDR, DY_INPUTS, INC_ADDR_BITS,
+                                    INC_ADDRS, INPUTS, INTEGRATORS, InputField, PROG_BITS, SERVOS,
+                                    TRAP_BIT, UNITS, WORD_BITS, CHECK_EN, CHECK_LSB)
 
 __all__ = ["SECTIONS"]
 

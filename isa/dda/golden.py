@@ -29,10 +29,11 @@ import bisect
 from dataclasses import dataclass
 from typing import Iterable, NamedTuple
 
-from .tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, DA_NONE,
-                     DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram, at_check_point,
-                     channel_at_check_point, decode_input, decode_program_word, generator_step,
-                     integrator_step, is_servo, servo_step, wrap, TRAP_BIT)
+from alpha69.isa.dda.tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CYCLE_CLOCKS, DA_CHANNELS,
+                                    DA_NONE, DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram,
+                                    at_check_point, channel_at_check_point, decode_input,
+                                    decode_program_word, generator_step, integrator_step, is_servo,
+                                    servo_step, wrap, TRAP_BIT)
 
 __all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program", "UPSET_KINDS", "check_upsets"]
 

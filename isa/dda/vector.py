@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .golden import decode_program
-from .tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DA_NONE, DT_ADDR, INC_ADDRS,
-                     INTEGRATORS, UNITS, WORD_MASK, WORD_MAX, WORD_MIN, DDAProgram)
+from alpha69.isa.dda.golden import decode_program
+from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DA_NONE, DT_ADDR,
+                                    INC_ADDRS, INTEGRATORS, UNITS, WORD_MASK, WORD_MAX, WORD_MIN,
+                                    DDAProgram)
 
 __all__ = ["DDAVector"]
 

@@ -9,12 +9,19 @@ One component per block of Figure 28, composed by :class:`DDA` in ``top.py`` (wi
 - ``increment.py``: the increment memory and its read multiplexers;
 - ``generator.py``: the increment generator (Figure 26);
 - ``memory.py``: program, scale-constant, initial-condition and D/A-map read-only memories;
-- ``io.py``: the A/D input and D/A output registers; ``check.py``: the check port and alarm.
+- ``io.py``: the A/D input and D/A output registers; ``check.py``: the check port and alarm;
+- ``units.py``: the units of Figure 28 the gate counts are given by.
 
 The specification is ``isa.dda.golden`` (via ``isa.dda.tables``), checked by
 ``tests/test_dda_crosscheck.py``.
 """
 
-from .top import DDA
+from alpha69.rtl import Machine
+from alpha69.rtl.dda.top import DDA
+from alpha69.rtl.dda.units import MOS_SHIFT_REGISTERS, REPORT, UNITS
 
-__all__ = ["DDA"]
+__all__ = ["DDA", "MACHINE"]
+
+MACHINE = Machine("dda", "the DDA", "DDA (Figure 28)", DDA, UNITS, REPORT, MOS_SHIFT_REGISTERS,
+                  memories="program and constant ROMs, increment and A/D memories, the data and "
+                           "whole-word shift registers")

@@ -38,7 +38,7 @@ from amaranth.lib.wiring import In, Out
 from alpha69.isa.dda.tables import CHANNELS, WORD_BITS
 from alpha69.rtl.serial_adder import SerialAdder
 
-from .shiftmem import ShiftMemory
+from alpha69.rtl.dda.shiftmem import ShiftMemory
 
 __all__ = ["IncrementGenerator"]
 

@@ -38,14 +38,14 @@ from amaranth.lib.wiring import In, Out
 from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, DA_CHANNELS, INC_ADDR_BITS, PROG_BITS,
                                     TRAP_BIT, UNITS, WORD_BITS)
 
-from .arith import ArithmeticUnit
-from .check import CheckPort, CheckSignature
-from .generator import IncrementGenerator
-from .increment import IncrementMemory
-from .io import IOUnit
-from .memory import ReadOnlyMemories
-from .shiftmem import ShiftMemory
-from .timing import Timing
+from alpha69.rtl.dda.arith import ArithmeticUnit
+from alpha69.rtl.dda.check import CheckPort, CheckSignature
+from alpha69.rtl.dda.generator import IncrementGenerator
+from alpha69.rtl.dda.increment import IncrementMemory
+from alpha69.rtl.dda.io import IOUnit
+from alpha69.rtl.dda.memory import ReadOnlyMemories
+from alpha69.rtl.dda.shiftmem import ShiftMemory
+from alpha69.rtl.dda.timing import Timing
 
 __all__ = ["DDA"]
 

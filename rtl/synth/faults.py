@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .netlist import cells, unit_path
+from alpha69.rtl.synth.netlist import cells, unit_path
 
 __all__ = ["FaultNetlist", "fault_netlist", "SITE_BITS"]
 

@@ -14,64 +14,11 @@ from __future__ import annotations
 import re
 from collections import Counter
 
-from .netlist import cells, memories, unit_path
-from .parts import MOS_PARTS, TTL_PARTS, Memory, memory_packages, packages
+from alpha69.rtl import Machine
+from alpha69.rtl.synth.netlist import cells, memories, unit_path
+from alpha69.rtl.synth.parts import MOS_PARTS, TTL_PARTS, Memory, memory_packages, packages
 
-__all__ = ["analyse", "markdown", "UNITS", "REPORT_FIGURES"]
-
-# unit path -> (label, how it is counted): "logic" TTL, "shift register" MOS, "check" not counted
-UNITS = {
-    "wnc": {
-        "timing": ("Timing counters", "logic"),
-        "rtc": ("Real-time clock (20 ms interrupt)", "logic"),
-        "sequencer": ("Sequencer", "logic"),
-        "pc": ("Program counter", "logic"),
-        "ir": ("Instruction register", "logic"),
-        "index": ("Index register", "logic"),
-        "index.adder": ("Index adder", "logic"),
-        "operand": ("Operand transfer gates", "logic"),
-        "arith": ("Arithmetic control", "logic"),
-        "arith.acc": ("Accumulator", "logic"),
-        "arith.mq": ("M-Q register", "logic"),
-        "arith.adder": ("Serial adder", "logic"),
-        "arith.div": ("Divide logic", "logic"),
-        "rom": ("Program memory (read-only)", "logic"),
-        "scratchpad": ("Scratchpad memory", "logic"),
-        "io": ("Input/output", "logic"),
-        "top": ("Wiring", "logic"),
-    },
-    "dda": {
-        "timing": ("Timing (bit and word counters, decoders)", "logic"),
-        "arith": ("Arithmetic unit: overflow and zero logic", "logic"),
-        "arith.adder1": ("Arithmetic unit: adder/subtractor 1", "logic"),
-        "arith.adder2": ("Arithmetic unit: adder/subtractor 2", "logic"),
-        "arith.adder3": ("Arithmetic unit: adder/subtractor 3", "logic"),
-        "arith.adder4": ("Arithmetic unit: adder/subtractor 4", "logic"),
-        "generator": ("Increment generator", "logic"),
-        "generator.adder": ("Increment generator: adder", "logic"),
-        "generator.comparator": ("Increment generator: comparator", "logic"),
-        "generator.whole_words": ("Whole-word memory (shift register)", "shift register"),
-        "increments": ("Increment memory", "logic"),
-        "io": ("Input/output (A/D words, D/A registers)", "logic"),
-        "roms": ("Program and scale-constant memories", "logic"),
-        "y_memory": ("Data memory Y (shift register)", "shift register"),
-        "r_memory": ("Data memory R (shift register)", "shift register"),
-        "check_port": ("Check port (simulation only)", "check"),
-        "top": ("Wiring", "logic"),
-    },
-}
-
-REPORT_FIGURES = {      # the report's estimates of the whole machine
-    "wnc": {"where": "Table II and V.4", "weight_lb": 4.5, "power_w": 20.0, "price_usd": 3000},
-    "dda": {"where": "Section V.3", "weight_lb": 6.0, "power_w": 25.0, "price_usd": 4000},
-}
-
-
-def _unit_of(machine: str, path: str) -> str:
-    table = UNITS[machine]
-    while path not in table and "." in path:
-        path = path.rsplit(".", 1)[0]
-    return path
+__all__ = ["analyse", "markdown"]
 
 
 def _shift_bits(mos_modules_text: str) -> dict[str, int]:
@@ -85,13 +32,13 @@ def _shift_bits(mos_modules_text: str) -> dict[str, int]:
     return out
 
 
-def analyse(machine: str, netlist_text: str, mos_modules_text: str = "") -> dict:
+def analyse(machine: Machine, netlist_text: str, mos_modules_text: str = "") -> dict:
     """Counts per unit, per part and per memory, and the totals (a JSON-able dict).
     ``mos_modules_text``: the RTL of the shift-register parts the netlist keeps whole."""
-    table = UNITS[machine]
+    table = machine.units
     per_unit: dict[str, Counter] = {}
     for c in cells(netlist_text):
-        per_unit.setdefault(_unit_of(machine, unit_path(c.name)), Counter())[c.kind] += 1
+        per_unit.setdefault(machine.unit_of(unit_path(c.name)), Counter())[c.kind] += 1
     shift = _shift_bits(mos_modules_text)
     for path in shift:
         per_unit.setdefault(path, Counter())
@@ -139,13 +86,13 @@ def analyse(machine: str, netlist_text: str, mos_modules_text: str = "") -> dict
     }
     totals["packages"] = totals["ttl_packages"] + totals["mos_packages"]
     totals["power_w"] = totals["ttl_w"] + totals["mos_w"]
-    return {"machine": machine, "units": units, "parts": part_rows, "memories": mem_rows,
-            "totals": totals, "report": REPORT_FIGURES[machine]}
+    return {"machine": machine.name, "units": units, "parts": part_rows, "memories": mem_rows,
+            "totals": totals, "report": dict(machine.report)}
 
 
-def markdown(a: dict) -> str:
+def markdown(a: dict, machine: Machine) -> str:
     """The analysis as Markdown tables (``alpha69 gates`` writes it as report.md)."""
-    name = {"wnc": "whole-number computer (Figure 29)", "dda": "DDA (Figure 28)"}[a["machine"]]
+    name = machine.figure
     t, r = a["totals"], a["report"]
     out = [f"### The {name} in 1969 parts", "",
            "| Unit | Gates | Flip-flops | TTL packages | Power (W) |", "|---|---:|---:|---:|---:|"]

@@ -7,9 +7,15 @@ One component per block of Figure 29, composed by :class:`WNC` in ``top.py`` (wi
 - arithmetic unit: ``arith.py`` composing ``accumulator.py``, ``mq.py``, ``divider.py`` and the one
   serial adder/subtractor cell of ``rtl/serial_adder.py`` (shared with the DDA);
 - memory: ``memory.py`` (read-only program memory, scratchpad), ``operand.py`` (addressing);
-- ``io.py``: the I/O unit (A/D words in, D/A words out).
+- ``io.py``: the I/O unit (A/D words in, D/A words out);
+- ``units.py``: the units of Figure 29 the gate counts are given by.
 """
 
-from .top import WNC
+from alpha69.rtl import Machine
+from alpha69.rtl.wnc.top import WNC
+from alpha69.rtl.wnc.units import REPORT, UNITS
 
-__all__ = ["WNC"]
+__all__ = ["WNC", "MACHINE"]
+
+MACHINE = Machine("wnc", "the whole-number computer", "whole-number computer (Figure 29)", WNC,
+                  UNITS, REPORT, memories="program ROM, scratchpad")

@@ -20,7 +20,7 @@ from amaranth import Cat, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import WORD_BITS
+from alpha69.isa.wnc.tables import WORD_BITS
 
 __all__ = ["Accumulator"]
 

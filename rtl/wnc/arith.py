@@ -24,12 +24,12 @@ from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import WORD_BITS, Phase
+from alpha69.isa.wnc.tables import WORD_BITS, Phase
 
-from .accumulator import Accumulator
-from .divider import DivideControl
-from .mq import MQRegister
-from ..serial_adder import SerialAdder
+from alpha69.rtl.wnc.accumulator import Accumulator
+from alpha69.rtl.wnc.divider import DivideControl
+from alpha69.rtl.wnc.mq import MQRegister
+from alpha69.rtl.serial_adder import SerialAdder
 
 __all__ = ["ArithmeticUnit"]
 

@@ -20,7 +20,7 @@ from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import Phase
+from alpha69.isa.wnc.tables import Phase
 
 __all__ = ["DivideControl"]
 

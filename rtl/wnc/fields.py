@@ -6,7 +6,7 @@ table says so.
 
 from amaranth import Value
 
-from alpha69.isa.tables import EXTENDED, FIELDS, Order
+from alpha69.isa.wnc.tables import EXTENDED, FIELDS, Order
 
 __all__ = ["field", "order_of", "names_rom", "EXTENDED"]
 

@@ -20,10 +20,10 @@ from amaranth import Cat, Const, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import ADDR_FIELD_BITS, BIT_TIMES, INSTR_BITS, ROM_ADDR_BITS, Phase
+from alpha69.isa.wnc.tables import ADDR_FIELD_BITS, BIT_TIMES, INSTR_BITS, ROM_ADDR_BITS, Phase
 
-from .fields import field
-from ..serial_adder import SerialAdder
+from alpha69.rtl.wnc.fields import field
+from alpha69.rtl.serial_adder import SerialAdder
 
 __all__ = ["IndexAdder"]
 

@@ -19,7 +19,7 @@ from amaranth import Module
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import ADDR_FIELD_BITS, WORD_BITS
+from alpha69.isa.wnc.tables import ADDR_FIELD_BITS, WORD_BITS
 
 __all__ = ["IOUnit"]
 

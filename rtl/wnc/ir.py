@@ -21,9 +21,9 @@ from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import INSTR_BITS, Order, Phase, decode
+from alpha69.isa.wnc.tables import INSTR_BITS, Order, Phase, decode
 
-from .fields import order_of
+from alpha69.rtl.wnc.fields import order_of
 
 __all__ = ["InstructionRegister", "disassemble_word"]
 

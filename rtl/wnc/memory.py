@@ -15,8 +15,8 @@ from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import (ADDR_FIELD_BITS, BIT_TIMES, INDEX_ADDR, INSTR_BITS, ROM_ADDR_BITS,
-                                ROM_WORDS, SCRATCH_WORDS, WORD_BITS)
+from alpha69.isa.wnc.tables import (ADDR_FIELD_BITS, BIT_TIMES, INDEX_ADDR, INSTR_BITS,
+                                    ROM_ADDR_BITS, ROM_WORDS, SCRATCH_WORDS, WORD_BITS)
 
 __all__ = ["ProgramMemory", "Scratchpad"]
 

@@ -22,8 +22,8 @@ from amaranth import Cat, Const, Module, Mux
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import (ADDR_FIELD_BITS, BIT_TIMES, EXTENDED, INDEX_ADDR, INSTR_BITS,
-                                ROM_ADDR_BITS, WORD_BITS, Phase)
+from alpha69.isa.wnc.tables import (ADDR_FIELD_BITS, BIT_TIMES, EXTENDED, INDEX_ADDR, INSTR_BITS,
+                                    ROM_ADDR_BITS, WORD_BITS, Phase)
 
 __all__ = ["OperandPath"]
 

@@ -23,7 +23,7 @@ from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import BIT_TIMES, RESTART_PC, ROM_ADDR_BITS, Order, Phase
+from alpha69.isa.wnc.tables import BIT_TIMES, RESTART_PC, ROM_ADDR_BITS, Order, Phase
 
 __all__ = ["ProgramCounter"]
 

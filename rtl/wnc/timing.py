@@ -18,7 +18,7 @@ from amaranth import Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import ADDR_FIELD_BITS, BIT_TIMES
+from alpha69.isa.wnc.tables import ADDR_FIELD_BITS, BIT_TIMES
 
 __all__ = ["TimingCounters"]
 

@@ -24,19 +24,19 @@ from amaranth.hdl import EnableInserter
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.tables import (ADDR_FIELD_BITS, BIT_TIMES, FRAME_WORD_TIMES, INSTR_BITS,
-                                ROM_ADDR_BITS, WORD_BITS, Phase)
+from alpha69.isa.wnc.tables import (ADDR_FIELD_BITS, BIT_TIMES, FRAME_WORD_TIMES, INSTR_BITS,
+                                    ROM_ADDR_BITS, WORD_BITS, Phase)
 
-from .arith import ArithmeticUnit
-from .index import IndexAdder
-from .io import IOUnit
-from .ir import InstructionRegister
-from .memory import ProgramMemory, Scratchpad
-from .operand import OperandPath
-from .pc import ProgramCounter
-from .rtc import RealTimeClock
-from .sequencer import Sequencer
-from .timing import TimingCounters
+from alpha69.rtl.wnc.arith import ArithmeticUnit
+from alpha69.rtl.wnc.index import IndexAdder
+from alpha69.rtl.wnc.io import IOUnit
+from alpha69.rtl.wnc.ir import InstructionRegister
+from alpha69.rtl.wnc.memory import ProgramMemory, Scratchpad
+from alpha69.rtl.wnc.operand import OperandPath
+from alpha69.rtl.wnc.pc import ProgramCounter
+from alpha69.rtl.wnc.rtc import RealTimeClock
+from alpha69.rtl.wnc.sequencer import Sequencer
+from alpha69.rtl.wnc.timing import TimingCounters
 
 __all__ = ["WNC", "RetireSignature"]
 

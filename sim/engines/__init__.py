@@ -1,11 +1,15 @@
-"""The engines that run the machines in ``rtl/`` (one half of ``alpha69.sim``; the other half,
-``alpha69.sim.world``, is the simulated aircraft and its sensors).
+"""The engines that run the machines of ``rtl/`` (report Section V), one folder per machine:
 
-Each machine has three engines with one meaning: ``golden`` (its model in ``isa/``, the
-specification), ``amaranth`` (the bit-serial RTL in Amaranth's simulator) and ``verilator`` (the
-same RTL exported to Verilog and compiled, through the one build-and-cache mechanism of
-``build.py``). ``get_engine(name, machine=...)`` chooses one.
+- ``engines/wnc``: the whole-number computer's ``golden`` (its model in ``isa/wnc``, the
+  specification), ``amaranth`` (the bit-serial RTL in Amaranth's simulator), ``verilator`` (the
+  same RTL exported to Verilog and compiled) and ``gates`` (its TTL netlist compiled);
+- ``engines/dda``: the same four for the DDA;
+
+beside what they share: ``base.py`` (the run result and the capabilities an engine declares),
+``build.py`` (the one Verilator build-and-cache mechanism), ``gates.py`` (what a gate-level
+engine adds to a Verilator one), ``vcd.py`` (waveforms in real time) and ``harness/`` (the C++
+harnesses, their shared lifecycle and VCD code in ``harness/common.h``).
+
+Which engine a machine has is its descriptor's business (``alpha69.sim.machines``); nothing here
+knows the closed loop or the world.
 """
-
-from .common import *          # noqa: F401,F403
-from .common import __all__    # noqa: F401

@@ -1,52 +1,40 @@
 """One build-and-cache mechanism for every machine in ``rtl/`` under Verilator.
 
-``build(machine)`` exports the machine's Verilog (``rtl.export.verilog_text``), compiles it with its
-C++ harness (``harness/<machine>.cpp`` and ``.h``, plus ``harness/common.h``) into a shared library
-and returns the library's path. Builds are cached under ``build/verilator/<machine>-<hash>/``, the
-hash covering the Verilog text, the harness sources, the flags, the Verilator version and the CPU's
-features (for ``-march=native``): only an RTL, harness or toolchain change rebuilds. A build
-happens in a private temporary folder renamed into place at the end, so two pytest-xdist workers
-building at once both succeed (the later rename loses, harmlessly).
+``build(machine)`` (an :class:`alpha69.rtl.Machine`) exports the machine's Verilog
+(``rtl.export.verilog_text``), compiles it with its C++ harness (``harness/<machine>.cpp`` and
+``.h``, plus ``harness/common.h``) into a shared library and returns the library's path. Builds
+are cached (``alpha69.buildcache``) under ``build/verilator/<machine>-<hash>/``, the hash covering
+the Verilog text, the harness sources, the flags, the Verilator version and the CPU's features
+(for ``-march=native``): only an RTL, harness or toolchain change rebuilds. A build happens in a
+private temporary folder renamed into place at the end, so two pytest-xdist workers building at
+once both succeed (the later rename loses, harmlessly).
 
 The fast path. A harness may evaluate the model through Verilator's generated internals
 (``Vtop___024root___eval`` and the clock's edge-detector variable, a 2x speed-up: see
-``harness/wnc.cpp``). Those names are not a public interface, so every build first verilates,
-then looks for them in the generated root header; where they are missing (another Verilator
-release) the harness is compiled without ``-D<MACHINE>_ONE_EVAL`` and uses the public
-``eval()``: slower, never broken. ``fast_path_available()`` is that check, tested in
-``tests/test_engines.py``.
+``harness/wnc.cpp``; a harness may name more, ``fast_symbols``). Those names are not a public
+interface, so every build first verilates, then looks for them in the generated root header;
+where they are missing (another Verilator release) the harness is compiled without
+``-D<MACHINE>_ONE_EVAL`` and uses the public ``eval()``: slower, never broken.
+``fast_path_available()`` is that check, tested in ``tests/test_engines.py``.
 """
 
 from __future__ import annotations
 
 import functools
-import hashlib
-import os
+import platform
 import re
 import shutil
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
-__all__ = ["build", "verilator_command", "BUILD_ROOT", "HARNESS", "fast_path_available",
-           "MACHINES"]
+from alpha69 import buildcache
+from alpha69.rtl import Machine
+from alpha69.rtl.export import verilog_text
+
+__all__ = ["build", "verilator_command", "HARNESS", "fast_path_available"]
 
 HARNESS = Path(__file__).parent / "harness"
-MACHINES = ("wnc", "dda")
-
-
-def _build_root() -> Path:
-    """``$ALPHA69_BUILD``, else ``build/`` in the source tree (editable install), else a cache."""
-    if os.environ.get("ALPHA69_BUILD"):
-        return Path(os.environ["ALPHA69_BUILD"]) / "verilator"
-    tree = Path(__file__).resolve().parents[2]
-    if (tree / "pyproject.toml").exists() and os.access(tree, os.W_OK):
-        return tree / "build" / "verilator"
-    return Path.home() / ".cache" / "alpha69" / "verilator"
-
-
-BUILD_ROOT = _build_root()
 FLAGS = ["--cc", "--top-module", "top", "-j", "2", "-O3", "--x-assign", "fast",
          "--x-initial", "fast", "--noassert", "-Wno-fatal", "-Wno-lint", "-Wno-style"]
 MAKEFLAGS = "OPT_FAST=-O3 OPT_GLOBAL=-O3"
@@ -56,11 +44,8 @@ SPLIT_MAKEFLAGS = " CFG_CXXFLAGS_PCH_I=-include"
 CFLAGS = "-fPIC -O3 -march=native -fno-semantic-interposition"
 LDFLAGS = "-shared -Wl,-Bsymbolic"
 
-# the generated internals the fast path uses (Verilator 5.0xx); see the module docstring
-_FAST_SYMBOLS = (r"__Vtrigprevexpr___TOP__clk__0\b", r"\bVtop___024root___eval\b")
-# and those a machine's harness uses besides (dda.cpp: the active and NBA phases alone)
-_FAST_SYMBOLS_OF = {"dda": (r"\bVtop___024root___eval_phase__act\b",
-                            r"\bVtop___024root___eval_phase__nba\b")}
+# the generated internals every harness's fast path uses (Verilator 5.0xx); see the docstring
+FAST_SYMBOLS = (r"__Vtrigprevexpr___TOP__clk__0\b", r"\bVtop___024root___eval\b")
 
 
 def verilator_command() -> str:
@@ -88,15 +73,14 @@ def _cpu() -> str:
         with open("/proc/cpuinfo") as f:
             return next((line for line in f if line.startswith("flags")), "")
     except OSError:
-        import platform
         return platform.processor() or platform.machine()
 
 
-def fast_path_available(generated: str, machine: str = "wnc") -> bool:
+def fast_path_available(generated: str, fast_symbols: tuple[str, ...] = ()) -> bool:
     """Whether the generated C++ (the root header and the root eval source, concatenated) has
-    every internal name the harness's fast path uses."""
-    return all(re.search(pat, generated)
-               for pat in _FAST_SYMBOLS + _FAST_SYMBOLS_OF.get(machine, ()))
+    every internal name the harness's fast path uses (``FAST_SYMBOLS`` and ``fast_symbols``,
+    the harness's own)."""
+    return all(re.search(pat, generated) for pat in FAST_SYMBOLS + tuple(fast_symbols))
 
 
 def _harness_sources(machine: str) -> list[Path]:
@@ -104,9 +88,10 @@ def _harness_sources(machine: str) -> list[Path]:
                   if p.name.startswith((f"{machine}.", "common.")) and p.suffix in (".cpp", ".h"))
 
 
-def build(machine: str = "wnc", *, trace: bool = False, fault: str | None = None,
+def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
           verbose: bool = False, fast_path: bool = True, progress=None,
-          source: str | None = None, tag: str = "", defines: tuple[str, ...] = ()) -> Path:
+          source: str | None = None, tag: str = "", defines: tuple[str, ...] = (),
+          fast_symbols: tuple[str, ...] = ()) -> Path:
     """Build (or find in the cache) the shared library of ``machine``; return its path.
 
     ``trace``: the variant that can write VCD. ``fault``: a test-only RTL variant.
@@ -114,57 +99,46 @@ def build(machine: str = "wnc", *, trace: bool = False, fault: str | None = None
     ``progress``: a callable given one line per build step (a build takes seconds).
     ``source``: Verilog to compile instead of the exported RTL (the gate-level netlist of
     ``rtl.synth``, same top module and ports); ``tag`` names its cache entries
-    (``wnc-gates-<hash>``); ``defines``: extra harness macros (``WNC_FAULTS``)."""
-    from alpha69.rtl.export import verilog_text
-    if machine not in MACHINES:
-        raise ValueError(f"unknown machine {machine!r}; choose one of {', '.join(MACHINES)}")
+    (``wnc-gates-<hash>``); ``defines``: extra harness macros (``WNC_FAULTS``);
+    ``fast_symbols``: the generated internals the harness's fast path needs besides
+    ``FAST_SYMBOLS``."""
+    name = machine.name
     cmd = verilator_command()
     text = verilog_text(machine, fault) if source is None else source
-    macro = machine.upper()
+    macro = name.upper()
     flags = FLAGS + (["--trace"] if trace else [])
     cflags = CFLAGS + (f" -D{macro}_TRACE" if trace else "") + "".join(
         f" -D{d}" for d in defines)
     makeflags = MAKEFLAGS + (SPLIT_MAKEFLAGS if source is not None else "")
-    sources = _harness_sources(machine)
-    h = hashlib.sha256()
-    for part in [machine, text, " ".join(flags), makeflags, cflags, LDFLAGS, str(fast_path),
-                 _verilator_version(cmd), _cpu()] + [p.read_text() for p in sources]:
-        h.update(part.encode())
-        h.update(b"\0")
-    final = BUILD_ROOT / f"{machine}{'-' + tag if tag else ''}-{h.hexdigest()[:16]}"
-    lib = final / f"lib{machine}.so"
+    sources = _harness_sources(name)
+    final = buildcache.entry("verilator", name + ("-" + tag if tag else ""), [
+        name, text, " ".join(flags), makeflags, cflags, LDFLAGS, str(fast_path),
+        _verilator_version(cmd), _cpu()] + [p.read_text() for p in sources]
+        + ([repr(tuple(fast_symbols))] if fast_symbols else []))
+    lib = final / f"lib{name}.so"
     if lib.exists():
         return lib
     say = progress or (lambda line: None)
-    BUILD_ROOT.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix=f"{final.name}.tmp.", dir=BUILD_ROOT))
-    try:
-        (work / f"{machine}.v").write_text(text)
-        say(f"verilating the {machine.upper()} RTL")
-        _run([cmd, f"{machine}.v", *flags, "--Mdir", "obj"], work, verbose)
+    with buildcache.building(final) as work:
+        (work / f"{name}.v").write_text(text)
+        say(f"verilating the {macro} RTL")
+        _run([cmd, f"{name}.v", *flags, "--Mdir", "obj"], work, verbose)
         generated = "".join(p.read_text(errors="replace") for p in (work / "obj").glob(
             "Vtop___024root*.h")) + "".join(
             p.read_text(errors="replace") for p in (work / "obj").glob("Vtop___024root*.cpp"))
-        fast = fast_path and fast_path_available(generated, machine)
+        fast = fast_path and fast_path_available(generated, fast_symbols)
         if fast:
             cflags += f" -D{macro}_ONE_EVAL"
-        say(f"compiling the {machine.upper()} model and harness"
+        say(f"compiling the {macro} model and harness"
             + ("" if fast else " (public-API evaluation)"))
-        harness_cpp = HARNESS / f"{machine}.cpp"
-        _run([cmd, f"{machine}.v", *flags, "--build", "-MAKEFLAGS", makeflags,
+        harness_cpp = HARNESS / f"{name}.cpp"
+        _run([cmd, f"{name}.v", *flags, "--build", "-MAKEFLAGS", makeflags,
               "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
-              "-CFLAGS", f"{cflags} -I{HARNESS}", "-o", f"lib{machine}.so", "--Mdir", "obj"],
+              "-CFLAGS", f"{cflags} -I{HARNESS}", "-o", f"lib{name}.so", "--Mdir", "obj"],
              work, verbose)
-        shutil.move(str(work / "obj" / f"lib{machine}.so"), work / f"lib{machine}.so")
+        shutil.move(str(work / "obj" / f"lib{name}.so"), work / f"lib{name}.so")
         (work / "fast_path").write_text("1\n" if fast else "0\n")
         shutil.rmtree(work / "obj", ignore_errors=True)
-        try:
-            os.rename(work, final)          # atomic; loses if another worker got there first
-        except OSError:
-            shutil.rmtree(work, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(work, ignore_errors=True)
-        raise
     return lib
 
 

@@ -1,0 +1,224 @@
+"""The JSBSim subcommands (docs/jsbsim.md): a JSBSim aircraft as the world the report's computers
+measure (Sections III-V).
+
+- ``alpha69 jsbsim-fly MODEL`` (also ``alpha69 fly --jsbsim MODEL``): trim, fly a maneuver,
+  measure with the sensor models, write the sensor trace (docs/trace-format.md);
+- ``alpha69 jsbsim-aircraft MODEL -o FILE``: the firmware's aircraft file extracted from a JSBSim
+  model (C_z table at zero rates, wing area, weight, elevator and flap terms, Z thrust);
+- ``alpha69 jsbsim-run MODEL`` (also ``alpha69 run --jsbsim MODEL``): the closed loop on a
+  machine: extract the aircraft file, fit the firmware to it, fly, run
+  (``alpha69 run --aircraft FILE --input TRACE``).
+
+Without the optional extra (``pip install 'alpha69[jsbsim]'``) each says so in one line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+from pathlib import Path
+
+from alpha69.cli import options as argtypes
+from alpha69.errors import UserError
+from alpha69.files import OutputSet, check_folder, check_writable
+from alpha69.progress import progress
+
+_float = argtypes.finite
+
+
+def add_condition_options(p, with_fc_flag: bool = True) -> None:
+    """--fc / --altitude / --mach for a JSBSim flight (shared with ``fly --jsbsim``)."""
+    if with_fc_flag:
+        p.add_argument("--fc", type=argtypes.flight_condition,
+                       help="fly at a report flight condition's altitude and Mach (Table IV)")
+    p.add_argument("--altitude", type=_float, metavar="FT",
+                   help="trim altitude in feet (with --mach; default 20000)")
+    p.add_argument("--mach", type=_float, help="trim Mach number")
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "jsbsim-fly", help="fly a JSBSim aircraft and write the sensor trace (CSV)",
+        description="Trim a JSBSim aircraft (a model shipped with jsbsim, e.g. f16, or an "
+                    "aircraft XML file) in level flight, fly a maneuver by surface commands, "
+                    "measure it with the sensor models and write the sensor-trace CSV.")
+    p.add_argument("model", help="JSBSim model name (f16, f15, F4N, ...) or NAME.xml")
+    _flight_options(p)
+    p.add_argument("-o", "--output", required=True, metavar="TRACE.csv", help="trace to write")
+    p.add_argument("--plot", metavar="FILE.png", default=None,
+                   help="also plot the aircraft response (PNG)")
+    p.set_defaults(func=cmd_jsbsim_fly)
+
+    a = sub.add_parser(
+        "jsbsim-aircraft", help="extract the firmware's aircraft file from a JSBSim model",
+        description="Sample a JSBSim model's aerodynamics at zero rates (C_z(alpha, Mach) table, "
+                    "elevator and flap terms), its wing area, weight and Z thrust, and its trim "
+                    "at a few flight conditions; write an aircraft TOML that alpha69 fit and "
+                    "alpha69 run --aircraft take.")
+    a.add_argument("model", help="JSBSim model name or NAME.xml")
+    a.add_argument("--full", action="store_true",
+                   help="also the 6-DOF data (inertias, drag polar, trims with their Table IV "
+                        "derivatives): a file alpha69 fly --aircraft can fly")
+    a.add_argument("-o", "--output", required=True, metavar="FILE.toml", help="file to write")
+    a.set_defaults(func=cmd_jsbsim_aircraft)
+    if "aircraft" not in sub.choices:           # the issue's spelling, unless taken
+        b = sub.add_parser(
+            "aircraft", help="write an aircraft file (--jsbsim MODEL: extracted from JSBSim)",
+            description="Write an aircraft TOML: with --jsbsim MODEL, the firmware's aircraft "
+                        "file extracted from a JSBSim model (as alpha69 jsbsim-aircraft).")
+        b.add_argument("--jsbsim", metavar="MODEL", required=True,
+                       help="JSBSim model name or NAME.xml")
+        b.add_argument("--full", action="store_true",
+                       help="also the 6-DOF data (see alpha69 jsbsim-aircraft --help)")
+        b.add_argument("-o", "--output", required=True, metavar="FILE.toml",
+                       help="file to write")
+        b.set_defaults(func=lambda args: cmd_jsbsim_aircraft(
+            argparse.Namespace(model=args.jsbsim, full=args.full, output=args.output)))
+
+    r = sub.add_parser(
+        "jsbsim-run", help="the alpha program on the whole-number computer, flying a JSBSim model",
+        description="Extract the model's aircraft file, fit the firmware to it, fly the model "
+                    "and run the program on the simulated machine (as alpha69 run --aircraft "
+                    "FILE --input TRACE).")
+    r.add_argument("model", help="JSBSim model name or NAME.xml")
+    _flight_options(r)
+    r.add_argument("--engine", choices=argtypes.ENGINES, default="golden",
+                   help=argtypes.ENGINE_HELP + " (default: golden)")
+    r.add_argument("--json", metavar="FILE.json", default=None,
+                   help="also the run's summary as JSON (as alpha69 run --json)")
+    r.add_argument("-o", "--output", default=None, metavar="DIR",
+                   help="output folder (default: build/run/jsbsim-<model>-<maneuver>)")
+    argtypes.add_machine(r, "the machine that computes alpha")
+    r.set_defaults(func=cmd_jsbsim_run)
+
+
+def cmd_run_jsbsim(args) -> int:
+    """``run --jsbsim``: the run options mapped onto :func:`cmd_jsbsim_run`."""
+    clash = [o for o, given in (("--input", args.input), ("--aircraft", args.aircraft),
+                                ("--vcd", args.vcd)) if given]
+    if clash:
+        raise UserError(f"--jsbsim flies and extracts the model itself: {', '.join(clash)} "
+                        "would be ignored (leave them out)")
+    ns = argparse.Namespace(
+        model=args.jsbsim, fc=args.fc, altitude=args.altitude, mach=args.mach,
+        maneuver=args.maneuver or "steady",
+        seconds=args.seconds if args.seconds is not None else 8.0,
+        turbulence=args.turbulence, seed=args.seed, sensor_errors=args.sensor_errors,
+        engine=args.engine, output=args.output, json=args.json,
+        machine=getattr(args, "machine", "wnc"))
+    return cmd_jsbsim_run(ns)
+
+
+def _flight_options(p) -> None:
+    add_condition_options(p)
+    p.add_argument("--maneuver", default="steady", choices=argtypes.MANEUVER_NAMES,
+                   metavar="NAME", help="maneuver: %(choices)s (default: steady)")
+    p.add_argument("--turbulence", default="none", choices=argtypes.TURBULENCE_NAMES,
+                   metavar="LEVEL", help="JSBSim MIL-F-8785C turbulence: %(choices)s "
+                                         "(default: none)")
+    p.add_argument("--seconds", type=argtypes.seconds, default=10.0,
+                   help="flight time, at most 3600 (default: 10)")
+    p.add_argument("--seed", type=argtypes.seed, default=0,
+                   help="seed of pilot, turbulence and noise (default: 0)")
+    p.add_argument("--sensor-errors", metavar="FILE", default=None,
+                   help="sensor error file (TOML; default: sim/world/data/sensors_default.toml)")
+
+
+def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str:
+    """Fly ``args.model`` (args: fc, altitude, mach, maneuver, turbulence, seconds, seed,
+    sensor_errors) and write the measured trace to ``output`` (and the response to ``plot``);
+    returns a summary line."""
+    # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.world import sensors, trace
+    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim, model_errors, require_jsbsim
+    require_jsbsim()
+    h, mach = condition(args.fc, args.altitude, args.mach)
+    outputs = OutputSet()
+    csv_out = outputs.add(output)
+    if plot and not plot.lower().endswith(".png"):
+        raise UserError(f"--plot must name a .png file, got '{plot}'")
+    png_out = outputs.add(plot, ".png") if plot else None
+    if config is None:
+        config = sensors.load_sensor_config(args.sensor_errors)
+    with progress(f"JSBSim {args.model} {args.maneuver}") as bar, model_errors(args.model):
+        rec = fly_jsbsim(args.model, h, mach, args.maneuver, seconds=args.seconds,
+                         turbulence=args.turbulence, seed=args.seed)
+        bar.describe("measuring")
+        measured = sensors.measure(rec, config, seed=args.seed)
+        measured.meta.pop("extra", None)
+        with outputs:                            # the trace and the plot together, or neither
+            trace.write_trace(measured, csv_out.stage(), name=output)
+            if png_out is not None:
+                from alpha69.sim.world.reproduce.plots import plot_response   # deferred: as above
+                bar.describe("plotting")
+                plot_response(rec, f"JSBSim {args.model}, {h:g} ft Mach {mach:g}, "
+                                   f"{args.maneuver}, turbulence {args.turbulence}", png_out)
+    wrote = f"wrote {output}" + (f" and {plot}" if plot else "")
+    return (f"{wrote} ({len(measured)} samples, JSBSim {args.model} at {h:g} ft Mach {mach:g}, "
+            f"{args.maneuver}, turbulence {args.turbulence})")
+
+
+def fly_from_fly_command(args) -> int:
+    """``alpha69 fly --jsbsim MODEL``: the same as ``alpha69 jsbsim-fly MODEL``."""
+    if not args.jsbsim:
+        raise UserError("--altitude and --mach are for --jsbsim MODEL")
+    if getattr(args, "aircraft", None):
+        raise UserError("--jsbsim flies the JSBSim model: --aircraft does not apply")
+    args.model = args.jsbsim
+    print(fly_to_trace(args, args.output, plot=args.plot))
+    return 0
+
+
+def cmd_jsbsim_fly(args) -> int:
+    print(fly_to_trace(args, args.output, plot=args.plot))
+    return 0
+
+
+def cmd_jsbsim_aircraft(args) -> int:
+    # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import model_errors, require_jsbsim
+    require_jsbsim()
+    out = check_writable(args.output, ".toml")
+    with model_errors(args.model):
+        data = extract(args.model, full=args.full)
+    out.write_text(format_toml(data))
+    kind = f"{len(data['fcs'])} trim points" if args.full else "firmware aircraft"
+    print(f"wrote {args.output} (JSBSim {args.model}: S {data['S']:g} ft2, W {data['W']:.0f} lb, "
+          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach, {kind})")
+    return 0
+
+
+def cmd_jsbsim_run(args) -> int:
+    # deferred: the simulation is imported when a command runs, not when the parser is built;
+    # the command line's parser is this module's caller
+    from alpha69.cli import build_parser
+    from alpha69.sim.loop.flights import sensor_config
+    from alpha69.sim.world.jsbsim_aircraft import MACH, extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import condition, model_errors, require_jsbsim
+    require_jsbsim()
+    h, mach = condition(args.fc, args.altitude, args.mach)
+    name = Path(args.model).stem
+    folder = args.output or f"build/run/jsbsim-{name}-{args.maneuver}"
+    check_folder(folder)                       # an unusable folder fails before the work
+    # the fit covers the flight's Mach +-20 %, not the whole table (a closer C_z fit)
+    lo, hi = max(MACH[0], 0.8 * mach), min(MACH[-1], 1.2 * mach)
+    with tempfile.TemporaryDirectory() as tmp:
+        ac_file = str(Path(tmp) / f"{name}.toml")
+        with model_errors(args.model):                   # fails before the flight
+            Path(ac_file).write_text(format_toml(extract(args.model)))
+        trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
+        cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
+        print(fly_to_trace(args, trace_file, config=cfg))
+        argv = ["run", "--input", trace_file, "--aircraft", ac_file, "--engine", args.engine,
+                "--mach-range", f"{lo:.4f}:{hi:.4f}", "-o", folder]
+        if args.json:
+            argv += ["--json", args.json]
+        if getattr(args, "machine", "wnc") != "wnc":
+            argv += ["--machine", args.machine]      # the DDA, where run has it
+        run_args = build_parser().parse_args(argv)
+        try:
+            return run_args.func(run_args)
+        except UserError as exc:          # name the model, not the scratch file
+            raise UserError(f"JSBSim '{args.model}' (extracted aircraft file): "
+                            f"{exc.message}") from None

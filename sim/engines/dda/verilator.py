@@ -1,0 +1,178 @@
+"""The DDA's RTL (``rtl.dda.DDA``, report Section V.3) compiled by Verilator and driven from Python
+through ctypes: the fast engine.
+
+The exported Verilog and the C++ harness (``harness/dda.cpp``) are built into a shared library by
+the project's one build-and-cache mechanism (``build.py``). The C++ loop runs whole cycles and
+fills record and D/A buffers; Python calls it once per chunk of cycles. The ``trace`` variant
+(VCD, 200 ns per clock) is a separate build, made only when asked.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import gc
+import time
+from pathlib import Path
+
+import numpy as np
+
+from alpha69.isa.dda.golden import UnitRecord, check_upsets
+from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, INC_ADDRS, UNITS,
+                                    decode_increment, signed)
+from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.sim.engines.base import Engine, RunResult
+from alpha69.sim.engines.build import build as _build
+from alpha69.sim.engines.dda.common import (CYCLE_LOADS, check_cycles, load_image,
+                                            rename_dollar_vars, schedule)
+
+__all__ = ["DDAVerilatorEngine", "build", "FAST_SYMBOLS"]
+
+# the generated internals dda.cpp's fast path uses besides build.FAST_SYMBOLS: the active and
+# NBA phases alone
+FAST_SYMBOLS = (r"\bVtop___024root___eval_phase__act\b", r"\bVtop___024root___eval_phase__nba\b")
+
+
+def build(*, trace: bool = False, fault: str | None = None, verbose: bool = False,
+          progress=None) -> Path:
+    """The DDA's shared library, through the one build-and-cache mechanism (``build.py``)."""
+    return _build(RTL, trace=trace, fault=fault, verbose=verbose, progress=progress,
+                  fast_symbols=FAST_SYMBOLS)
+
+
+class Record(ctypes.Structure):
+    _fields_ = [("cycle", ctypes.c_uint32), ("unit", ctypes.c_uint8), ("dz", ctypes.c_uint8),
+                ("ch_dz", ctypes.c_uint8), ("flags", ctypes.c_uint8), ("y", ctypes.c_uint32),
+                ("r", ctypes.c_uint32), ("w", ctypes.c_uint32)]
+
+
+@functools.lru_cache(maxsize=None)
+def _load(path: str):
+    lib = ctypes.CDLL(path)
+    P, U64, I = ctypes.c_void_p, ctypes.c_uint64, ctypes.c_int
+    u8p, u32p = ctypes.POINTER(ctypes.c_uint8), ctypes.POINTER(ctypes.c_uint32)
+    lib.dda_create.restype = P
+    lib.dda_create.argtypes = [ctypes.c_char_p, U64, U64]
+    lib.dda_destroy.argtypes = [P]
+    lib.dda_load.argtypes = [P, u8p, u8p, ctypes.POINTER(U64), I]
+    lib.dda_set_ad.argtypes = [P, ctypes.POINTER(ctypes.c_int64), u8p, u32p, I]
+    lib.dda_set_reload.argtypes = [P, u8p, I]
+    lib.dda_set_upsets.argtypes = [P, ctypes.POINTER(U64), u8p, I]
+    lib.dda_run.argtypes = [P, I, I, ctypes.POINTER(Record), ctypes.POINTER(ctypes.c_int32)]
+    lib.dda_state.argtypes = [P, ctypes.POINTER(U64), u32p, u32p, u32p, u8p, u32p,
+                              ctypes.POINTER(I)]
+    return lib
+
+
+def _array(ctype, values):
+    values = list(values)
+    return (ctype * max(1, len(values)))(*values)
+
+
+_CODES = [decode_increment(c) for c in range(4)]
+_UPSET_CODE = {"y": 1, "r": 2, "inc": 3}          # dda.h
+
+
+def _records(recs, n: int) -> list[UnitRecord]:
+    """The first ``n`` harness records as UnitRecords (column-wise through numpy: faster)."""
+    dtype = np.dtype([(name, np.dtype(ctype)) for name, ctype in Record._fields_], align=True)
+    assert dtype.itemsize == ctypes.sizeof(Record)
+    arr = np.frombuffer(recs, dtype=dtype, count=n)
+    if n and (arr["flags"] & 0x80).any():
+        raise RuntimeError("the DDA's check port showed no record at a word boundary")
+    sign = lambda col: np.where(col & 0x80000, col.astype(np.int64) - (1 << 20), col).tolist()
+    flags = arr["flags"]
+    cols = (arr["cycle"].tolist(), arr["unit"].tolist(), sign(arr["y"]), sign(arr["r"]),
+            [_CODES[c] for c in arr["dz"].tolist()], (flags & 1).astype(bool).tolist(),
+            (flags & 2).astype(bool).tolist(), sign(arr["w"]),
+            [_CODES[c] for c in arr["ch_dz"].tolist()], (flags & 4).astype(bool).tolist(),
+            (flags & 8).astype(bool).tolist(), (flags & 16).astype(bool).tolist(),
+            (flags & 32).astype(bool).tolist())
+    return list(map(UnitRecord._make, zip(*cols)))
+
+
+class DDAVerilatorEngine(Engine):
+    name = "verilator"
+    machine = "dda"
+    rtl = vcd = vcd_window = upsets = True
+    RTL = RTL
+    fast_symbols = FAST_SYMBOLS
+    CHUNK = 4096             # cycles per call into the harness
+
+    def __init__(self, fault: str | None = None, trace_build: bool = False):
+        self.fault = fault
+        self.trace_build = trace_build
+
+    def library(self, trace: bool = False, progress=None):
+        """The shared library this engine runs (the gate-level engine builds another)."""
+        return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
+                      fast_symbols=self.fast_symbols)
+
+    def prepare(self, progress=None, trace: bool = False) -> None:
+        self.library(trace=trace or self.trace_build, progress=progress)
+
+    def loaded(self, lib, handle) -> None:
+        """Called after the images are loaded, before the run (the fault campaign's hook)."""
+
+    def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
+            vcd_window=None, upsets=()) -> RunResult:
+        n = check_cycles(cycles) + CYCLE_LOADS
+        upsets = check_upsets(upsets)
+        image = load_image(program)
+        events = schedule(ad).events
+        lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
+        window = vcd_window or (0, 2**63)
+        h = lib.dda_create(vcd.encode() if vcd else None, window[0], window[1])
+        try:
+            lib.dda_load(h, _array(ctypes.c_uint8, (s for s, _, _ in image)),
+                         _array(ctypes.c_uint8, (a for _, a, _ in image)),
+                         _array(ctypes.c_uint64, (d for _, _, d in image)), len(image))
+            self.loaded(lib, h)
+            lib.dda_set_ad(h, _array(ctypes.c_int64, (e[0] for e in events)),
+                           _array(ctypes.c_uint8, (e[1] for e in events)),
+                           _array(ctypes.c_uint32, (e[2] & 0xFFFFF for e in events)),
+                           len(events))
+            flags = [0] * (n + 1)
+            for k in reload:
+                if 0 <= k <= n:
+                    flags[k] = 1
+            lib.dda_set_reload(h, _array(ctypes.c_uint8, flags), len(flags))
+            lib.dda_set_upsets(h, _array(ctypes.c_uint64, (c for c, _ in upsets)),
+                               _array(ctypes.c_uint8, (_UPSET_CODE[k] for _, k in upsets)),
+                               len(upsets))
+            chunk = min(self.CHUNK, n) or 1
+            recs = (Record * (chunk * UNITS))()
+            da_buf = (ctypes.c_int32 * (chunk * DA_CHANNELS))()
+            out, da = [], []
+            t0 = time.perf_counter()
+            done = 0
+            gc_was = gc.isenabled()
+            gc.disable()              # many small records: the collector would rescan the heap
+            try:
+                while done < n:
+                    k = min(chunk, n - done)
+                    lib.dda_run(h, k, int(bool(records)), recs, da_buf)
+                    if records:
+                        out.extend(_records(recs, k * UNITS))
+                    flat = [signed(v) for v in da_buf[:k * DA_CHANNELS]]
+                    da.extend(flat[i:i + DA_CHANNELS] for i in range(0, len(flat), DA_CHANNELS))
+                    done += k
+            finally:
+                if gc_was:
+                    gc.enable()
+            dt = time.perf_counter() - t0
+            clock = ctypes.c_uint64()
+            y, r = (ctypes.c_uint32 * UNITS)(), (ctypes.c_uint32 * UNITS)()
+            w, inc = (ctypes.c_uint32 * CHANNELS)(), (ctypes.c_uint8 * INC_ADDRS)()
+            da_now, alarm = (ctypes.c_uint32 * DA_CHANNELS)(), ctypes.c_int()
+            lib.dda_state(h, ctypes.byref(clock), y, r, w, inc, da_now, ctypes.byref(alarm))
+        finally:
+            lib.dda_destroy(h)
+        if vcd:
+            rename_dollar_vars(vcd)
+        state = {"clock": clock.value, "cycle": clock.value // CYCLE_CLOCKS,
+                 "y": [signed(v) for v in y], "r": [signed(v) for v in r],
+                 "w": [signed(v) for v in w], "inc": [decode_increment(c & 3) for c in inc],
+                 "cp": [bool(c >> 2 & 1) for c in inc],
+                 "da": [signed(v) for v in da_now], "alarm": bool(alarm.value)}
+        return RunResult(out, state, da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0, self.name)

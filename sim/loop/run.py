@@ -1,0 +1,74 @@
+"""The closed loop (report Sections IV-V, Figure 23): the world flies, the sensors measure, a
+machine computes alpha, and every 20 ms its alpha is compared with true alpha and with its
+double-precision twin. Written once for every machine: the machine is a descriptor
+(``sim.machines``) that knows how to fly its program over one flight.
+
+``flights(...)`` are the built-in flights (Table IV's flight conditions in the report's
+manoeuvres) or a sensor trace; ``fly_all(machine, program, engine, flights)`` runs them and
+returns a ``FlightRun`` each, which every report takes (``sim.loop.metrics``,
+``sim.loop.outputs``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from alpha69.sim.loop.flights import FlightSpec, fly, frame_samples
+from alpha69.sim.loop.result import FlightRun
+from alpha69.sim.world.channels import FlightRecord
+from alpha69.sim.world.trace import read_trace
+
+__all__ = ["Flight", "builtin_flights", "trace_flight", "fly_all"]
+
+
+@dataclass
+class Flight:
+    """A flight to fly: its label and ``record()``, the measured record at the flight model's
+    rate (flown when asked: a run shows which flight it is flying)."""
+    fc: int | None
+    maneuver: str
+    record: Callable[[], FlightRecord]
+
+    @property
+    def label(self) -> str:
+        return f"FC-{self.fc} {self.maneuver}" if self.fc is not None else self.maneuver
+
+
+def builtin_flights(specs, turbulence: str = "none", sensor_errors=None, seed: int = 1,
+                    aircraft=None) -> list[Flight]:
+    """``specs`` (``FlightSpec``) flown in the world, through the sensor models."""
+    def flown(spec: FlightSpec):
+        return lambda: fly(spec, turbulence, sensor_errors, seed, aircraft)
+    return [Flight(s.fc, s.maneuver, flown(s)) for s in specs]
+
+
+def trace_flight(path: str, progress=None) -> Flight:
+    """A sensor trace (docs/trace-format.md) as the flight, read now (a bad trace fails before
+    any machine is built)."""
+    rec = read_trace(path, progress=progress)
+    return Flight(None, Path(path).name, lambda: rec)
+
+
+def fly_all(machine, program, engine, flights, *, upsets=(), vcd=None, bar=None,
+            **options) -> list[FlightRun]:
+    """Each flight flown and run on ``engine``; ``vcd`` applies to the first flight only;
+    ``bar``: a progress bar (``alpha69.progress``) moved a step per flight and per run."""
+    runs = []
+    for flight in flights:
+        if bar is not None:
+            bar.describe(f"flying {flight.label}")
+        record = flight.record()
+        machine.check_upsets(upsets, len(frame_samples(record)))   # before the machine runs
+        if bar is not None:
+            bar.advance()
+            bar.describe(f"{machine.short} ({engine.name}): {flight.label}")
+        label = f"{engine.name}: {flight.label}"
+        progress = (lambda k: bar.describe(f"{label}: {k}")) if bar is not None else None
+        runs.append(machine.fly(program, record, engine, fc=flight.fc,
+                                maneuver=flight.maneuver, upsets=upsets,
+                                vcd=vcd if not runs else None, progress=progress, **options))
+        if bar is not None:
+            bar.advance()
+    return runs
