@@ -1,4 +1,5 @@
-"""Errors a user can cause (bad source, bad file, bad option), reported as one line by the CLI."""
+"""Errors a user can cause (bad source, bad file, bad option), reported as one line by the CLI,
+and the helpers that keep a message one short line (``clip``, ``describe_number``)."""
 
 from __future__ import annotations
 
@@ -22,3 +23,27 @@ class UserError(Exception):
                     where += f":{column}"
             where += ": "
         super().__init__(f"{where}error: {message}")
+
+
+def clip(text: str, n: int = 40) -> str:
+    """A user's text quoted in a message: at most ``n`` characters (a pasted megabyte stays
+    out of a one-line error)."""
+    text = str(text)
+    return text if len(text) <= n else text[: n - 3] + "..."
+
+
+def describe_number(v) -> str:
+    """A number for a message: a plain float or int (never ``np.float64(...)``), and no integer
+    of hundreds of digits."""
+    try:
+        if isinstance(v, bool):
+            return str(v)
+        if isinstance(v, int) or (hasattr(v, "dtype") and v.dtype.kind in "iu"):
+            v = int(v)
+            if abs(v) < 10 ** 15:
+                return str(v)
+            digits = str(abs(v))                    # also beyond a double's range
+            return f"{'-' if v < 0 else ''}{digits[0]}.{digits[1:6]}e+{len(digits) - 1}"
+        return f"{float(v):.6g}"
+    except (TypeError, ValueError, OverflowError):
+        return str(v)

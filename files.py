@@ -1,4 +1,5 @@
-"""Reading and writing the files a user names: one place that gets the edge cases right.
+"""Writing the files a user names: one output helper for every file, that gets the edge cases
+right.
 
 Output. :func:`check_writable` (or :class:`OutputSet` for several files) is called before a
 command does its work, so a path that cannot be written fails in a second, not after a minute.
@@ -14,9 +15,7 @@ Writing then goes by the kind of thing the path names:
 
 :class:`OutputSet` commits all files of one command together at the end, or none of them.
 
-Input. :func:`read_text` and :func:`read_toml` turn every way a named file can be unreadable
-(missing, a folder, not UTF-8, not TOML) into one-line :class:`UserError` messages; a UTF-8 byte
-order mark is dropped.
+Input is ``alpha69.readers``'s.
 """
 
 from __future__ import annotations
@@ -25,14 +24,13 @@ import os
 import shutil
 import stat
 import tempfile
-import tomllib
 from contextlib import contextmanager
 from pathlib import Path
 
 from alpha69.errors import UserError
 
 __all__ = ["check_writable", "check_folder", "Output", "OutputSet", "atomic_path",
-           "write_text_atomic", "read_text", "read_toml", "describe_number", "clip"]
+           "write_text_atomic"]
 
 
 def _umask() -> int:
@@ -344,84 +342,3 @@ def atomic_path(path: str | os.PathLike, suffix: str = ""):
 def write_text_atomic(path: str | os.PathLike, text: str) -> None:
     """Write ``text`` (UTF-8) to ``path`` all at once or not at all."""
     Output(path).write_text(text)
-
-
-# --- input --------------------------------------------------------------------------------------
-
-def read_bytes(path: str | os.PathLike, what: str = "file") -> bytes:
-    file = str(path)
-    try:
-        with open(path, "rb") as f:
-            return f.read()
-    except IsADirectoryError:
-        raise UserError(f"cannot read {what}: is a directory", file=file) from None
-    except FileNotFoundError:
-        raise UserError(f"cannot read {what}: not found", file=file) from None
-    except OSError as exc:
-        raise UserError(f"cannot read {what}: {_reason(exc)}", file=file) from None
-
-
-def decode_utf8(data: bytes, file: str) -> str:
-    """UTF-8 text without a byte order mark; a bad byte is an error naming its line."""
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise UserError(f"not UTF-8 text (byte 0x{data[exc.start]:02x})", file=file, line=line,
-                        column=col) from None
-    return text.removeprefix("\ufeff")
-
-
-def read_text(path: str | os.PathLike, what: str = "file") -> str:
-    """A UTF-8 text file, its BOM dropped; every failure a one-line :class:`UserError`."""
-    return decode_utf8(read_bytes(path, what), str(path))
-
-
-def read_toml(path: str | os.PathLike, what: str = "TOML file") -> dict:
-    """A TOML file as a dict; unreadable, not UTF-8 or not TOML is a one-line UserError with the
-    line and column where tomllib gives them."""
-    text = read_text(path, what)
-    file = str(path)
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        msg = str(exc)
-        line = col = None
-        # tomllib: "Invalid value (at line 3, column 7)"
-        if msg.endswith(")") and "(at line " in msg:
-            head, _, where = msg.rpartition(" (at line ")
-            try:
-                ln, _, c = where[:-1].partition(", column ")
-                line, col, msg = int(ln), int(c), head
-            except ValueError:
-                pass
-        elif msg.endswith("(at end of document)"):
-            msg = msg.removesuffix(" (at end of document)") + " at the end of the file"
-        raise UserError(f"not valid TOML: {msg}", file=file, line=line, column=col) from None
-    except (ValueError, OverflowError, RecursionError) as exc:   # e.g. a 10^6-deep array
-        raise UserError(f"not valid TOML: {exc.__class__.__name__}", file=file) from None
-
-
-def clip(text: str, n: int = 40) -> str:
-    """A user's text quoted in a message: at most ``n`` characters (a pasted megabyte stays
-    out of a one-line error)."""
-    text = str(text)
-    return text if len(text) <= n else text[: n - 3] + "..."
-
-
-def describe_number(v) -> str:
-    """A number for a message: a plain float or int (never ``np.float64(...)``), and no integer
-    of hundreds of digits."""
-    try:
-        if isinstance(v, bool):
-            return str(v)
-        if isinstance(v, int) or (hasattr(v, "dtype") and v.dtype.kind in "iu"):
-            v = int(v)
-            if abs(v) < 10 ** 15:
-                return str(v)
-            digits = str(abs(v))                    # also beyond a double's range
-            return f"{'-' if v < 0 else ''}{digits[0]}.{digits[1:6]}e+{len(digits) - 1}"
-        return f"{float(v):.6g}"
-    except (TypeError, ValueError, OverflowError):
-        return str(v)

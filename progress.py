@@ -54,6 +54,7 @@ def progress(description: str, total: float | None = None, *, enabled: bool | No
     if not (on_terminal() if enabled is None else enabled):
         yield Bar()
         return
+    # deferred: rich's live display is drawn only on a terminal; elsewhere it is never loaded
     from rich.console import Console
     from rich.progress import (BarColumn, Progress, SpinnerColumn, TextColumn,
                                TimeElapsedColumn)

@@ -19,8 +19,8 @@ from typing import Callable
 
 from alpha69.asm.lexer import AsmError, Token
 
-__all__ = ["Num", "Sym", "Unary", "Binary", "Expr", "Value", "Parser", "evaluate", "symbols_in",
-           "MAX_DEPTH", "LIMIT"]
+__all__ = ["Num", "Sym", "Unary", "Binary", "Expr", "Value", "Parser", "evaluate", "fix_quantize",
+           "symbols_in", "MAX_DEPTH", "LIMIT"]
 
 MAX_DEPTH = 64          # nesting of parentheses / unary operators / symbol definitions
 LIMIT = 1 << 64         # any intermediate integer beyond this is an error
@@ -240,3 +240,10 @@ def evaluate(expr: Expr, lookup: Callable[[Sym], Value], *, values: bool = True,
         return Value(check(r, e.col), kind)
 
     return ev(expr)
+
+
+def fix_quantize(value: float, frac_bits: int) -> int:
+    """round(value * 2**frac_bits), to nearest, ties away from zero."""
+    x = value * (1 << frac_bits)
+    q = math.floor(abs(x) + 0.5)
+    return -q if x < 0 else q

@@ -58,8 +58,8 @@ def main(argv=None) -> int:
     ap.add_argument("--only", choices=("wnc", "dda", "gates"),
                     help="one machine's figures only, or the gate level's")
     args = ap.parse_args(argv)
-    from alpha69.sim.engines import get_engine
     from alpha69.sim.engines.wnc import verilator
+    from alpha69.sim.machines import get_engine
 
     rows = []
 
@@ -78,25 +78,30 @@ def main(argv=None) -> int:
 
     # Verilog export: a fresh interpreter (cold) and a second call in the same process
     code = ("import time; t=time.perf_counter(); from alpha69.rtl.export import verilog_text; "
-            "verilog_text(); print(time.perf_counter()-t)")
+            "from alpha69.rtl.wnc import MACHINE; verilog_text(MACHINE); "
+            "print(time.perf_counter()-t)")
     cold = float(subprocess.run([sys.executable, "-c", code], capture_output=True,
                                 text=True).stdout.split()[-1])
     row("Verilog export, fresh process (s)", f"{cold:.2f}")
     from alpha69.rtl.export import verilog_text
+    from alpha69.rtl.wnc import MACHINE as WNC_RTL
     verilog_text.cache_clear()
-    verilog_text()
+    verilog_text(WNC_RTL)
     verilog_text.cache_clear()
-    row("Verilog export, warm process (s)", f"{timed(verilog_text):.2f}")
+    row("Verilog export, warm process (s)", f"{timed(lambda: verilog_text(WNC_RTL)):.2f}")
 
     if args.cold:
         with tempfile.TemporaryDirectory() as tmp:
-            saved = verilator.BUILD_ROOT
-            verilator.BUILD_ROOT = verilator.Path(tmp)
+            saved = os.environ.get("ALPHA69_BUILD")
+            os.environ["ALPHA69_BUILD"] = tmp
             try:
                 row("Verilator build, cold (s)", f"{timed(verilator.build):.1f}")
                 row("Verilator build, cached (s)", f"{timed(verilator.build):.2f}")
             finally:
-                verilator.BUILD_ROOT = saved
+                if saved is None:
+                    del os.environ["ALPHA69_BUILD"]
+                else:
+                    os.environ["ALPHA69_BUILD"] = saved
     row("Verilator build or cache lookup (s)", f"{timed(verilator.build):.2f}")
 
     frames = 25 if args.quick else 250
@@ -144,8 +149,8 @@ def busy_patch():
 def dda_section(row, quick: bool) -> None:
     """The DDA's figures (report Section V.3: 5 MHz, 960 clocks a cycle)."""
     from alpha69.isa.dda.tables import CLOCK_HZ as DDA_HZ, CYCLE_CLOCKS
-    from alpha69.sim.engines import get_engine
     from alpha69.sim.engines.dda import verilator as dda_verilator
+    from alpha69.sim.machines import get_engine
     program = busy_patch()
     ramp = [(k * CYCLE_CLOCKS, k % 15, (k // 15) % 200 - 100) for k in range(2000)]
     row("DDA Verilator build or cache lookup (s)", f"{timed(dda_verilator.build):.2f}")
@@ -194,11 +199,10 @@ def dda_section(row, quick: bool) -> None:
 
 def gates_section(row, quick: bool) -> None:
     """Gate level: the netlists of ``alpha69 gates`` (issue 10 floor: 1 M clocks/s for the WNC)."""
-    from alpha69.sim.engines import get_engine
-    from alpha69.sim.engines.gates import gates_library
+    from alpha69.sim.machines import get_engine
     from alpha69.sim.studies.stuck_at import run_fault
     row("gate-level builds or cache lookup (s)",
-        f"{timed(lambda: (gates_library('wnc'), gates_library('dda'))):.2f}")
+        f"{timed(lambda: [get_engine('gates', m).prepare() for m in ('wnc', 'dda')]):.2f}")
     frames = 25 if quick else 100
     for name in ("verilator", "gates"):
         eng = get_engine(name)
@@ -212,7 +216,8 @@ def gates_section(row, quick: bool) -> None:
         cps = max(eng.run(program, cycles=cycles, records=False).clocks_per_second
                   for _ in range(3))
         row(f"DDA {name}, no records (M clocks/s)", f"{cps / 1e6:.2f}")
-    task = {"site": 0, "value": 0, "fc": 3, "maneuver": "pullup", "frames": 10}
+    task = {"machine": "wnc", "site": 0, "value": 0, "fc": 3, "maneuver": "pullup",
+            "frames": 10}
     run_fault(task)                                        # flight, build, fault-free run
     n = 4 if quick else 12
     dt = timed(lambda: [run_fault({**task, "site": 1 + 97 * k % 1193, "value": k % 2})

@@ -7,19 +7,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from alpha69.asm.dda.image import format_image
-from alpha69.asm.dda.listing import patch_listing
-from alpha69.asm.dda.patch import assemble_patch_file
-from alpha69.asm.wnc.assembler import assemble_file
-from alpha69.asm.wnc.disasm import disassemble
-from alpha69.asm.wnc.hexfile import format_hex, read_hex
-from alpha69.asm.wnc.listing import describe_word, listing
 from alpha69.files import OutputSet, check_writable
 
 __all__ = ["register"]
 
 
 def _asm(args: argparse.Namespace) -> int:
+    # deferred: the compilers are imported when a command runs, not when the parser is built
+    from alpha69.asm.wnc.assembler import assemble_file
+    from alpha69.asm.wnc.hexfile import format_hex
+    from alpha69.asm.wnc.listing import describe_word, listing
     outputs = OutputSet(inputs=[args.source])   # both checked first; both written, or neither
     rom = outputs.add(args.output)
     lst = outputs.add(args.listing) if args.listing else None
@@ -43,6 +40,9 @@ def _stage_text(out, text: str) -> None:
 
 
 def _disasm(args: argparse.Namespace) -> int:
+    # deferred: as in _asm
+    from alpha69.asm.wnc.disasm import disassemble
+    from alpha69.asm.wnc.hexfile import read_hex
     out = check_writable(args.output, inputs=[args.rom]) if args.output else None
     image = read_hex(args.rom)
     text = disassemble(image, hints=not args.no_hints, title=f"disassembled by alpha69 from "
@@ -55,6 +55,10 @@ def _disasm(args: argparse.Namespace) -> int:
 
 
 def _dda_asm(args: argparse.Namespace) -> int:
+    # deferred: as in _asm
+    from alpha69.asm.dda.image import format_image
+    from alpha69.asm.dda.listing import patch_listing
+    from alpha69.asm.dda.patch import assemble_patch_file
     outputs = OutputSet(inputs=[args.patch])    # both checked first; both written, or neither
     img = outputs.add(args.output)
     lst = outputs.add(args.listing) if args.listing else None

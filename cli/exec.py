@@ -12,6 +12,7 @@ from alpha69.cli import options
 from alpha69.errors import UserError
 from alpha69.files import check_writable
 from alpha69.progress import progress
+from alpha69.sim.machines import NAMES, machine as descriptor
 
 __all__ = ["register", "cmd_exec", "cmd_demo"]
 
@@ -65,7 +66,6 @@ def _given(args, dest) -> bool:
 
 
 def _check_options(args, machine) -> None:
-    from alpha69.sim.machines import NAMES, machine as descriptor
     for other in (descriptor(n) for n in NAMES if n != machine.name):
         for dest, flag in other.exec_options.items():
             if dest not in machine.exec_options and _given(args, dest):
@@ -83,7 +83,6 @@ def _prepare(engine, trace: bool) -> None:
 
 def cmd_exec(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
-    from alpha69.sim.machines import machine as descriptor
     machine = descriptor(args.machine)
     _check_options(args, machine)
     engine = machine.engine(args.engine)
@@ -109,7 +108,6 @@ def cmd_demo(args) -> int:
     from alpha69.asm.wnc.assembler import assemble_file
     from alpha69.asm.wnc.listing import listing
     from alpha69.firmware.wnc import examples, source
-    from alpha69.sim.machines import machine as descriptor
     from alpha69.sim.machines.wnc.exec_image import initial_scratch, is_idle
     wnc = descriptor("wnc")
     try:

@@ -11,8 +11,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
 from alpha69.cli import options
 from alpha69.errors import UserError
 from alpha69.files import OutputSet
@@ -91,8 +89,8 @@ def cmd_fit(args) -> int:
           "flight conditions (throttle only, V.1.3)")
     sc = f.scales
     print(f"  scales: weight/{sc.wt_fs:g} lb, C_z/{sc.cz_fs:g}, numerator shift {sc.q_shift}, "
-          f"flap/{np.degrees(sc.df_fs):.1f} deg; alpha fitted over "
-          f"{np.degrees(f.alpha_range[0]):.1f}..{np.degrees(f.alpha_range[1]):.1f} deg")
+          f"flap/{math.degrees(sc.df_fs):.1f} deg; alpha fitted over "
+          f"{math.degrees(f.alpha_range[0]):.1f}..{math.degrees(f.alpha_range[1]):.1f} deg")
     return 0
 
 

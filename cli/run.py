@@ -14,6 +14,7 @@ from alpha69.cli import options
 from alpha69.errors import UserError
 from alpha69.files import OutputSet, check_folder
 from alpha69.progress import progress
+from alpha69.sim.machines import NAMES, machine as descriptor
 
 __all__ = ["register", "cmd_run", "add_run_options", "default_output"]
 
@@ -117,7 +118,6 @@ def _check_options(args, machine) -> None:
     if args.altitude is not None or args.mach is not None:
         raise UserError("--altitude and --mach are for --jsbsim MODEL")
     # another machine's options
-    from alpha69.sim.machines import NAMES, machine as descriptor
     for other in (descriptor(n) for n in NAMES if n != machine.name):
         given = [flag for dest, flag in other.run_options.items()
                  if getattr(args, dest) not in (None, False)]
@@ -156,7 +156,6 @@ def cmd_run(args) -> int:
     from alpha69.sim.loop.metrics import summary_json
     from alpha69.sim.loop.outputs import plot, write_csv
     from alpha69.sim.loop.run import builtin_flights, fly_all, trace_flight
-    from alpha69.sim.machines import machine as descriptor
     from alpha69.sim.world.aircraft import load_aircraft
     machine = descriptor(args.machine)
     con = make_console()
@@ -207,7 +206,11 @@ def cmd_run(args) -> int:
                                       aircraft)
         bar.set(0)
         bar.total(len(flights) * 2)
-        vcd = {"path": str(vcd_out.stage()), "window": window} if vcd_out is not None else None
+        vcd = None
+        if vcd_out is not None:
+            vcd = {"path": str(vcd_out.stage()), "window": window,
+                   "text": getattr(args, machine.vcd_option[2:].replace("-", "_"))
+                   or machine.vcd_default}
         runs = fly_all(machine, program, engine, flights, upsets=upsets, vcd=vcd, bar=bar,
                        **fly_options)
         bar.describe("writing frames.csv and alpha.png")

@@ -1,8 +1,10 @@
-"""Shared test set-up: hypothesis profiles and the engines of the whole-number computer.
+"""Shared test set-up: hypothesis profiles and the engines of both machines, one fixture per
+machine x engine.
 
 Profiles: ``ci`` (default; derandomized, so a CI run is reproducible) and ``long`` (ten times the
-examples, random); choose with the environment variable HYPOTHESIS_PROFILE. The Verilator engine is
-built once per test session (and cached on disk between sessions, ``sim/engines/wnc_verilator.py``).
+examples, random); choose with the environment variable HYPOTHESIS_PROFILE. An engine that
+builds (Verilator, gates) is built once per test session before any example's time counts (and
+cached on disk between sessions, ``alpha69.buildcache``).
 """
 
 from __future__ import annotations
@@ -12,29 +14,48 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
+from alpha69.sim.machines import machine
+from lockstep import engine_of
+
 _COMMON = dict(deadline=None, print_blob=True,
                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 settings.register_profile("ci", derandomize=True, **_COMMON)
 settings.register_profile("long", max_examples=1000, **_COMMON)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
+RTL = ("amaranth", "verilator")
 
 
 @pytest.fixture(scope="session")
 def verilator_engine():
-    from alpha69.sim.engines import get_engine
-    from alpha69.sim.engines.wnc.verilator import build
-    build()                      # build (or find) once per session, before any test times out
-    return get_engine("verilator")
+    return engine_of("wnc", "verilator")
 
 
 @pytest.fixture(scope="session")
 def amaranth_engine():
-    from alpha69.sim.engines import get_engine
-    return get_engine("amaranth")
+    return engine_of("wnc", "amaranth")
 
 
-@pytest.fixture(scope="session", params=["amaranth", "verilator"])
+@pytest.fixture(scope="session")
+def dda_verilator():
+    return engine_of("dda", "verilator")
+
+
+@pytest.fixture(scope="session", params=RTL)
 def rtl_engine(request):
-    """The scenario tests run once on each RTL engine."""
-    return request.getfixturevalue(f"{request.param}_engine")
+    """The WNC's scenarios run once on each RTL engine."""
+    return engine_of("wnc", request.param)
+
+
+@pytest.fixture(scope="session", params=RTL)
+def dda_rtl_engine(request):
+    """The DDA's scenarios run once on each RTL engine."""
+    return engine_of("dda", request.param)
+
+
+@pytest.fixture(scope="session", params=[(m, e) for m in ("wnc", "dda") for e in RTL])
+def machine_rtl(request):
+    """(machine descriptor, engine): a scenario written once, run on every RTL engine of both
+    machines."""
+    m, e = request.param
+    return machine(m), engine_of(m, e)

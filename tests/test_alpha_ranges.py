@@ -10,16 +10,24 @@ import warnings
 import numpy as np
 import pytest
 
+from alpha69.cli import main
 from alpha69.errors import UserError
+from alpha69.firmware.fit import fit
 from alpha69.firmware.wnc import model
-from alpha69.firmware.fit import fit, include_text, scales
+from alpha69.firmware.wnc.include import include_text
 from alpha69.firmware.wnc.interface import build
 from alpha69.firmware.wnc.model import STATE_BOUNDS, TwinError, run_float
 from alpha69.isa.wnc.golden import IOSchedule
 from alpha69.isa.wnc.tables import FRAME_CLOCKS
-from alpha69.sim.loop import run as runmod
+from alpha69.sim.loop.fits import fit_aircraft
+from alpha69.sim.loop.flights import FlightSpec, fly, frame_samples
+from alpha69.sim.loop.metrics import errors
+from alpha69.sim.machines import machine
+from alpha69.sim.machines.wnc.fly import input_words
 from alpha69.sim.world.aero import AeroModel
 from alpha69.sim.world.aircraft import DEFAULT_PATH, load_aircraft
+
+WNC = machine("wnc")
 
 APPENDIX_W, APPENDIX_S = 21889.0, 375.0
 
@@ -71,7 +79,7 @@ def run_with_states(prog, words, engine):
     res = engine.run(prog.image.rom, prog.initial_scratchpad(words), frames=n + 1,
                      io=IOSchedule(prog.schedule(words, FRAME_CLOCKS)), readout=addrs,
                      trace=False, watch_pc=prog.idle)
-    arr = np.array(res.frames, dtype=np.int64)
+    arr = np.array(res.da, dtype=np.int64)
     frac = np.where(arr >= 0x8000, arr - 0x10000, arr) / 32768.0
     return {nm: frac[:, i] for i, nm in enumerate(names)}, res
 
@@ -102,17 +110,15 @@ def test_fit_chooses_scales_at_the_corners(tmp_path, weight, area):
 def test_corner_aircraft_in_heavy_turbulence(tmp_path, verilator_engine, weight, area, fc,
                                              maneuver):
     path = scaled_aircraft(tmp_path, weight, area)
-    prog, report = build(path)
-    rec = runmod.fly_segment(fc, maneuver, 3.0, "heavy", None, 1, load_aircraft(path))
-    words = prog.input_words(rec)
-    states, _ = run_with_states(prog, words, verilator_engine)
+    prog = build(fit_aircraft(path))
+    raw = fly(FlightSpec(fc, maneuver, 3.0), "heavy", aircraft=load_aircraft(path))
+    states, _ = run_with_states(prog, input_words(prog, frame_samples(raw)), verilator_engine)
     assert_in_bounds(states)
-    seg = runmod.Segment(fc, maneuver, rec, words)
-    runmod.run_segment(prog, seg, verilator_engine)
-    e = runmod.segment_errors(seg)
+    run = WNC.fly(prog, raw, verilator_engine)
+    e = errors(run)
     assert e["vs_float"][0] < 0.05                       # machine = twin
     assert e["vs_true"][1] < 0.5                          # bounded where the fit is good
-    assert abs(seg.outputs["WT"][-1] / weight - 1) < 0.02
+    assert abs(run.outputs["WT"][-1] / weight - 1) < 0.02
 
 
 def test_a_table_with_a_stall(tmp_path, verilator_engine):
@@ -122,18 +128,15 @@ def test_a_table_with_a_stall(tmp_path, verilator_engine):
         warnings.simplefilter("error")
         f = fit(AeroModel(ac))
     assert f.alpha_range[1] <= math.radians(15.0)          # the attached flow, not the stall
-    prog, _ = build(path)
-    rec = runmod.fly_segment(8, "doublet", 3.0, "none", None, 1, ac)
-    seg = runmod.Segment(8, "doublet", rec, prog.input_words(rec))
-    runmod.run_segment(prog, seg, verilator_engine)
-    e = runmod.segment_errors(seg)
+    prog = build(fit_aircraft(path))
+    e = errors(WNC.fly(prog, fly(FlightSpec(8, "doublet", 3.0), aircraft=ac), verilator_engine))
     assert e["vs_float"][0] < 0.05 and e["vs_true"][1] < 0.3
 
 
 def test_long_turbulent_flight_no_wrap_twin_finite(verilator_engine):
-    prog = build()[0]
-    rec = runmod.fly_segment(10, "gentle", 40.0, "heavy", None, 3, None)
-    words = prog.input_words(rec)
+    prog = build()
+    rec = frame_samples(fly(FlightSpec(10, "gentle", 40.0), "heavy", seed=3))
+    words = input_words(prog, rec)
     states, _ = run_with_states(prog, words, verilator_engine)
     assert_in_bounds(states)
     twin = run_float(prog, words)
@@ -146,7 +149,7 @@ def test_long_turbulent_flight_no_wrap_twin_finite(verilator_engine):
 
 @pytest.mark.parametrize("kind", ["uniform", "extremes", "walk"])
 def test_arbitrary_ad_words_never_wrap_a_state(verilator_engine, kind):
-    prog = build()[0]
+    prog = build()
     rng = np.random.default_rng(11)
     n = 300
     if kind == "uniform":
@@ -173,11 +176,11 @@ def test_refusals_are_one_line_with_the_file(tmp_path):
 
 
 def test_a_non_finite_twin_is_an_error(monkeypatch):
-    prog = build()[0]
-    rec = runmod.fly_segment(8, "steady", 0.2, "none", None, 1, None)
+    prog = build()
+    rec = frame_samples(fly(FlightSpec(8, "steady", 0.2)))
     monkeypatch.setattr(model, "_horner", lambda coefs, x: float("nan"))
     with pytest.raises(TwinError):
-        run_float(prog, prog.input_words(rec))
+        run_float(prog, input_words(prog, rec))
 
 
 def test_firmware_aircraft_file(tmp_path):
@@ -211,7 +214,6 @@ C_z_de = -0.5
 
 
 def test_run_json_summary(tmp_path):
-    from alpha69.cli import main
     out = tmp_path / "s.json"
     assert main(["run", "--fc", "8", "--maneuver", "doublet", "--seconds", "1.5",
                  "--json", str(out), "-o", str(tmp_path / "r")]) == 0

@@ -8,7 +8,8 @@ import pytest
 
 from alpha69.asm import AsmError, assemble_file, assemble_text, read_hex
 from alpha69.asm.wnc.listing import listing
-from alpha69.asm.wnc.assembler import fix_quantize, join_constant, split_constant
+from alpha69.asm.expr import fix_quantize
+from alpha69.asm.wnc.assembler import join_constant, split_constant
 from alpha69.cli import main
 from alpha69.isa.wnc.tables import (BY_MNEMONIC, EXTENDED, FIELDS, ORDERS, ROM_WORDS, OperandKind,
                                     clocks, encode)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import os
 
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
+from hypothesis import HealthCheck, given, settings, strategies as st
 
 from alpha69.asm import AsmError, assemble_text, parse_hex
 from alpha69.asm.wnc.image import Image

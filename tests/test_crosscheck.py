@@ -17,10 +17,10 @@ import os
 import pytest
 from hypothesis import Phase, example, given, settings, strategies as st
 
-from alpha69.isa.wnc.golden import IOSchedule
 from alpha69.isa.wnc.tables import (EXTENDED, FRAME_CLOCKS, ORDERS, ROM_WORDS, SCRATCH_WORDS,
                                     OperandKind, Order, encode)
-from alpha69.sim.engines import first_difference, format_program, get_engine
+from alpha69.sim.engines.wnc.common import format_program
+from lockstep import agree as lockstep_agree, engine_of
 
 
 SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
@@ -101,19 +101,16 @@ PINNED = [
 ]
 
 
-def _case_args(case):
-    return dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])))
+def describe(case) -> str:
+    """A case as a failure shows it: the program listing, its constants, scratchpad and A/D."""
+    return (f"program:\n{format_program(case['rom'][:CONST_BASE])}\n"
+            f"constants: {case['rom'][CONST_BASE:]}\nscratch: {case['scratch']}\n"
+            f"io: {case['io']}, clocks: {case['clocks']}")
 
 
-def agree(engine, case, **extra):
-    args = {**_case_args(case), **extra}
-    want = get_engine("golden").run(case["rom"], case["scratch"], **args)
-    got = engine.run(case["rom"], case["scratch"], **args)
-    diff = first_difference(want, got)
-    if diff is not None:
-        raise AssertionError(f"{diff}\nprogram:\n{format_program(case['rom'][:CONST_BASE])}\n"
-                             f"constants: {case['rom'][CONST_BASE:]}\nscratch: {case['scratch']}\n"
-                             f"io: {case['io']}, clocks: {case['clocks']}")
+def agree(engine, case, want=None, **extra):
+    """``case`` on ``want`` (default: the golden model) and ``engine``: the same run."""
+    return lockstep_agree(engine, case, want, describe, **extra)
 
 
 def _with_examples(test):
@@ -147,7 +144,7 @@ def test_amaranth_matches_golden(amaranth_engine, case):
 @pytest.mark.parametrize("engine", ["amaranth", "verilator"])
 def test_fault_is_caught(engine):
     """A test-only faulty RTL (the carry not preset for subtraction) must fail the property."""
-    faulty = get_engine(engine, fault="carry")
+    faulty = engine_of("wnc", engine, fault="carry")
 
     @settings(max_examples=100, derandomize=True, phases=[Phase.generate], database=None)
     @given(case=cases(max_clocks=800, max_words=12))

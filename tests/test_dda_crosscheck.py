@@ -23,19 +23,12 @@ from hypothesis import Phase, example, given, settings, strategies as st
 
 from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DT_ADDR, INTEGRATORS, PROG_BITS,
                                     UNITS, WORD_MAX, WORD_MIN, DDAProgram, encode_program_word)
-from alpha69.sim.engines import get_engine
-from alpha69.sim.engines.dda.common import first_difference
+from alpha69.asm.dda.format import format_patch
+from lockstep import agree as lockstep_agree, engine_of
 
 from dda_strategies import ad_schedules, programs, words
 
 SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
-
-
-@pytest.fixture(scope="module")
-def dda_verilator():
-    from alpha69.sim.engines.dda.verilator import build
-    build()                      # build (or find) once, before any example's time counts
-    return get_engine("verilator", machine="dda")
 
 
 @st.composite
@@ -74,9 +67,8 @@ def cases(draw, max_cycles: int = 30):
 def listing(program: DDAProgram) -> str:
     """The program as patch text, or as raw memories where the patch language cannot say it."""
     try:
-        from alpha69.asm.dda.format import format_patch
         return format_patch(program)
-    except (ImportError, ValueError):
+    except ValueError:
         pass
     lines = [f"unit {u}: word 0x{w:09x} q {program.scale[u]} y0 {program.y0[u]} "
              f"r0 {program.r0[u]}" for u, w in enumerate(program.program)
@@ -86,17 +78,14 @@ def listing(program: DDAProgram) -> str:
     return "\n".join(lines)
 
 
+def describe(case) -> str:
+    return (f"program:\n{listing(case['program'])}\ncycles: {case['cycles']}, reload: "
+            f"{sorted(case['reload'])}\nad: {case['ad']}\nupsets: {case.get('upsets')}")
+
+
 def agree(engine, case):
-    args = dict(cycles=case["cycles"], ad=case["ad"], reload=case["reload"],
-                upsets=case.get("upsets", ()))
-    want = get_engine("golden", machine="dda").run(case["program"], **args)
-    got = engine.run(case["program"], **args)
+    want = lockstep_agree(engine, case, describe=describe)
     assert len(want.records) == UNITS * (case["cycles"] + 1)
-    diff = first_difference(want, got)
-    if diff is not None:
-        raise AssertionError(f"{diff}\nprogram:\n{listing(case['program'])}\n"
-                             f"cycles: {case['cycles']}, reload: {sorted(case['reload'])}\n"
-                             f"ad: {case['ad']}\nupsets: {case.get('upsets')}")
 
 
 def _pinned() -> list[dict]:
@@ -143,14 +132,14 @@ def test_verilator_matches_golden(dda_verilator, case):
 @_with_examples
 @given(case=cases(max_cycles=2))
 def test_amaranth_matches_golden(case):
-    agree(get_engine("amaranth", machine="dda"), {**case, "cycles": min(case["cycles"], 2)})
+    agree(engine_of("dda", "amaranth"), {**case, "cycles": min(case["cycles"], 2)})
 
 
 @pytest.mark.parametrize("engine", ["verilator", "amaranth"])
 def test_fault_is_caught(engine):
     """A test-only faulty RTL (the serial adders' carry not preset for subtraction) must fail the
     property: on Verilator within a few random examples, on Amaranth on the pinned corners."""
-    faulty = get_engine(engine, machine="dda", fault="carry")
+    faulty = engine_of("dda", engine, fault="carry")
     if engine == "amaranth":
         with pytest.raises(AssertionError, match="differs"):
             agree(faulty, {**_pinned()[0], "cycles": 2})

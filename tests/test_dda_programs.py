@@ -105,8 +105,8 @@ def test_docs_dda_is_current():
     """docs/dda.md's generated tables and measured figures are what the code gives now."""
     from pathlib import Path
 
-    from alpha69.isa.wnc import docgen
-    from alpha69.cli.exec import doc_sections
+    from alpha69.cli.docs import doc_sections
+    from alpha69.isa import docgen
     path = Path(__file__).resolve().parents[1] / "docs" / "dda.md"
     text = path.read_text()
     sections = doc_sections()["dda.md"]

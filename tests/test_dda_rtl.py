@@ -25,7 +25,9 @@ from alpha69.rtl.dda.generator import IncrementGenerator
 from alpha69.rtl.dda.increment import IncrementMemory
 from alpha69.rtl.dda.shiftmem import ShiftMemory
 from alpha69.rtl.dda.timing import Timing
-from alpha69.sim.engines import get_engine
+from alpha69.sim.engines.build import fast_path_available
+from alpha69.sim.engines.dda.verilator import FAST_SYMBOLS, build
+from lockstep import engine_of
 
 from dda_strategies import words
 
@@ -285,13 +287,6 @@ def busy_program() -> DDAProgram:
     return p
 
 
-@pytest.fixture(scope="module")
-def dda_verilator():
-    from alpha69.sim.engines.dda.verilator import build
-    build()
-    return get_engine("verilator", machine="dda")
-
-
 def test_cycle_is_960_clocks_and_check_port_timing():
     """In the Amaranth simulator: the check port shows unit u's record on the clock after the
     word's last bit (clock 960k + 20u + 20), for exactly one clock; word 0 starts again at clock
@@ -317,18 +312,14 @@ def test_cycle_is_960_clocks_and_check_port_timing():
     del load_at
 
 
-@pytest.mark.parametrize("engine", ["amaranth", "verilator"])
-def test_engines_run_960_clocks_per_cycle(engine, request):
-    if engine == "verilator":
-        request.getfixturevalue("dda_verilator")
-    cycles = 1 if engine == "amaranth" else 25
-    r = get_engine(engine, machine="dda").run(busy_program(), cycles=cycles, ad=[(5, 3, 40)])
+def test_engines_run_960_clocks_per_cycle(dda_rtl_engine):
+    cycles = 1 if dda_rtl_engine.name == "amaranth" else 25
+    r = dda_rtl_engine.run(busy_program(), cycles=cycles, ad=[(5, 3, 40)])
     assert r.state["clock"] == (cycles + 1) * CYCLE_CLOCKS == r.state["cycle"] * CYCLE_CLOCKS
     assert len(r.records) == (cycles + 1) * UNITS and len(r.da) == cycles + 1
     assert [(x.cycle, x.unit) for x in r.records] == [(k, u) for k in range(cycles + 1)
                                                      for u in range(UNITS)]
-    want = get_engine("golden", machine="dda").run(busy_program(), cycles=cycles,
-                                                    ad=[(5, 3, 40)])
+    want = engine_of("dda", "golden").run(busy_program(), cycles=cycles, ad=[(5, 3, 40)])
     assert r.records == want.records and r.state == want.state and r.da == want.da
 
 
@@ -356,7 +347,7 @@ def vcd_clock(path):
 
 def test_verilator_vcd_is_labelled_200ns_per_clock(dda_verilator, tmp_path):
     path = tmp_path / "dda.vcd"
-    get_engine("verilator", machine="dda", trace_build=True).run(
+    engine_of("dda", "verilator", trace_build=True).run(
         busy_program(), cycles=0, vcd=str(path), vcd_window=(0, 100))
     scale, rises, names = vcd_clock(path)
     assert scale == 1e-9 and len(rises) > 50
@@ -366,7 +357,7 @@ def test_verilator_vcd_is_labelled_200ns_per_clock(dda_verilator, tmp_path):
 
 def test_amaranth_vcd_parses_and_has_200ns_clock(tmp_path):
     path = tmp_path / "dda.vcd"
-    get_engine("amaranth", machine="dda").run(busy_program(), cycles=0, vcd=str(path))
+    engine_of("dda", "amaranth").run(busy_program(), cycles=0, vcd=str(path))
     scale, rises, names = vcd_clock(path)
     periods = {round((b - a) * scale * 1e9, 6) for a, b in zip(rises, rises[1:])}
     assert periods == {200.0} and len(rises) >= CYCLE_CLOCKS
@@ -396,7 +387,7 @@ def test_cli_exec_dda_image_same_on_every_engine(tmp_path, dda_verilator, capsys
                      "--engine", engine]) == 0
         outputs[engine] = capsys.readouterr().out
     assert outputs["golden"] == outputs["verilator"]
-    want = get_engine("golden", machine="dda").run(busy_program(), cycles=3)
+    want = engine_of("dda", "golden").run(busy_program(), cycles=3)
     assert f"clock {4 * CYCLE_CLOCKS} " in outputs["golden"]
     assert f"da0 = {want.state['da'][0]:8d}" in outputs["golden"]
     assert main(["exec", "--machine", "dda", str(image), "--clocks", "9"]) == 1
@@ -449,12 +440,10 @@ def test_fast_path_needs_the_dda_phases(dda_verilator):
     """The harness's inner-word evaluation uses two more Verilator internals than the WNC's; the
     build compiles it only where they exist (else the public eval(): slower, never broken)."""
     import ctypes
-    from alpha69.sim.engines.build import fast_path_available
-    from alpha69.sim.engines.dda.verilator import build
     wnc_only = "__Vtrigprevexpr___TOP__clk__0 Vtop___024root___eval"
     both = wnc_only + " Vtop___024root___eval_phase__act Vtop___024root___eval_phase__nba"
-    assert fast_path_available(wnc_only, "wnc") and not fast_path_available(wnc_only, "dda")
-    assert fast_path_available(both, "dda")
+    assert fast_path_available(wnc_only) and not fast_path_available(wnc_only, FAST_SYMBOLS)
+    assert fast_path_available(both, FAST_SYMBOLS)
     lib_path = build()
     lib = ctypes.CDLL(str(lib_path))
     assert lib.dda_fast_path() == int((lib_path.parent / "fast_path").read_text())

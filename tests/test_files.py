@@ -10,8 +10,8 @@ import threading
 import pytest
 
 from alpha69.errors import UserError
-from alpha69.files import (OutputSet, check_folder, check_writable, read_text, read_toml,
-                           write_text_atomic)
+from alpha69.files import OutputSet, check_folder, check_writable, write_text_atomic
+from alpha69.readers import read_text, read_toml
 
 
 def test_new_file_mode_follows_umask(tmp_path):

@@ -1,26 +1,28 @@
-"""The alpha program (firmware/alpha.s): it fits the machine, its coefficients are generated from
-the aircraft, it meets its frame, and its alpha follows true alpha and its float twin."""
+"""The alpha program (firmware/wnc/alpha.s): it fits the machine, its coefficients are generated
+from the aircraft, it meets its frame, and its alpha follows true alpha and its float twin."""
 
 
 import numpy as np
 import pytest
 
-import alpha69.firmware.wnc
-from alpha69 import firmware
 from alpha69.errors import UserError
-from alpha69.firmware.fit import fit, include_text
-from alpha69.firmware.wnc.interface import build, to_words, from_words
+from alpha69.firmware.wnc import INCLUDE
+from alpha69.firmware.wnc.include import include_text
+from alpha69.firmware.wnc.interface import build, from_words, to_words
 from alpha69.firmware.wnc.model import run_float
 from alpha69.firmware.wnc.timing import worst_case
-from alpha69.isa.wnc.golden import IOSchedule, Machine
+from alpha69.firmware.wnc.words import X_SUB, X_SUP
+from alpha69.isa.wnc.golden import IOSchedule, Machine, rom_constant
 from alpha69.isa.wnc.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS
-from alpha69.sim.loop import run as runmod
-from alpha69.sim.world.aero import AeroModel
+from alpha69.sim.loop.fits import appendix_fit, fit_aircraft
+from alpha69.sim.loop.flights import SAMPLE_S, FlightSpec, fly, frame_samples
+from alpha69.sim.loop.metrics import SETTLE_S
+from alpha69.sim.machines.wnc.fly import input_words
 
 
 @pytest.fixture(scope="module")
 def prog():
-    return build()[0]
+    return build()
 
 
 def test_fits_the_machine(prog):
@@ -32,8 +34,8 @@ def test_fits_the_machine(prog):
 
 def test_generated_include_is_current():
     # firmware/generated/appendix.inc is what `alpha69 fit` writes for the Appendix aircraft
-    text = include_text(fit(AeroModel()), "(Appendix aircraft)")
-    have = (firmware.wnc.INCLUDE).read_text()
+    text = include_text(appendix_fit(), "(Appendix aircraft)")
+    have = INCLUDE.read_text()
     strip = lambda t: [l for l in t.splitlines() if not l.startswith("; Generated")]
     assert strip(have) == strip(text), "run `alpha69 fit` to regenerate the include"
 
@@ -41,8 +43,6 @@ def test_generated_include_is_current():
 def test_mach_tables_are_picked_by_the_index(prog):
     # the two sides' tables lie 32 ROM words apart, and the overlapping constants at XT are the
     # loop's two start values of X: equal mod 32 (the same scratchpad words), 32 apart mod 256
-    from alpha69.firmware.fit import X_SUB, X_SUP
-    from alpha69.isa.wnc.golden import rom_constant
     sym, rom = prog.image.symbols, prog.image.rom
     for j in range(3):
         assert sym[f"CZ_P{j}"].value - sym[f"CZ_M{j}"].value == 32
@@ -50,7 +50,7 @@ def test_mach_tables_are_picked_by_the_index(prog):
     assert (rom_constant(rom, xt), rom_constant(rom, xt + 1)) == (X_SUB, X_SUP)
     assert X_SUB % 32 == X_SUP % 32 == 26 and (X_SUP - X_SUB) % 256 == 32
     # the model the twin and the machine use follows the fit's split: u < 0 below it
-    f = fit(AeroModel())
+    f = appendix_fit()
     assert 0.9 < f.split < 1.1                          # the Appendix aircraft's transonic knee
     k_mc = rom_constant(rom, int(sym["K_MC"].value)) / 32768 * 8
     assert k_mc == pytest.approx(f.split, abs=1e-12)
@@ -69,12 +69,11 @@ def test_static_worst_case_fits_the_frame(prog):
 
 
 def _fly(fc, maneuver, seconds):
-    rec = runmod.fly_segment(fc, maneuver, seconds, "none", None, 1, None)
-    return rec
+    return frame_samples(fly(FlightSpec(fc, maneuver, seconds)))
 
 
 def _run_golden(prog, rec):
-    words = prog.input_words(rec)
+    words = input_words(prog, rec)
     m = Machine(prog.image.rom, prog.initial_scratchpad(words))
     frames, busy = [], []
     trace = m.run(frames=len(rec), io=IOSchedule(prog.schedule(words, FRAME_CLOCKS)),
@@ -94,7 +93,7 @@ def test_alpha_on_the_golden_model(prog, fc, maneuver, limit):
     rec = _fly(fc, maneuver, 3.0)
     out, words, busy = _run_golden(prog, rec)
     twin = run_float(prog, words)
-    k0 = int(runmod.SETTLE_S / runmod.FRAME_S)
+    k0 = int(SETTLE_S / SAMPLE_S)
     err = np.degrees(out["ALPHA"][k0:] - rec["alpha"][k0:])
     fx = np.degrees(out["ALPHA"][k0:] - twin["ALPHA"][k0:])
     assert np.abs(err).max() < limit                 # Section IV.4 accuracy targets
@@ -123,4 +122,4 @@ def test_bad_aircraft_file_is_a_user_error(tmp_path):
     p = tmp_path / "ac.toml"
     p.write_text("format = 1\nname = 'x'\n")
     with pytest.raises(UserError):
-        build(str(p))
+        build(fit_aircraft(str(p)))

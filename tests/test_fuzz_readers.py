@@ -14,8 +14,7 @@ import os
 from pathlib import Path
 
 import pytest
-from hypothesis import example, given, settings
-from hypothesis import strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from alpha69 import cli
 from alpha69.asm import assemble_text, format_hex
@@ -275,7 +274,7 @@ def test_run_and_fly_option_values(fc, maneuver, seconds, seed, frames, turbulen
 @FUZZ
 @given(st.lists(OPTION_VALUE, min_size=1, max_size=3))
 def test_exec_set_values(values):
-    from alpha69.cli.exec import _initial_scratch
+    from alpha69.sim.machines.wnc.exec_image import initial_scratch as _initial_scratch
     image = assemble_text(POLY_TEXT, "poly.s")
     settings_ = [f"ALPHA={v}" for v in values] + list(values)
     for item in settings_:

@@ -12,30 +12,30 @@ here only synthesis can be wrong. Synthesis and builds are cached (build/synth, 
 from __future__ import annotations
 
 import pytest
-from hypothesis import Phase, given, settings
+from hypothesis import Phase, given, settings, strategies as st
 
-from alpha69.isa.wnc.golden import IOSchedule
+from alpha69.cli import main
 from alpha69.isa.wnc.tables import FRAME_CLOCKS
-from alpha69.sim.engines import first_difference, format_program, get_engine
+from alpha69.sim.engines.wnc.gates import GatesEngine
+from alpha69.sim.engines.gates import netlist_of
+from alpha69.sim.machines import machine
+from alpha69.rtl.synth import synthesise
+from alpha69.rtl.synth.netlist import cells
+from alpha69.rtl.synth.report import analyse, markdown
+from alpha69.sim.studies.stuck_at import site_table
+from lockstep import agree as lockstep_agree, engine_of, run_case
 
-from test_crosscheck import CONST_BASE, PINNED, cases
+from dda_strategies import ad_schedules, programs
+from test_crosscheck import PINNED, agree, cases
 
 
 @pytest.fixture(scope="module")
 def wnc_gates():
-    from alpha69.sim.engines.gates import gates_library
-    gates_library("wnc")
-    return get_engine("gates")
+    return engine_of("wnc", "gates")
 
 
 def lockstep(rtl, gates, case, **extra):
-    args = dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])), **extra)
-    want = rtl.run(case["rom"], case["scratch"], **args)
-    got = gates.run(case["rom"], case["scratch"], **args)
-    diff = first_difference(want, got)
-    if diff is not None:
-        raise AssertionError(f"{diff}\nprogram:\n{format_program(case['rom'][:CONST_BASE])}\n"
-                             f"scratch: {case['scratch']}\nio: {case['io']}")
+    agree(gates, case, rtl, **extra)
 
 
 @pytest.mark.parametrize("k", range(len(PINNED)))
@@ -63,8 +63,7 @@ def _one_gate_changed(text: str) -> str:
 
 
 def test_changed_gate_is_caught(verilator_engine):
-    from alpha69.sim.engines.gates import GatesEngine, netlist_of
-    faulty = GatesEngine(netlist_text=_one_gate_changed(netlist_of("wnc")))
+    faulty = GatesEngine(netlist_text=_one_gate_changed(netlist_of(machine("wnc").rtl)))
 
     @settings(max_examples=50, derandomize=True, phases=[Phase.generate], database=None)
     @given(case=cases(max_clocks=800, max_words=12))
@@ -79,17 +78,10 @@ def test_changed_gate_is_caught(verilator_engine):
 
 @pytest.fixture(scope="module")
 def dda_pair():
-    from alpha69.sim.engines.dda.verilator import build
-    from alpha69.sim.engines.gates import gates_library
-    build()
-    gates_library("dda")
-    return get_engine("verilator", machine="dda"), get_engine("gates", machine="dda")
+    return engine_of("dda", "verilator"), engine_of("dda", "gates")
 
 
 def _dda_cases():
-    from hypothesis import strategies as st
-    from dda_strategies import ad_schedules, programs
-
     @st.composite
     def case(draw):
         cycles = draw(st.integers(1, 4))
@@ -100,55 +92,46 @@ def _dda_cases():
 @settings(max_examples=8)
 @given(case=_dda_cases())
 def test_dda_gates_match_rtl(dda_pair, case):
-    from alpha69.sim.engines.dda.common import first_difference as dda_difference
     rtl, gates = dda_pair
-    want = rtl.run(case["program"], cycles=case["cycles"], ad=case["ad"])
-    got = gates.run(case["program"], cycles=case["cycles"], ad=case["ad"])
-    assert want.records
-    assert dda_difference(want, got) is None, dda_difference(want, got)
+    assert lockstep_agree(gates, case, rtl).records
 
 
 # --- counts and the fault-site model -----------------------------------------------------------
 
-@pytest.mark.parametrize("machine", ["wnc", "dda"])
-def test_report_adds_up(machine):
-    from alpha69.rtl.synth import synthesise
-    from alpha69.rtl.synth.netlist import cells
-    from alpha69.rtl.synth.report import analyse, markdown
-    syn = synthesise(machine)
+@pytest.mark.parametrize("name", ["wnc", "dda"])
+def test_report_adds_up(name):
+    rtl = machine(name).rtl
+    syn = synthesise(rtl)
     text = syn.netlist_text
-    a = analyse(machine, text, syn.mos_modules_text)
+    a = analyse(rtl, text, syn.mos_modules_text)
     assert sum(u["gates"] + u["flip_flops"] for u in a["units"]) == len(cells(text))
     t = a["totals"]
     assert t["ttl_packages"] == sum(p["packages"] for p in a["parts"])
     assert t["gates"] > 500 and t["flip_flops"] > 50          # a machine, not an empty module
     assert {m["kind"] for m in a["memories"]} >= {"ROM", "RAM"}
-    if machine == "dda":            # the data and whole-word memories: MOS shift registers
+    if rtl.mos_shift_registers:     # the DDA's data and whole-word memories: MOS shift registers
         bits = {m["name"]: m["bits"] for m in a["memories"] if m["kind"] == "shift register"}
         assert bits == {"y_memory": 960, "r_memory": 960, "generator.whole_words": 300}
-    md = markdown(a)
+    md = markdown(a, rtl)
     assert f"{a['report']['power_w']:.0f} W" in md and str(t["packages"]) in md
 
 
-def test_fault_sites_inject_what_they_are_told():
-    from alpha69.sim.engines.gates import GatesEngine
-    from alpha69.sim.studies.stuck_at import site_table
-    sites = site_table()
+def test_fault_sites_inject_what_they_are_told(wnc_gates):
+    sites = site_table("wnc")
     case = PINNED[0]
-    args = dict(clocks=case["clocks"], io=IOSchedule(list(case["io"])))
-    plain = get_engine("gates").run(case["rom"], case["scratch"], **args)
-    none = GatesEngine(fault_site=(0, 0)).run(case["rom"], case["scratch"], **args)
+    first_difference = machine("wnc").first_difference
+    plain = run_case(wnc_gates, case)
+    none = run_case(GatesEngine(fault_site=(0, 0)), case)
     assert first_difference(plain, none) is None          # site 0: the fault-free machine
     acc = next(k for k, c in enumerate(sites.sites, 1)
                if c.kind == "DFF" and c.name.startswith("arith.acc."))
-    stuck = GatesEngine(fault_site=(acc, 1)).run(case["rom"], case["scratch"], **args)
+    stuck = run_case(GatesEngine(fault_site=(acc, 1)), case)
     assert first_difference(plain, stuck) is not None      # an accumulator bit held at 1
 
 
 # --- the commands ------------------------------------------------------------------------------
 
 def test_gates_command_writes_netlist_and_report(tmp_path, capsys):
-    from alpha69.cli import main
     assert main(["gates", "--machine", "wnc", "-o", str(tmp_path)]) == 0
     assert "module top(" in (tmp_path / "wnc_netlist.v").read_text()
     md = (tmp_path / "wnc_gates.md").read_text()
@@ -157,7 +140,6 @@ def test_gates_command_writes_netlist_and_report(tmp_path, capsys):
 
 
 def test_faults_command_appends_and_resumes(tmp_path, capsys):
-    from alpha69.cli import main
     res, md = tmp_path / "r.jsonl", tmp_path / "f.md"
     args = ["faults", "--sample", "2", "--frames", "2", "--workers", "1", "--results", str(res),
             "--markdown", str(md)]

@@ -134,7 +134,8 @@ def test_ctrl_c_during_startup_is_one_line(monkeypatch, capsys):
 def test_run_golden_vcd_refused(tmp_path, capsys):
     err = one_line_error(capsys, ["run", "--engine", "golden", "--vcd", tmp_path / "b.vcd",
                                   "-o", tmp_path / "r"])
-    assert "needs an RTL engine" in err and not (tmp_path / "b.vcd").exists()
+    assert "needs an engine that writes a waveform" in err and "--engine verilator" in err
+    assert not (tmp_path / "b.vcd").exists()
 
 
 def test_vcd_window_past_the_flight_refused(tmp_path, capsys):
@@ -204,7 +205,7 @@ def test_implausible_traces_warn(tmp_path):
 
 
 def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
-    from alpha69.cli import run as run_commands
+    from alpha69.sim.loop import outputs
     out = tmp_path / "r"
     out.mkdir()
     (out / "frames.csv").write_text("old frames\n")
@@ -212,7 +213,7 @@ def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
 
     def ctrl_c(*a, **k):
         raise KeyboardInterrupt
-    monkeypatch.setattr(run_commands, "_plot", ctrl_c)
+    monkeypatch.setattr(outputs, "plot", ctrl_c)
     assert cli.main(["run", "--engine", "golden", "--fc", "3", "--seconds", "0.6",
                      "-o", str(out)]) == 130
     assert (out / "frames.csv").read_text() == "old frames\n"
@@ -222,21 +223,25 @@ def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
 
 def test_one_flight_run_has_its_own_folder():
     from argparse import Namespace
-    from alpha69.cli.run import _default_output
-    assert _default_output(Namespace(input=None, fc=None, maneuver=None)) == "build/run"
-    assert _default_output(Namespace(input=None, fc=3, maneuver="pullup")) == \
+    from alpha69.cli.run import default_output
+    from alpha69.sim.machines import machine
+    wnc, dda = machine("wnc"), machine("dda")
+    assert default_output(Namespace(input=None, fc=None, maneuver=None), wnc) == "build/run"
+    assert default_output(Namespace(input=None, fc=3, maneuver="pullup"), wnc) == \
         "build/run/fc3-pullup"
-    assert _default_output(Namespace(input="x/t.csv", fc=None, maneuver=None)) == "build/run/t"
+    assert default_output(Namespace(input="x/t.csv", fc=None, maneuver=None), wnc) == \
+        "build/run/t"
+    assert default_output(Namespace(input=None, fc=None, maneuver=None), dda) == "build/run-dda"
 
 
 def test_run_golden_summary_plot_and_progress(tmp_path, monkeypatch, capsys):
     """A short run: the summary's rows on one line each when not a terminal, the plot's target
     line labelled with the flight's own target, and a progress bar when on a terminal."""
     from alpha69 import progress
-    from alpha69.sim.world import reproduce
+    from alpha69.sim.loop import outputs
     figures = []
-    real_save = reproduce.save_figure
-    monkeypatch.setattr(reproduce, "save_figure",
+    real_save = outputs.save_figure
+    monkeypatch.setattr(outputs, "save_figure",
                         lambda fig, path, dpi=100: (figures.append(fig), real_save(fig, path, dpi)))
     monkeypatch.setattr(progress, "on_terminal", lambda: True)
     assert cli.main(["run", "--engine", "golden", "--fc", "10", "--maneuver", "gentle",
@@ -320,14 +325,15 @@ def test_choice_lists_match_the_simulation():
 
 
 def test_timing_states_the_requirement_and_counts_every_class(capsys):
+    from alpha69.cli.summary import console
     from alpha69.firmware.wnc.interface import build
     from alpha69.firmware.wnc.timing import report
-    from alpha69.cli.run import _print_timing, requirement
-    prog, _ = build()
+    from alpha69.sim.machines.wnc.timing import print_timing, requirement
+    prog = build()
     rep = report(prog.image, prog.idle)
     rep["requirement"] = requirement(rep)
     assert rep["requirement"]["pass"] is (rep["static_worst_case"]["clocks"] <= 40000)
-    _print_timing(rep)
+    print_timing(rep, console())
     out = capsys.readouterr().out
     assert "shifts" in out and "jumps" in out
     assert "requirement" in out and ("PASS" in out or "FAIL" in out) and ">= 50 frames/s" in out

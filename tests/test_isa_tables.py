@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from alpha69.isa import docgen as shared_docgen
 from alpha69.isa.wnc import docgen
 from alpha69.isa.wnc.tables import (EXTENDED, FIELDS, ORDERS, Order, decode, encode,
                                     format_instruction, is_extended, phases)
@@ -42,7 +43,8 @@ def test_format_instruction():
 
 def test_docs_isa_tables_are_current():
     text = (ROOT / "docs" / "isa.md").read_text()
-    assert docgen.render(text) == text, "docs/isa.md is stale: run `alpha69 docs`"
+    assert shared_docgen.render(text, docgen.SECTIONS) == text, \
+        "docs/isa.md is stale: run `alpha69 docs`"
     for name in docgen.SECTIONS:
         assert f"BEGIN GENERATED: {name}" in text
 

@@ -10,8 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
+from hypothesis import given, settings, strategies as st
 
 from alpha69.asm.dda.patch import assemble_patch, assemble_patch_file
 from alpha69.asm.dda.format import format_patch

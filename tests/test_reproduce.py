@@ -1,12 +1,11 @@
-"""Reproduction of the report (sim/world/reproduce.py) and the sim CLI (sim/commands.py)."""
+"""Reproduction of the report (sim/world/reproduce/) and its command (cli/world.py)."""
 
 import numpy as np
 import pytest
 
 from alpha69 import cli
-from alpha69.sim.world import methods as M
-from alpha69.sim.world import reproduce as R
-from alpha69.sim.world import sensors, trace
+from alpha69.sim.world import methods as M, reproduce as R, sensors, trace
+from alpha69.sim.world.reproduce import studies as RS
 
 
 @pytest.fixture(scope="module")
@@ -62,10 +61,10 @@ def test_method3_recovers_true_alpha_on_a_flight(fc, maneuver):
 
 
 def test_method3_stays_on_alpha_in_turbulence_methods_i_ii_do_not():
-    rec = R._perfect(R._fly(1, "steady", 10.0, "slight", 3))
-    ae = R._Aero(None, 1)
-    e1 = np.degrees(R._m1(rec) - rec["alpha"])
-    e3 = np.degrees(R._m3(rec, ae) - rec["alpha"])
+    rec = RS._perfect(RS._fly(1, "steady", 10.0, "slight", 3))
+    ae = RS._Aero(None, 1)
+    e1 = np.degrees(RS._m1(rec) - rec["alpha"])
+    e3 = np.degrees(RS._m3(rec, ae) - rec["alpha"])
     assert np.sqrt(np.mean(e3 ** 2)) < 0.001
     assert np.sqrt(np.mean(e1 ** 2)) > 0.1
     # Method I is the inertial alpha: its error is alpha_i - alpha

@@ -9,7 +9,8 @@ import pytest
 
 from alpha69.isa.wnc.golden import IOSchedule
 from alpha69.isa.wnc.tables import EXTENDED, FRAME_CLOCKS, Order, encode
-from alpha69.sim.engines import first_difference, format_program, get_engine
+from alpha69.sim.engines.wnc.common import format_program
+from lockstep import agree
 
 O = Order
 EDGE = [0x8000, 0xFFFF, 0, 1, 0x7FFF, 0x4000, 0xC000, 0x1234, 0xFEDC, 0x0003]
@@ -21,11 +22,8 @@ def E(order, addr=0, index=False):
 
 def check(engine, rom, scratch=None, **run):
     run.setdefault("instructions", 200)
-    want = get_engine("golden").run(rom, scratch, **run)
-    got = engine.run(rom, scratch, **run)
-    diff = first_difference(want, got)
-    assert diff is None, f"{diff}\nprogram:\n{format_program(rom)}\nscratch: {scratch}"
-    return want
+    return agree(engine, {"rom": rom, "scratch": scratch, **run},
+                 describe=lambda c: f"program:\n{format_program(rom)}\nscratch: {scratch}")
 
 
 def const(value):
@@ -126,10 +124,10 @@ def test_interrupt_mid_instruction(verilator_engine, order):
     rom = [E(O.LOAD, 1), E(order, 2), E(O.STORE, 3), E(O.JMP, 31), 0]
     want = check(verilator_engine, rom, [0, 0x3001, 0x7003], frames=3, readout=[3],
                  instructions=None)
-    cut = [r for r in want.trace if r.kind == "interrupt"]
+    cut = [r for r in want.records if r.kind == "interrupt"]
     assert [r.clock + r.clocks for r in cut] == [FRAME_CLOCKS, 2 * FRAME_CLOCKS]
     assert all(r.word == E(order, 2) for r in cut)
-    after = [want.trace[want.trace.index(r) + 1] for r in cut]
+    after = [want.records[want.records.index(r) + 1] for r in cut]
     assert all(r.pc == 0 and r.clock % FRAME_CLOCKS == 0 for r in after)
 
 
@@ -138,7 +136,7 @@ def test_interrupt_on_amaranth(amaranth_engine):
     rom = [E(O.LOAD, 1), E(O.MUL, 2), E(O.JMP, 31), 0]
     want = check(amaranth_engine, rom, [0, 0x3001, 0x7003], clocks=FRAME_CLOCKS + 64,
                  instructions=None, readout=[1])
-    assert any(r.kind == "interrupt" for r in want.trace)
+    assert any(r.kind == "interrupt" for r in want.records)
 
 
 def _examples():

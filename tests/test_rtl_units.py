@@ -98,7 +98,8 @@ def test_arithmetic_unit_has_no_multibit_adder():
 
 def test_verilog_export(tmp_path):
     from alpha69.rtl.export import write_verilog
-    path = write_verilog(str(tmp_path))
+    from alpha69.rtl.wnc import MACHINE as WNC_RTL
+    path = write_verilog(str(tmp_path), WNC_RTL)
     text = open(path).read()
     assert re.search(r"^module top\(", text, re.M)
     for port in ("retire__valid", "accumulator", "program_counter", "da_data", "run"):
@@ -116,14 +117,14 @@ def test_cli_registers_verilog(tmp_path, capsys):
 
 @pytest.mark.parametrize("name", ["golden", "amaranth", "verilator"])
 def test_engine_api(name, request):
-    from alpha69.sim.engines import get_engine
+    from alpha69.sim.machines import get_engine
     if name == "verilator":
         request.getfixturevalue("verilator_engine")
     from alpha69.isa.wnc.tables import Order, encode
     rom = [encode(Order.LOAD, 1), encode(Order.STORE, 2)]
     r = get_engine(name).run(rom, [0, 7], instructions=2, readout=[2])
-    assert [t.kind for t in r.trace] == ["retire", "retire"]
-    assert r.state["mem"][2] == 7 and r.state["clock"] == 64 and r.frames == []
+    assert [t.kind for t in r.records] == ["retire", "retire"]
+    assert r.state["mem"][2] == 7 and r.state["clock"] == 64 and r.da == []
     with pytest.raises(ValueError):
         get_engine(name).run(rom)
 

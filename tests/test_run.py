@@ -9,25 +9,22 @@ import numpy as np
 import pytest
 
 from alpha69.cli import main
-from alpha69.firmware.wnc.interface import build
 from alpha69.firmware.wnc.timing import worst_case
-from alpha69.sim.loop import run as runmod
-from alpha69.sim.engines import get_engine
+from alpha69.sim.loop.flights import FlightSpec, fly
+from alpha69.sim.machines import machine
+from lockstep import engine_of
+
+WNC = machine("wnc")
 
 
 @pytest.fixture(scope="module")
 def prog():
-    return build()[0]
+    return WNC.program()
 
 
 def test_golden_and_verilator_give_identical_da_words(prog):
-    rec = runmod.fly_segment(3, "pullup", 3.0, "none", None, 2, None)
-    segs = {}
-    for name in ("golden", "verilator"):
-        seg = runmod.Segment(3, "pullup", rec, prog.input_words(rec))
-        runmod.run_segment(prog, seg, get_engine(name))
-        segs[name] = seg
-    g, v = segs["golden"], segs["verilator"]
+    raw = fly(FlightSpec(3, "pullup", 3.0), seed=2)
+    g, v = (WNC.fly(prog, raw, engine_of("wnc", name)) for name in ("golden", "verilator"))
     for k in g.outputs:
         assert np.array_equal(g.outputs[k], v.outputs[k]), k     # frame by frame, bit for bit
     assert g.busy == v.busy and None not in g.busy

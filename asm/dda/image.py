@@ -15,7 +15,8 @@ from __future__ import annotations
 import os
 import re
 
-from alpha69.files import read_text, write_text_atomic
+from alpha69.files import write_text_atomic
+from alpha69.readers import read_text
 from alpha69.isa.dda.tables import (CHANNELS, DA_CHANNELS, DA_MAP_BITS, DA_NONE, INC_ADDR_BITS,
                                     PROG_BITS, UNITS, WORD_BITS, WORD_MASK, DDAProgram,
                                     decode_program_word, signed)

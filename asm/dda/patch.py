@@ -15,13 +15,13 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from alpha69.files import read_text
+from alpha69.readers import read_text
 from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DT_ADDR, INTEGRATORS,
                                     SERVOS, UNITS, WORD_BITS, WORD_MAX, WORD_MIN, DDAProgram,
                                     encode_program_word)
 
-from alpha69.asm.wnc.assembler import fix_quantize
-from alpha69.asm.expr import MAX_DEPTH, Binary, Expr, Sym, Unary, Value as ExprValue, evaluate
+from alpha69.asm.expr import (Binary, Expr, MAX_DEPTH, Sym, Unary, Value as ExprValue, evaluate,
+                              fix_quantize)
 from alpha69.asm.lexer import AsmError
 from alpha69.asm.dda.order import Conn, Node, assign_slots
 from alpha69.asm.dda.parse import Decl, PatchText, Value, parse_patch

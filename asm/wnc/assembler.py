@@ -1,7 +1,7 @@
 """The two-pass WNC assembler: source text -> :class:`~alpha69.asm.wnc.image.Image`.
 
-Pass 0 reads the source (following ``.include``) into statements and collects every symbol's
-definition and kind. The scratchpad is then laid out (pinned words first, ``.var`` words after,
+Pass 0 (``source.py``) reads the source (following ``.include``) into statements and collects
+every symbol's definition and kind. The scratchpad is then laid out (pinned words first, ``.var`` words after,
 lowest free address first). Pass 1 places ROM labels (an operand's size follows from its kind, so
 it never needs a value), pass 2 evaluates and encodes. The language is described in
 ``docs/assembly.md``.
@@ -11,28 +11,20 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
 
-from alpha69.errors import UserError
-from alpha69.files import decode_utf8, describe_number, read_bytes
-from alpha69.isa.wnc.tables import (BY_MNEMONIC, EXTENDED, INDEX_ADDR, ROM_ADDR_BITS, ROM_WORDS,
-                                    SCRATCH_WORDS, WORD_BITS, OperandKind, OrderInfo, encode)
-
-from alpha69.asm.expr import MAX_DEPTH, Expr, Parser, Sym, Value, describe, evaluate
-from alpha69.asm.wnc.image import Image, SourceLine, SourceLoc, Symbol, WordInfo
-from alpha69.asm.lexer import AsmError, Token, tokenize
+from alpha69.asm.expr import MAX_DEPTH, Expr, Sym, Value, evaluate, fix_quantize
+from alpha69.asm.lexer import AsmError
+from alpha69.asm.wnc.image import Image, SourceLoc, Symbol, WordInfo
+from alpha69.asm.wnc.source import (CONST_LO_BITS, COUNT_MAX, DATA_DIRECTIVES, INSTR_WORD_MAX,
+                                    MAX_INCLUDE_DEPTH, ROM_ADDR_MAX, SCRATCH_DIRECTIVES,
+                                    SCRATCH_MAX, SourceReader, Stmt, decode_source)
+from alpha69.errors import UserError, describe_number
+from alpha69.isa.wnc.tables import (EXTENDED, INDEX_ADDR, ROM_WORDS, SCRATCH_WORDS, WORD_BITS,
+                                    OperandKind, encode)
+from alpha69.readers import read_bytes
 
 __all__ = ["assemble_text", "assemble_file", "AsmError", "split_constant", "join_constant",
-           "CONST_LO_BITS", "fix_quantize", "MAX_INCLUDE_DEPTH"]
-
-# W5: a 16-bit ROM constant = word (bits 15..6) followed by word (bits 5..0 in its low six bits).
-INSTR_WORD_BITS = 10
-CONST_LO_BITS = WORD_BITS - INSTR_WORD_BITS          # 6
-ROM_ADDR_MAX = (1 << ROM_ADDR_BITS) - 1              # 255: an address word's top bits must be 0
-SCRATCH_MAX = SCRATCH_WORDS - 1                      # 30: 31 is the extended form
-COUNT_MAX = EXTENDED                                 # a shift count is the whole 5-bit field
-MAX_INCLUDE_DEPTH = 16
-_WORD_MAX = (1 << INSTR_WORD_BITS) - 1
+           "CONST_LO_BITS", "MAX_INCLUDE_DEPTH"]
 
 
 def split_constant(value: int) -> tuple[int, int]:
@@ -43,209 +35,11 @@ def split_constant(value: int) -> tuple[int, int]:
 
 def join_constant(hi: int, lo: int) -> int:
     """Two ROM words -> the signed 16-bit constant the machine reads (top bits of lo ignored)."""
-    v = ((hi & _WORD_MAX) << CONST_LO_BITS) | (lo & ((1 << CONST_LO_BITS) - 1))
+    v = ((hi & INSTR_WORD_MAX) << CONST_LO_BITS) | (lo & ((1 << CONST_LO_BITS) - 1))
     return v - (1 << WORD_BITS) if v >> (WORD_BITS - 1) else v
 
 
-def fix_quantize(value: float, frac_bits: int) -> int:
-    """round(value * 2**frac_bits), to nearest, ties away from zero."""
-    x = value * (1 << frac_bits)
-    q = math.floor(abs(x) + 0.5)
-    return -q if x < 0 else q
-
-
-@dataclass
-class _Stmt:
-    loc: SourceLoc                     # of the keyword
-    line: SourceLine
-    labels: list[tuple[str, int]]      # (name, column)
-    op: str | None = None              # mnemonic (upper case) or directive (".org")
-    info: OrderInfo | None = None
-    args: list = field(default_factory=list)
-    at: bool = False                   # "@expr" operand
-    indexed: bool = False
-    addr: int = 0
-    size: int = 0
-
-
-@dataclass
-class _Def:
-    kind: str                          # "rom", "scratch", "equ"
-    loc: SourceLoc | None
-    expr: Expr | None = None           # equ value, pinned address, or .var size
-    io: str | None = None              # scratch: "input", "output", "reg", "var"
-
-
-_DATA_DIRECTIVES = {".word": 1, ".int": 2, ".addr": 2, ".fix": 2}
-_SCRATCH_DIRECTIVES = {".var": "var", ".reg": "reg", ".input": "input", ".output": "output"}
-
-
-class _Assembler:
-    def __init__(self) -> None:
-        self.stmts: list[_Stmt] = []
-        self.lines: list[SourceLine] = []
-        self.defs: dict[str, _Def] = {"INDEX": _Def("scratch", None, None, None)}
-        self.order: list[str] = ["INDEX"]            # definition order (for equ evaluation)
-        self.label_val: dict[str, int] = {}
-        self.scratch_addr: dict[str, int] = {"INDEX": INDEX_ADDR}
-        self.scratch_words: dict[str, int] = {"INDEX": 1}
-        self.cache: dict[tuple[str, bool], Value] = {}
-        self.evaluating: list[str] = []
-        self.image = Image()
-        self.current: _Stmt | None = None
-
-    # --- reading ---------------------------------------------------------------------------------
-    def read(self, text: str, filename: str, stack: tuple[str, ...]) -> None:
-        for lineno, raw in enumerate(text.split("\n"), start=1):
-            raw = raw.rstrip("\r")
-            loc = SourceLoc(filename, lineno)
-            sline = SourceLine(loc, raw)
-            self.lines.append(sline)
-            st = self.parse_line(raw, filename, lineno, sline)
-            if st is None:
-                continue
-            self.stmts.append(st)
-            if st.op == ".include":
-                path_tok: Token = st.args[0]
-                st.op = None
-                self.include(path_tok, filename, lineno, stack)
-
-    def include(self, tok: Token, filename: str, lineno: int, stack: tuple[str, ...]) -> None:
-        def err(msg: str) -> AsmError:
-            return AsmError(msg, file=filename, line=lineno, column=tok.col)
-
-        name = tok.value
-        if not name:
-            raise err("empty include file name")
-        base = os.path.dirname(filename) if not filename.startswith("<") else os.getcwd()
-        path = os.path.normpath(os.path.join(base, name))
-        real = os.path.realpath(path)
-        if real in stack:
-            raise err(f"include cycle: {name!r} is already being included")
-        if len(stack) >= MAX_INCLUDE_DEPTH:
-            raise err(f"includes nested more than {MAX_INCLUDE_DEPTH} deep")
-        if os.path.exists(path) and not os.path.isfile(path):
-            raise err(f"cannot read include file {name!r}: not a regular file")
-        try:
-            with open(path, "rb") as f:
-                data = f.read()
-        except (OSError, ValueError) as exc:
-            reason = getattr(exc, "strerror", None) or str(exc)
-            raise err(f"cannot read include file {name!r}: {reason}") from None
-        text = _decode(data, path)                  # a bad byte: named by its own file and line
-        self.read(text, path, stack + (real,))
-
-    def parse_line(self, raw: str, filename: str, lineno: int, sline: SourceLine) -> _Stmt | None:
-        tokens = tokenize(raw, filename, lineno)
-        p = Parser(tokens, filename, lineno)
-        labels: list[tuple[str, int]] = []
-        while (p.tok.kind == "ident" and p.tokens[p.pos + 1].kind == "op"
-               and p.tokens[p.pos + 1].text == ":"):
-            labels.append((p.tok.text, p.tok.col))
-            self.define(p.tok.text, _Def("rom", SourceLoc(filename, lineno, p.tok.col)))
-            p.pos += 2
-        if p.at_end():
-            if not labels:
-                return None
-            return _Stmt(SourceLoc(filename, lineno, labels[0][1]), sline, labels)
-        tok = p.tok
-        st = _Stmt(SourceLoc(filename, lineno, tok.col), sline, labels)
-        p.pos += 1
-        if tok.kind == "directive":
-            st.op = tok.text
-            self.parse_directive(st, p, tok)
-        elif tok.kind == "ident" and tok.text.upper() in BY_MNEMONIC:
-            st.op = tok.text.upper()
-            st.info = BY_MNEMONIC[st.op]
-            self.parse_operand(st, p, tok)
-        elif tok.kind == "ident":
-            raise p.error(f"unknown instruction {tok.text!r}", tok)
-        else:
-            raise p.error(f"expected a label, instruction or directive, found {describe(tok)}",
-                          tok)
-        p.expect_end()
-        return st
-
-    def parse_operand(self, st: _Stmt, p: Parser, mnemonic: Token) -> None:
-        if p.at_end():
-            raise p.error(f"{st.op} needs an operand")
-        if p.at_op("@"):
-            st.at = True
-            p.pos += 1
-        st.args = [p.expr()]
-        if p.at_op(","):
-            p.pos += 1
-            if not (p.tok.kind == "ident" and p.tok.text.upper() == "X"):
-                raise p.error(f"expected 'X' (indexed) after ',', found {describe(p.tok)}")
-            p.pos += 1
-            st.indexed = True
-
-    def parse_directive(self, st: _Stmt, p: Parser, tok: Token) -> None:
-        d = st.op
-        loc = st.loc
-
-        def name() -> Token:
-            if p.tok.kind != "ident":
-                raise p.error(f"{d} needs a symbol name, found {describe(p.tok)}")
-            t = p.tok
-            p.pos += 1
-            return t
-
-        def exprs() -> list[Expr]:
-            out = [p.expr()]
-            while p.at_op(","):
-                p.pos += 1
-                out.append(p.expr())
-            return out
-
-        if d == ".equ":
-            n = name()
-            p.expect_op(",", "','")
-            e = p.expr()
-            self.define(n.text, _Def("equ", SourceLoc(loc.file, loc.line, n.col), e))
-        elif d in _SCRATCH_DIRECTIVES:
-            n = name()
-            e = None
-            if d == ".var":
-                if p.at_op(","):
-                    p.pos += 1
-                    e = p.expr()
-            else:
-                p.expect_op(",", "',' and an address")
-                e = p.expr()
-            st.args = [n]
-            self.define(n.text, _Def("scratch", SourceLoc(loc.file, loc.line, n.col), e,
-                                     _SCRATCH_DIRECTIVES[d]))
-        elif d == ".org":
-            st.args = [p.expr()]
-        elif d in (".word", ".int", ".addr"):
-            if p.at_end():
-                raise p.error(f"{d} needs a value")
-            st.args = exprs()
-        elif d == ".fix":
-            if p.at_end():
-                raise p.error(".fix needs a value and a number of fraction bits")
-            v = p.expr()
-            p.expect_op(",", "',' and the number of fraction bits")
-            st.args = [v, p.expr()]
-        elif d == ".include":
-            if p.tok.kind != "str":
-                raise p.error(f".include needs a \"file name\", found {describe(p.tok)}")
-            st.args = [p.tok]
-            p.pos += 1
-        else:
-            raise p.error(f"unknown directive {tok.text!r}", tok)
-
-    def define(self, name: str, d: _Def) -> None:
-        old = self.defs.get(name)
-        if old is not None:
-            where = f" (first defined at {old.loc})" if old.loc else " (predefined)"
-            raise AsmError(f"duplicate symbol {name!r}{where}", file=d.loc.file,
-                           line=d.loc.line, column=d.loc.column)
-        self.defs[name] = d
-        self.order.append(name)
-
-    # --- evaluation ------------------------------------------------------------------------------
+class _Assembler(SourceReader):
     def lookup(self, values: bool, loc: SourceLoc):
         def look(sym: Sym) -> Value:
             def err(msg: str) -> AsmError:
@@ -337,11 +131,11 @@ class _Assembler:
         self.image.scratch_map = {a: n for a, n in owner.items() if n != "INDEX"}
 
     # --- pass 1: layout --------------------------------------------------------------------------
-    def size_of(self, st: _Stmt) -> int:
+    def size_of(self, st: Stmt) -> int:
         if st.op == ".fix":
             return 2
-        if st.op in _DATA_DIRECTIVES:
-            return _DATA_DIRECTIVES[st.op] * len(st.args)
+        if st.op in DATA_DIRECTIVES:
+            return DATA_DIRECTIVES[st.op] * len(st.args)
         info = st.info
         if info is None:
             return 0
@@ -359,7 +153,7 @@ class _Assembler:
             raise self.err(st, e, "STORE into ROM: the program memory is read-only")
         return 2 if kind == "rom" else 1
 
-    def err(self, st: _Stmt, e: Expr | None, msg: str) -> AsmError:
+    def err(self, st: Stmt, e: Expr | None, msg: str) -> AsmError:
         col = _col(e) if e is not None else st.loc.column
         return AsmError(msg, file=st.loc.file, line=st.loc.line, column=col)
 
@@ -381,7 +175,7 @@ class _Assembler:
             pc += st.size
 
     # --- pass 2: emit ----------------------------------------------------------------------------
-    def put(self, st: _Stmt, addr: int, word: int, info: WordInfo) -> None:
+    def put(self, st: Stmt, addr: int, word: int, info: WordInfo) -> None:
         old = self.image.words[addr]
         if old is not None:
             role = old.role.replace("-", " ")
@@ -395,7 +189,7 @@ class _Assembler:
 
     def emit(self) -> None:
         for st in self.stmts:
-            if st.op is None or st.op == ".org" or st.op in _SCRATCH_DIRECTIVES:
+            if st.op is None or st.op == ".org" or st.op in SCRATCH_DIRECTIVES:
                 continue
             self.current = st
             if st.info is not None:
@@ -403,7 +197,7 @@ class _Assembler:
             else:
                 self.emit_data(st)
 
-    def emit_instruction(self, st: _Stmt) -> None:
+    def emit_instruction(self, st: Stmt) -> None:
         info, e, loc = st.info, st.args[0], st.loc
         wi = WordInfo("instruction", loc)
         if st.size == 2:
@@ -422,11 +216,11 @@ class _Assembler:
             field_value = self.integer(e, loc, 0, SCRATCH_MAX, "scratchpad address")
         self.put(st, st.addr, encode(info.order, field_value, st.indexed), wi)
 
-    def emit_data(self, st: _Stmt) -> None:
+    def emit_data(self, st: Stmt) -> None:
         loc, addr = st.loc, st.addr
         if st.op == ".word":
             for e in st.args:
-                w = self.integer(e, loc, 0, _WORD_MAX, ".word value")
+                w = self.integer(e, loc, 0, INSTR_WORD_MAX, ".word value")
                 self.put(st, addr, w, WordInfo("word", loc))
                 addr += 1
             return
@@ -461,7 +255,7 @@ class _Assembler:
             self.put_constant(st, addr, q, 0)
             addr += 2
 
-    def put_constant(self, st: _Stmt, addr: int, q: int, frac: int) -> None:
+    def put_constant(self, st: Stmt, addr: int, q: int, frac: int) -> None:
         hi, lo = split_constant(q)
         signed = join_constant(hi, lo)
         self.put(st, addr, hi, WordInfo("constant-hi", st.loc, signed, frac))
@@ -516,13 +310,6 @@ def assemble_text(text: str, filename: str = "<input>") -> Image:
                        line=loc.line) from None
 
 
-def _decode(data: bytes, path: str) -> str:
-    try:
-        return decode_utf8(data, path)
-    except UserError as exc:
-        raise AsmError(exc.message, file=exc.file, line=exc.line, column=exc.column) from None
-
-
 def assemble_file(path: str | os.PathLike) -> Image:
     """Assemble a source file (UTF-8, a byte order mark allowed). A file that places nothing in
     the ROM (empty, or only comments) is an error: there is no program to write."""
@@ -531,7 +318,7 @@ def assemble_file(path: str | os.PathLike) -> Image:
         data = read_bytes(path, "source")
     except UserError as exc:
         raise AsmError(exc.message, file=path) from None
-    image = assemble_text(_decode(data, path), path)
+    image = assemble_text(decode_source(data, path), path)
     if not any(w is not None for w in image.words):
         raise AsmError("nothing to assemble: no instruction or data in the file", file=path,
                        line=1)

@@ -19,7 +19,8 @@ import os
 import re
 
 from alpha69.errors import UserError
-from alpha69.files import decode_utf8, read_bytes, write_text_atomic
+from alpha69.files import write_text_atomic
+from alpha69.readers import decode_utf8, read_bytes
 from alpha69.isa.wnc.tables import ROM_WORDS, SCRATCH_WORDS
 
 from alpha69.asm.wnc.assembler import join_constant

@@ -19,8 +19,9 @@ from dataclasses import dataclass, field
 from alpha69.errors import UserError
 from alpha69.isa.wnc import fixed
 from alpha69.isa.wnc.golden import Machine, rom_constant
-from alpha69.isa.wnc.tables import (BIT_TIMES, EXTENDED, INDEX_ADDR, ROM_WORDS, SCRATCH_WORDS,
-                                    Order, clocks, decode, is_extended)
+from alpha69.isa.wnc.tables import (BIT_TIMES, CLOCK_HZ, EXTENDED, FRAME_CLOCKS, INDEX_ADDR,
+                                    ORDERS, ROM_WORDS, SCRATCH_WORDS, Order, clocks, decode,
+                                    encode, is_extended)
 
 # instruction classes of the report's estimate (4.2): "Additions* ... *Add, Subtract, Load, and
 # Store", multiplications, divisions; jumps and shifts are ours to count separately.
@@ -133,7 +134,6 @@ def worst_case(image, idle: int, max_steps: int = 20000) -> Path:
 
 def report(image, idle: int, observed: dict | None = None) -> dict:
     """The timing report as a dict (printed by `alpha69 timing`, also written as JSON)."""
-    from alpha69.isa.wnc.tables import CLOCK_HZ, FRAME_CLOCKS, ORDERS, encode
     us = 1e6 / CLOCK_HZ
     classes = []
     for info in ORDERS.values():
@@ -163,7 +163,6 @@ def report(image, idle: int, observed: dict | None = None) -> dict:
 
 def frame_counts(trace, idle: int) -> list[Counter]:
     """Executed instruction classes per frame, up to the idle loop, from a retirement trace."""
-    from alpha69.isa.wnc.tables import FRAME_CLOCKS
     frames: dict[int, Counter] = {}
     done: set[int] = set()
     for r in trace:

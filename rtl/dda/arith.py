@@ -25,9 +25,9 @@ same direction are one increment lost (``lost``). Zero detection: a flip-flop OR
 bits; the servo sends the sign of a nonzero Y', gated and signed by dx when dx is connected.
 
 In a load cycle the write-back takes the initial-condition bits instead and dz is 0. A
-check-point correction (``check_hit``, D18) writes back y0 for Y; R and dz are the computed ones. A serial comparator (an
-xor and a flip-flop) sets ``cp`` when the word written back equals the initial value: the unit's
-own check-point flag.
+check-point correction (``check_hit``, D18) writes back y0 for Y; R and dz are the computed ones.
+A serial comparator (an xor and a flip-flop) sets ``cp`` when the word written back equals the
+initial value: the unit's own check-point flag.
 
 Members
 -------

@@ -27,7 +27,8 @@ from amaranth.lib import data, wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.wnc.tables import EXTENDED, FIELDS, INSTR_BITS, ORDER_FIELD_BITS, Phase, phases
+from alpha69.isa.wnc.tables import (BIT_TIMES, EXTENDED, FIELDS, INSTR_BITS, ORDER_FIELD_BITS,
+                                    ORDERS, OperandKind, Phase, encode, phases)
 
 from alpha69.rtl.wnc.fields import field, names_rom
 
@@ -97,7 +98,6 @@ class Sequencer(wiring.Component):
 
 def phase_chart() -> str:
     """Markdown table: every instruction form, its word times and clocks (for docs/wnc-rtl.md)."""
-    from alpha69.isa.wnc.tables import BIT_TIMES, ORDERS, OperandKind, encode
 
     def run_length(seq):
         out, i = [], 0

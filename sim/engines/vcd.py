@@ -22,6 +22,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from alpha69.files import atomic_path
+
 __all__ = ["rewrite_vcd", "TIMESCALE_NS"]
 
 TIMESCALE_NS = 1
@@ -76,7 +78,6 @@ def rewrite_vcd(raw: str | Path, dest: str | Path, *, tick_s: float | None = Non
     ``tick_s``: seconds per raw time unit (default: the raw file's own ``$timescale``).
     ``phase_names``: value -> name of the ``phase`` signal, for a ``phase_name`` string signal.
     """
-    from alpha69.files import atomic_path
     tick = declared_tick(raw) if tick_s is None else tick_s
     scale = tick / (TIMESCALE_NS * 1e-9)
     with open(raw, encoding="utf-8", errors="replace") as src, \

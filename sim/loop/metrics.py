@@ -9,8 +9,9 @@ import numpy as np
 from alpha69.sim.loop.flights import SAMPLE_S
 from alpha69.sim.loop.result import FlightRun
 
-__all__ = ["SETTLE_S", "KNOT", "FAULT_THRESHOLD_DEG", "settle_index", "target_of", "target_deg", "stats", "errors", "lag_s", "alpha_rate_dps",
-           "saturation_events", "summary_row", "summary_json", "finite"]
+__all__ = ["SETTLE_S", "KNOT", "FAULT_THRESHOLD_DEG", "settle_index", "target_of", "target_deg",
+           "stats", "errors", "lag_s", "alpha_rate_dps", "saturation_events", "summary_row",
+           "summary_json", "finite"]
 
 SETTLE_S = 0.5        # excluded from the statistics: the lead-lag and alpha_i start from zero
 KNOT = 1.68781        # ft/s

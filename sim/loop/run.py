@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from alpha69.errors import UserError
 from alpha69.sim.loop.flights import FlightSpec, fly, frame_samples
 from alpha69.sim.loop.result import FlightRun
 from alpha69.sim.world.channels import FlightRecord
@@ -53,14 +54,22 @@ def trace_flight(path: str, progress=None) -> Flight:
 
 def fly_all(machine, program, engine, flights, *, upsets=(), vcd=None, bar=None,
             **options) -> list[FlightRun]:
-    """Each flight flown and run on ``engine``; ``vcd`` applies to the first flight only;
+    """Each flight flown and run on ``engine``; ``vcd`` (``path``, ``window`` in clocks and the
+    option's ``text``) applies to the first flight only, and is refused before it runs if the
+    window starts after the flight's end;
     ``bar``: a progress bar (``alpha69.progress``) moved a step per flight and per run."""
     runs = []
     for flight in flights:
         if bar is not None:
             bar.describe(f"flying {flight.label}")
         record = flight.record()
-        machine.check_upsets(upsets, len(frame_samples(record)))   # before the machine runs
+        samples = len(frame_samples(record))
+        machine.check_upsets(upsets, samples)           # before the machine runs
+        if vcd is not None and not runs:
+            steps = machine.flight_steps(samples)
+            if vcd["window"][0] // machine.step_clocks >= steps:
+                raise UserError(f"{machine.vcd_option} {vcd['text']}: {flight.label} has only "
+                                f"{steps} {machine.step}s (0:{steps})")
         if bar is not None:
             bar.advance()
             bar.describe(f"{machine.short} ({engine.name}): {flight.label}")

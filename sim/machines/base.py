@@ -132,6 +132,10 @@ class Machine:
         ``parse_upset``; ``vcd``: ``{"path": ..., "window": (first, last)}`` in clocks."""
         raise NotImplementedError
 
+    def flight_steps(self, samples: int) -> int:
+        """The steps (frames, cycles) a flight of ``samples`` 20 ms samples has."""
+        return samples
+
     def samples_clocks(self, samples: int) -> int:
         """The clocks a flight of ``samples`` 20 ms samples runs the machine for."""
         return int(round(samples * SAMPLE_S * self.clock_hz))
@@ -167,6 +171,12 @@ class Machine:
         raise NotImplementedError
 
     def print_timing(self, report: dict, console) -> None:
+        raise NotImplementedError
+
+    @staticmethod
+    def first_difference(expected, got) -> str | None:
+        """None when two runs of this machine agree in every record, the final state and the
+        D/A words; else the first difference (the lockstep checks)."""
         raise NotImplementedError
 
     def summary_columns(self) -> list[SummaryColumn]:

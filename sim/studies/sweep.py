@@ -146,6 +146,7 @@ def _collect(finished, futs, log, done, progress) -> None:
 
 def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
     try:
+        # deferred: Dask is the optional extra of --scheduler (pip install 'alpha69[sweep]')
         from distributed import Client, as_completed as dask_completed
     except ImportError:
         raise UserError("--scheduler needs Dask: pip install 'dask[distributed]' (or "

@@ -20,7 +20,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from alpha69.errors import UserError
+from alpha69.errors import UserError, clip
+from alpha69.readers import read_toml
 
 DEFAULT_PATH = Path(__file__).with_name("data") / "appendix_aircraft.toml"
 
@@ -141,7 +142,6 @@ class _Reader:
             raise self._err(key, "missing")
         v = self.t[key]
         if not _finite_number(v):
-            from alpha69.files import clip
             raise self._err(key, f"expected a finite number, got {clip(repr(v))}")
         return float(v)
 
@@ -254,7 +254,6 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     """Read an aircraft file (default: the packaged Appendix aircraft)."""
     p = Path(path) if path is not None else DEFAULT_PATH
     ps = str(p)
-    from alpha69.files import read_toml
     top = read_toml(p, "aircraft file")     # missing, a folder, not UTF-8, not TOML: one line
     r = _Reader(ps, top)
     if top.get("format") != 1:

@@ -17,6 +17,7 @@ force and moment model of sim.world.aero for flight condition ``fc``, tabulated:
 from __future__ import annotations
 
 import math
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +25,9 @@ import numpy as np
 from alpha69.sim.world.aero import AeroModel
 from alpha69.sim.world.aircraft import Aircraft, default_aircraft
 from alpha69.sim.world.atmosphere import RHO0
+from alpha69.sim.world.flight import fly
+from alpha69.sim.world.jsbsim_fly import open_model, quiet
+from alpha69.sim.world.trim import trim
 
 _ALPHA = np.radians(np.arange(-30.0, 40.5, 0.5))
 
@@ -111,7 +115,6 @@ def appendix_xml(fc: int, aircraft: Aircraft | None = None) -> str:
     f = ac.fc(fc)
     am = AeroModel(ac, f)
     d = f.d
-    from alpha69.sim.world.trim import trim
     tp = trim(fc, ac)
     machs = _mach_grid(tp.mach, list(am._cz_mach) + list(am._de_mach))
     cz_tab = _table2(_ALPHA, machs, lambda a, m: am.cz_basic(a, m)[0] + am.cz_flap(a, f.df)[0])
@@ -215,10 +218,6 @@ def crosscheck(fc: int, maneuver: str, seconds: float = 8.0, dt: float = 1 / 400
 
     JSBSim flies a round, rotating Earth; the start is placed at 45 deg latitude, where its
     effective gravity is closest to the g = 32.174 ft/s^2 of our flat Earth."""
-    import tempfile
-    from alpha69.sim.world.flight import fly
-    from alpha69.sim.world.jsbsim_fly import open_model, quiet
-    from alpha69.sim.world.trim import trim
     ours = fly(fc, maneuver, seconds=seconds, dt=dt)
     tp = trim(fc)
     ex = ours.meta["extra"]

@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.sim.world.aircraft import default_aircraft
 from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 from alpha69.sim.world.maneuvers import MANEUVERS, pulse, ramp
 
@@ -65,7 +66,7 @@ ENVELOPE = dict(alpha=(-20 * _DEG, 35 * _DEG), nz_g=(-6.0, 10.0), vt_min=100.0,
 def require_jsbsim():
     """The jsbsim module, or a one-line UserError saying how to get it."""
     try:
-        import jsbsim
+        import jsbsim          # deferred: the optional extra (pip install 'alpha69[jsbsim]')
     except ImportError:
         raise UserError(HINT) from None
     return jsbsim
@@ -519,7 +520,6 @@ def condition(fc: int | None, altitude: float | None, mach: float | None) -> tup
     if fc is not None:
         if altitude is not None or mach is not None:
             raise UserError("give either --fc or --altitude/--mach, not both")
-        from alpha69.sim.world.aircraft import default_aircraft
         f = default_aircraft().fc(fc)
         return f.h, f.mach
     if mach is None:

@@ -33,8 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from alpha69.errors import UserError
-from alpha69.files import describe_number, read_toml
+from alpha69.errors import UserError, describe_number
+from alpha69.readers import read_toml
 from alpha69.sim.world.channels import CHANNELS, FlightRecord
 
 __all__ = [

@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from alpha69.errors import UserError
-from alpha69.files import describe_number, write_text_atomic
+from alpha69.errors import UserError, describe_number
+from alpha69.files import write_text_atomic
 from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 
 __all__ = ["REQUIRED", "FORMAT", "LIMITS", "write_trace", "read_trace", "columns_of",

@@ -18,6 +18,7 @@ from alpha69.firmware.dda.classic import measured_markdown
 from alpha69.isa.dda.docgen import SECTIONS
 from alpha69.isa.dda.tables import CLOCK_HZ, CYCLE_CLOCKS, CYCLE_SECONDS, WORD_BITS
 from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.sim.engines.dda.common import first_difference
 from alpha69.sim.loop.fits import appendix_fit
 from alpha69.sim.loop.metrics import alpha_rate_dps
 from alpha69.sim.machines.base import Machine, SummaryColumn
@@ -91,6 +92,9 @@ class DDA(Machine):
     def parse_upset(self, text, program):
         return upsets.parse_upset(text, program)
 
+    def flight_steps(self, samples: int) -> int:
+        return cycles_of(samples) + 1            # the power-up load cycle and the computing ones
+
     def check_upsets(self, upsets_, samples: int) -> None:
         for u in upsets_:
             if u.detail["cycle"] >= cycles_of(samples) + 1:
@@ -137,6 +141,8 @@ class DDA(Machine):
                 f"increment a cycle of {CYCLE_SECONDS * 1e6:.0f} us)")
 
     # --- exec ------------------------------------------------------------------------------
+    first_difference = staticmethod(first_difference)
+
     def load_image(self, path):
         return exec_.load_image(path)
 

@@ -16,8 +16,8 @@ Without an ``ad`` event a channel's A/D register holds 0 (D20).
 from __future__ import annotations
 
 from alpha69.asm.dda.image import read_image
-from alpha69.errors import UserError
-from alpha69.files import clip, read_text
+from alpha69.errors import UserError, clip
+from alpha69.readers import read_text
 from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, DA_NONE,
                                     UNITS, WORD_MAX, WORD_MIN, DDAProgram, decode_program_word,
                                     is_servo)

@@ -15,6 +15,7 @@ from alpha69.firmware.wnc import interface
 from alpha69.isa.wnc.tables import CLOCK_HZ, FRAME_CLOCKS, WORD_BITS
 from alpha69.isa.wnc.docgen import SECTIONS
 from alpha69.rtl.wnc import MACHINE as RTL
+from alpha69.sim.engines.wnc.common import first_difference
 from alpha69.sim.loop.flights import SAMPLE_S
 from alpha69.sim.loop.metrics import FAULT_THRESHOLD_DEG, errors
 from alpha69.sim.machines.base import Machine, SummaryColumn
@@ -121,6 +122,8 @@ class WNC(Machine):
                 f"{FRAME_CLOCKS / max(worst, 1) * 50:.0f} frames/s possible")
 
     # --- exec ------------------------------------------------------------------------------
+    first_difference = staticmethod(first_difference)
+
     def load_image(self, path):
         return exec_.load_image(path)
 

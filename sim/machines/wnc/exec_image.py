@@ -6,8 +6,7 @@ the initial scratchpad words of ``--set``, the run's limit (clocks, frames or in
 from __future__ import annotations
 
 from alpha69.asm.wnc.hexfile import read_hex
-from alpha69.errors import UserError
-from alpha69.files import clip, describe_number
+from alpha69.errors import UserError, clip, describe_number
 from alpha69.isa.wnc import fixed
 from alpha69.isa.wnc.tables import (FRAME_CLOCKS, INDEX_ADDR, SCRATCH_WORDS, Order, decode,
                                     is_extended)

@@ -17,8 +17,7 @@ from alpha69.isa.wnc.golden import IOSchedule
 from alpha69.isa.wnc.tables import CLOCK_HZ, FRAME_CLOCKS
 from alpha69.sim.engines.wnc.golden import GoldenEngine
 from alpha69.sim.loop.flights import FlightSpec, fly, frame_samples
-from alpha69.sim.machines.wnc.fly import fly as fly_program
-from alpha69.sim.machines.wnc.fly import input_words
+from alpha69.sim.machines.wnc.fly import fly as fly_program, input_words
 
 __all__ = ["timing", "requirement", "print_timing", "REQUIRED_FPS"]
 

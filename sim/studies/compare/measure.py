@@ -10,8 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from alpha69.isa.dda.tables import CHANNELS, CYCLE_SECONDS, INC_ADDRS, PROG_BITS, UNITS, WORD_BITS
-from alpha69.isa.wnc.tables import INSTR_BITS, ROM_WORDS, SCRATCH_WORDS
-from alpha69.isa.wnc.tables import WORD_BITS as WNC_WORD_BITS
+from alpha69.isa.wnc.tables import INSTR_BITS, ROM_WORDS, SCRATCH_WORDS, WORD_BITS as WNC_WORD_BITS
 from alpha69.sim.loop.flights import SAMPLE_S, FlightSpec, fly
 from alpha69.sim.loop.metrics import lag_s, settle_index, target_deg
 from alpha69.sim.machines.dda.timing import predicted_slew_dps

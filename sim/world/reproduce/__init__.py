@@ -18,8 +18,9 @@ runs ours, ``plots`` draws Figures 11-18-style PNGs (``make_plots(dir)``) and ``
 ``docs/reproduction.md`` (``build_report()``, ``run()``).
 """
 
-from alpha69.sim.world.reproduce.data import (REPORT_EQ57, REPORT_TABLE_I, REPORT_TURBULENCE,
-                                              TABLE_I_COLUMNS, TABLE_I_PLACEMENT)
+from alpha69.sim.world.reproduce.data import (FCS, REPORT_EQ57, REPORT_TABLE_I,
+                                              REPORT_TURBULENCE, TABLE_I_COLUMNS,
+                                              TABLE_I_PLACEMENT)
 from alpha69.sim.world.reproduce.plots import make_plots, plot_response, plot_study
 from alpha69.sim.world.reproduce.report import build_report, run
 from alpha69.sim.world.reproduce.studies import (TrimSensors, eq57, eq57_from_cells,
@@ -28,7 +29,7 @@ from alpha69.sim.world.reproduce.studies import (TrimSensors, eq57, eq57_from_ce
                                                  table_i, trim_sensors, turbulence_table)
 
 __all__ = [
-    "REPORT_TABLE_I", "TABLE_I_COLUMNS", "TABLE_I_PLACEMENT", "REPORT_EQ57", "REPORT_TURBULENCE",
+    "FCS", "REPORT_TABLE_I", "TABLE_I_COLUMNS", "TABLE_I_PLACEMENT", "REPORT_EQ57", "REPORT_TURBULENCE",
     "TrimSensors", "trim_sensors", "method_alphas", "table_i", "eq57", "eq57_from_cells",
     "sideslip_errors", "turbulence_table", "method3_recovery", "sensor_error_study",
     "build_report", "make_plots", "plot_response", "plot_study", "run",
