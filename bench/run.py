@@ -198,7 +198,7 @@ def dda_section(row, quick: bool) -> None:
 
 
 def gates_section(row, quick: bool) -> None:
-    """Gate level: the netlists of ``alpha69 gates`` (issue 10 floor: 1 M clocks/s for the WNC)."""
+    """Gate level: the netlists of ``alpha69 gates`` (floor: 1 M clocks/s for the WNC)."""
     from alpha69.sim.machines import get_engine
     from alpha69.sim.studies.stuck_at import run_fault
     row("gate-level builds or cache lookup (s)",

@@ -130,7 +130,8 @@ def fly_to_trace(args, output: str, config=None, plot: str | None = None) -> str
     returns a summary line."""
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.sim.world import sensors, trace
-    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim, model_errors, require_jsbsim
+    from alpha69.sim.world.jsbsim_fly import condition, fly_jsbsim
+    from alpha69.sim.world.jsbsim_model import model_errors, require_jsbsim
     require_jsbsim()
     h, mach = condition(args.fc, args.altitude, args.mach)
     outputs = OutputSet()
@@ -177,7 +178,7 @@ def cmd_jsbsim_fly(args) -> int:
 def cmd_jsbsim_aircraft(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import model_errors, require_jsbsim
+    from alpha69.sim.world.jsbsim_model import model_errors, require_jsbsim
     require_jsbsim()
     out = check_writable(args.output, ".toml")
     with model_errors(args.model):
@@ -195,7 +196,8 @@ def cmd_jsbsim_run(args) -> int:
     from alpha69.cli import build_parser
     from alpha69.sim.loop.flights import sensor_config
     from alpha69.sim.world.jsbsim_aircraft import MACH, extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import condition, model_errors, require_jsbsim
+    from alpha69.sim.world.jsbsim_fly import condition
+    from alpha69.sim.world.jsbsim_model import model_errors, require_jsbsim
     require_jsbsim()
     h, mach = condition(args.fc, args.altitude, args.mach)
     name = Path(args.model).stem
@@ -214,8 +216,7 @@ def cmd_jsbsim_run(args) -> int:
                 "--mach-range", f"{lo:.4f}:{hi:.4f}", "-o", folder]
         if args.json:
             argv += ["--json", args.json]
-        if getattr(args, "machine", "wnc") != "wnc":
-            argv += ["--machine", args.machine]      # the DDA, where run has it
+        argv += ["--machine", args.machine]
         run_args = build_parser().parse_args(argv)
         try:
             return run_args.func(run_args)

@@ -14,7 +14,7 @@ import argparse
 import math
 
 from alpha69.errors import UserError
-from alpha69.sim.machines import ENGINE_NAMES, NAMES as MACHINE_NAMES
+from alpha69.sim.machines import ENGINE_NAMES, NAMES as MACHINE_NAMES, TITLES
 
 __all__ = ["MANEUVER_NAMES", "TURBULENCE_NAMES", "FLIGHT_CONDITIONS", "ENGINES",
            "MACHINE_NAMES", "seconds", "seed", "count", "flight_condition", "finite",
@@ -27,7 +27,6 @@ ENGINES = ENGINE_NAMES
 ENGINE_HELP = ("machine that runs the program: verilator (the RTL compiled, fast), amaranth "
                "(the RTL in Amaranth's simulator, slow), golden (the Python reference model), "
                "gates (the TTL gate netlist of alpha69 gates, compiled)")
-MACHINE_HELP = {"wnc": "the whole-number computer", "dda": "the DDA"}
 MAX_SECONDS = 3600.0        # the longest flight a run takes: an hour
 
 
@@ -99,7 +98,7 @@ def window(text: str, option: str) -> tuple[int, int]:
 def add_machine(p, what: str = "") -> None:
     p.add_argument("--machine", choices=MACHINE_NAMES, default=MACHINE_NAMES[0],
                    help=(what or "the machine") + ": " + "; ".join(
-                       f"{n}: {MACHINE_HELP.get(n, n)}" for n in MACHINE_NAMES)
+                       f"{n}: {TITLES[n]}" for n in MACHINE_NAMES)
                    + f" (default: {MACHINE_NAMES[0]})")
 
 

@@ -59,3 +59,10 @@ def machine_rtl(request):
     machines."""
     m, e = request.param
     return machine(m), engine_of(m, e)
+
+
+@pytest.fixture
+def fifo(tmp_path):
+    p = tmp_path / "fifo"
+    os.mkfifo(p)
+    return p

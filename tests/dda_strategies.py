@@ -6,7 +6,7 @@ from __future__ import annotations
 from hypothesis import strategies as st
 
 from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, DA_NONE, INC_ADDRS,
-                                    INTEGRATORS, UNITS, WORD_MAX, WORD_MIN, DDAProgram,
+                                    UNITS, WORD_MAX, WORD_MIN, DDAProgram,
                                     encode_program_word, is_servo)
 
 __all__ = ["words", "programs", "ad_schedules"]

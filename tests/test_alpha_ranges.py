@@ -1,4 +1,4 @@
-"""The alpha program on any aircraft (issue 11): the fit's scales at the corners of the accepted
+"""The alpha program on any aircraft: the fit's scales at the corners of the accepted
 range, no wrap of any state word (for flights and for arbitrary A/D words), the machine equal
 to its float twin on turbulent, long and corner flights, and one-line refusals."""
 

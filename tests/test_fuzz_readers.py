@@ -1,4 +1,4 @@
-"""Fuzzing every reader of user files and option values (issue 12): whatever the input, the only
+"""Fuzzing every reader of user files and option values: whatever the input, the only
 exception is alpha69's UserError (one line, a location where there is one), and a command that
 fails leaves an existing output file exactly as it was.
 

@@ -88,7 +88,7 @@ def test_bad_lines(text, line, frag):
     ("// @words 1\n// @words 1\n000\n", "bad @words line"),
 ])
 def test_word_count_required(text, frag):
-    """A truncated or empty ROM file was once a ROM of no-ops (issue 12)."""
+    """A truncated or empty ROM file was once a ROM of no-ops."""
     with pytest.raises(AsmError, match=frag):
         parse_hex(text, "f.hex")
 

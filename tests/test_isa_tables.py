@@ -3,7 +3,6 @@ from them (docs/isa.md must be current)."""
 
 from pathlib import Path
 
-import pytest
 
 from alpha69.isa import docgen as shared_docgen
 from alpha69.isa.wnc import docgen

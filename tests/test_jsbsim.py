@@ -1,4 +1,4 @@
-"""JSBSim as the world (issue 13, docs/jsbsim.md): trim, signs and units, the Appendix
+"""JSBSim as the world (docs/jsbsim.md): trim, signs and units, the Appendix
 cross-check of our 6-DOF, extraction, the CLI's one-line failures. Needs the `jsbsim` extra
 (`make test` installs it)."""
 
@@ -14,6 +14,7 @@ jsbsim = pytest.importorskip("jsbsim", reason="the jsbsim extra: pip install 'al
 from alpha69.cli import main  # noqa: E402
 from alpha69.errors import UserError  # noqa: E402
 from alpha69.sim.world import jsbsim_fly as jf  # noqa: E402
+from alpha69.sim.world import jsbsim_model as jm  # noqa: E402
 from alpha69.sim.world.channels import G  # noqa: E402
 
 DEG = math.pi / 180
@@ -67,11 +68,11 @@ def test_jsbsim_turbulence_is_applied_and_seeded():
 
 def test_unknown_model_trim_failure_envelope():
     with pytest.raises(UserError, match="unknown JSBSim model 'nosuch'"):
-        jf.open_model("nosuch")
+        jm.open_model("nosuch")
     with pytest.raises(UserError, match="no level-flight trim"):
-        jf.trim("f16", 1000.0, 3.5)
+        jm.trim("f16", 1000.0, 3.5)
     with pytest.raises(UserError, match="outside"):
-        jf.trim("f16", 200000.0, 0.5)
+        jm.trim("f16", 200000.0, 0.5)
 
 
 def test_bad_xml_and_unflyable_models_one_line(tmp_path, capsys):
@@ -138,7 +139,7 @@ def test_without_jsbsim_one_line():
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert p.returncode == 1
     lines = p.stderr.strip().splitlines()
-    assert lines == ["alpha69: error: " + jf.HINT]
+    assert lines == ["alpha69: error: " + jm.HINT]
 
 
 # --- the Appendix aircraft on JSBSim vs our 6-DOF (docs/jsbsim.md, "Cross-check") ------------
@@ -171,7 +172,7 @@ def test_appendix_xml_is_generated_from_the_toml(tmp_path):
     ac = default_aircraft()
     assert f"<wingarea unit=\"FT2\">{ac.S}</wingarea>" in text
     assert f"{ac.fc(3).d['C_m_q']:.10g}" in text
-    fdm = jf.open_model(str(p))
+    fdm = jm.open_model(str(p))
     assert fdm["metrics/Sw-sqft"] == pytest.approx(ac.S)
 
 

@@ -12,13 +12,15 @@ from pathlib import Path
 
 import pytest
 
+from alpha69.sim.machines import NAMES
+
 ROOT = Path(__file__).resolve().parents[1]
 MAX_LINES = 400
 
 # (layer, module prefixes), lowest first; a module may import its own layer and those below
 LAYERS = [
     (0, ("alpha69", "alpha69.errors", "alpha69.files", "alpha69.progress", "alpha69.buildcache",
-         "alpha69.plots", "alpha69.sim")),
+         "alpha69.plots", "alpha69.readers", "alpha69.sim")),
     (1, ("alpha69.isa", "alpha69.sim.world")),
     (2, ("alpha69.rtl", "alpha69.asm")),
     (3, ("alpha69.firmware",)),
@@ -35,7 +37,7 @@ FORBIDDEN = {"alpha69.sim.world": ("alpha69.isa", "alpha69.rtl", "alpha69.asm",
              "alpha69.sim.loop": ("alpha69.sim.engines", "alpha69.rtl", "alpha69.asm")}
 MACHINE_FOLDERS = ("alpha69.isa", "alpha69.asm", "alpha69.rtl", "alpha69.firmware",
                    "alpha69.sim.engines", "alpha69.sim.machines")
-MACHINES = ("wnc", "dda")
+MACHINES = NAMES
 
 
 def _modules() -> dict[str, Path]:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from alpha69 import cli
-from alpha69.sim.world import methods as M, reproduce as R, sensors, trace
+from alpha69.sim.world import reproduce as R, sensors, trace
 from alpha69.sim.world.reproduce import studies as RS
 
 

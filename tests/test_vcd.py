@@ -1,4 +1,4 @@
-"""Waveforms that open (issue 12): the engines' VCDs, rewritten by sim/engines/vcd.py, parse with
+"""Waveforms that open: the engines' VCDs, rewritten by sim/engines/vcd.py, parse with
 pyvcd, run in real time (500 ns a WNC clock) and carry the RTL's names, never ``$1``."""
 
 from __future__ import annotations

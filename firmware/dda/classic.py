@@ -105,5 +105,12 @@ def measured_markdown(revolutions: int = 3) -> str:
         rows.append(f"| {rule} | " + " | ".join(f"{r:.5f}" for r, _ in revs)
                     + f" | {100 * drift:+.3f} % | {revs[-1][1]:+.3f} | {reversal(rule):.0f} |")
     return (f"circle.dda (q = {q}, one revolution = {period:.0f} cycles = "
-            f"{period * CYCLE_SECONDS:.3f} s), golden model, from `alpha69 docs`:\n\n"
+            f"{period * CYCLE_SECONDS:.3f} s), golden model, from `alpha69 docs`. Radius: "
+            "sqrt(sin^2 + cos^2) over its initial value, at the end of each revolution. Phase: "
+            f"the cycle of sin's upward zero crossing (interpolated between cycles) after "
+            f"{revolutions} revolutions, less {revolutions} x 2 pi 2^20 / q, in degrees of a "
+            "revolution (positive: late). Reversal: dx driven by an A/D channel instead of dt, "
+            "1500 counts up (one a cycle, the generator's rate) and back to 0, the integrators' "
+            "independent variable reversed (3.2); the distance of (sin, cos) from where it "
+            "started, in increments of Y (q).\n\n"
             + "\n".join(rows) + "\n")

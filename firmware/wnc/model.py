@@ -73,7 +73,7 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
     out = {"ALPHA": np.empty(n), "ALPHAI": np.empty(n), "WT": np.empty(n)}
     for k in range(n):
         az, ax, vt, hd = x["AZ"][k], x["AX"][k], x["VT"][k], x["HD"][k]
-        ma, qb, de, df, th = x["MA"][k], x["QB"][k], x["DE"][k], x["DF"][k], x["TH"][k]
+        ma, de, df, th = x["MA"][k], x["DE"][k], x["DF"][k], x["TH"][k]
         # 1. airspeed rate (input saturated, at 1/64) and K/2
         vh = vt / 2
         vd = vd * c["K_LAG"] + _div(vh - vp, k_dv) / 16

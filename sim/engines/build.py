@@ -14,7 +14,7 @@ The fast path. A harness may evaluate the model through Verilator's generated in
 ``harness/wnc.cpp``; a harness may name more, ``fast_symbols``). Those names are not a public
 interface, so every build first verilates, then looks for them in the generated root header;
 where they are missing (another Verilator release) the harness is compiled without
-``-D<MACHINE>_ONE_EVAL`` and uses the public ``eval()``: slower, never broken.
+``-DHARNESS_ONE_EVAL`` and uses the public ``eval()``: slower, never broken.
 ``fast_path_available()`` is that check, tested in ``tests/test_engines.py``.
 """
 
@@ -107,7 +107,7 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     text = verilog_text(machine, fault) if source is None else source
     macro = name.upper()
     flags = FLAGS + (["--trace"] if trace else [])
-    cflags = CFLAGS + (f" -D{macro}_TRACE" if trace else "") + "".join(
+    cflags = CFLAGS + (" -DHARNESS_TRACE" if trace else "") + "".join(
         f" -D{d}" for d in defines)
     makeflags = MAKEFLAGS + (SPLIT_MAKEFLAGS if source is not None else "")
     sources = _harness_sources(name)
@@ -128,7 +128,7 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
             p.read_text(errors="replace") for p in (work / "obj").glob("Vtop___024root*.cpp"))
         fast = fast_path and fast_path_available(generated, fast_symbols)
         if fast:
-            cflags += f" -D{macro}_ONE_EVAL"
+            cflags += " -DHARNESS_ONE_EVAL"
         say(f"compiling the {macro} model and harness"
             + ("" if fast else " (public-API evaluation)"))
         harness_cpp = HARNESS / f"{name}.cpp"

@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import importlib
 
-__all__ = ["NAMES", "ENGINE_NAMES", "machine", "machines", "get_engine"]
+__all__ = ["NAMES", "TITLES", "ENGINE_NAMES", "machine", "machines", "get_engine"]
 
-# name -> the module whose MACHINE is its descriptor
-_TABLE = {"wnc": "alpha69.sim.machines.wnc", "dda": "alpha69.sim.machines.dda"}
+# name -> (the module whose MACHINE is its descriptor, what it is, for the help texts)
+_TABLE = {"wnc": ("alpha69.sim.machines.wnc", "the whole-number computer"),
+          "dda": ("alpha69.sim.machines.dda", "the DDA")}
 NAMES = tuple(_TABLE)
+TITLES = {name: title for name, (_, title) in _TABLE.items()}
 ENGINE_NAMES = ("verilator", "amaranth", "golden", "gates")   # tests check every machine's
 
 
@@ -24,7 +26,7 @@ def _descriptor(name: str):
     if name not in _TABLE:
         raise ValueError(f"unknown machine {name!r}; choose one of {', '.join(NAMES)}")
     # deferred: a descriptor imports its firmware, engines and the world (start-up time)
-    return importlib.import_module(_TABLE[name]).MACHINE
+    return importlib.import_module(_TABLE[name][0]).MACHINE
 
 
 def machine(name: str):

@@ -67,9 +67,7 @@ class Machine:
     default_flights: tuple[FlightSpec, ...] = DEFAULT_FLIGHTS
     engines: dict[str, str] = {}        # engine name -> "module:Class"
     rtl = None                  # its alpha69.rtl.Machine
-    upset_help = ""             # the --inject forms it takes, for the help text
     run_options: dict[str, str] = {}    # ``run``'s options that are this machine's: dest -> flag
-    exec_options: dict[str, str] = {}   # ``exec``'s likewise
     vcd_option = "--vcd-frames"         # the option of a waveform's window, in steps
     vcd_default = "0:1"
     vcd_max_steps: int | None = None    # the longest window (None: checked by its size only)
@@ -109,7 +107,15 @@ class Machine:
                             f"{self.title}, {' or '.join(f'--engine {n}' for n in able)} "
                             f"(not {cls.name})")
 
-    # --- the machine's own work ------------------------------------------------------------
+    # --- the machine's own work: each in a module of the machine's folder -------------------
+    # ``flight``: fly(program, record, engine, **options) -> FlightRun; ``upsets``:
+    # parse_upset(text, program), random_upset(rng, program), upset_text(spec), HELP;
+    # ``exec_image``: OPTIONS, load_image(path), run_arguments(args, image),
+    # format_records(records, image), format_state(state, image, records)
+    # ``timing_report``: timing(program, engine, flights, seconds, progress) -> dict,
+    # print_timing(report, console)
+    flight = upsets = exec_image = timing_report = None
+
     def run_settings(self, args) -> tuple[dict, dict]:
         """The machine's own ``run`` options as (program options, fly options)."""
         return {}, {}
@@ -124,13 +130,14 @@ class Machine:
         """One line of what the program uses (the ROM words, the units)."""
         raise NotImplementedError
 
-    def fly(self, program, record, engine, *, fc=None, maneuver="", upsets=(), vcd=None,
-            progress=None, **options):
+    def fly(self, program, record, engine, **options):
         """Run ``program`` on ``engine`` over one flight: ``record`` at the flight model's rate
         (``sim.loop.flights.fly``, or a trace as read). Returns a ``sim.loop.result.FlightRun``
-        at the 20 ms samples of the record. ``upsets``: :class:`Upset` objects of
-        ``parse_upset``; ``vcd``: ``{"path": ..., "window": (first, last)}`` in clocks."""
-        raise NotImplementedError
+        at the 20 ms samples of the record. Options: ``fc``, ``maneuver`` (the label),
+        ``upsets`` (:class:`Upset` objects of ``parse_upset``), ``vcd`` (``{"path": ...,
+        "window": (first, last)}`` in clocks), ``progress``, ``frames`` (only the first so
+        many samples) and the machine's own."""
+        return self.flight.fly(program, record, engine, **options)
 
     def flight_steps(self, samples: int) -> int:
         """The steps (frames, cycles) a flight of ``samples`` 20 ms samples has."""
@@ -142,7 +149,7 @@ class Machine:
 
     def parse_upset(self, text: str, program) -> Upset:
         """``--inject TEXT``: an upset of this machine (one line and exit 1 if it is not one)."""
-        raise NotImplementedError
+        return self.upsets.parse_upset(text, program)
 
     def check_upsets(self, upsets, samples: int) -> None:
         """Refuse an upset that lands after the flight's end (before any work is done)."""
@@ -155,29 +162,57 @@ class Machine:
     def random_upset(self, rng, program) -> dict:
         """A random single-bit upset (the campaigns' draw): the JSON-able fields of a campaign
         spec, which ``upset_text`` turns into ``--inject`` text at the spec's ``t_fault``."""
-        raise NotImplementedError
+        return self.upsets.random_upset(rng, program)
 
     def upset_text(self, spec: dict) -> str:
         """The ``--inject`` text of a campaign spec's upset at its ``t_fault`` (seconds)."""
-        raise NotImplementedError
+        return self.upsets.upset_text(spec)
 
     def recovery(self, clean, bad, upset, spec: dict, fly_again) -> dict:
         """What only this machine can say of a fault run beyond alpha's departure (its state
         restored, check points ...); ``fly_again(**options)`` flies the flight once more."""
         return {}
 
-    def timing(self, engine_name: str, seconds: float, progress=None) -> dict:
-        """The machine's timing report (``alpha69 timing``), every figure as JSON."""
-        raise NotImplementedError
+    def timing(self, engine, seconds: float, progress=None) -> dict:
+        """The machine's timing report (``alpha69 timing``), every figure as JSON: its shipped
+        program on ``engine``, the default flights flown ``seconds`` each where it needs them."""
+        return self.timing_report.timing(self.program(), engine, self.default_flights, seconds,
+                                         progress)
 
     def print_timing(self, report: dict, console) -> None:
-        raise NotImplementedError
+        self.timing_report.print_timing(report, console)
 
     @staticmethod
     def first_difference(expected, got) -> str | None:
         """None when two runs of this machine agree in every record, the final state and the
         D/A words; else the first difference (the lockstep checks)."""
         raise NotImplementedError
+
+    def alpha_words(self, run):
+        """alpha's D/A word at every sample of a flight (the stuck-at campaign's frozen-word
+        test)."""
+        return list(run.detail["alpha_words"])
+
+    # --- alpha69 exec ------------------------------------------------------------------------
+    @property
+    def exec_options(self) -> dict[str, str]:
+        return self.exec_image.OPTIONS
+
+    @property
+    def upset_help(self) -> str:
+        return self.upsets.HELP
+
+    def load_image(self, path):
+        return self.exec_image.load_image(path)
+
+    def run_arguments(self, args, image) -> dict:
+        return self.exec_image.run_arguments(args, image)
+
+    def format_records(self, records, image) -> str:
+        return self.exec_image.format_records(records, image)
+
+    def format_state(self, state, image, records=None) -> str:
+        return self.exec_image.format_state(state, image, records)
 
     def summary_columns(self) -> list[SummaryColumn]:
         """The machine's own columns of the run summary (after the error columns)."""

@@ -1,4 +1,4 @@
-"""The firmware's aircraft file from a JSBSim model (issue 13; the C_z(alpha, Mach) relation of
+"""The firmware's aircraft file from a JSBSim model (the C_z(alpha, Mach) relation of
 Method III, Section V.1.3, and the Appendix's Table IV layout).
 
 ``extract(model)`` samples the model's aerodynamic functions with JSBSim's initial-condition
@@ -20,7 +20,7 @@ import numpy as np
 
 from alpha69.errors import UserError
 from alpha69.sim.world.aircraft import DERIVATIVES
-from alpha69.sim.world.jsbsim_fly import _has, open_model, quiet, surfaces, trim
+from alpha69.sim.world.jsbsim_model import has_property, open_model, quiet, surfaces, trim
 
 SAMPLE_ALT_FT = 20000.0
 ALPHA_DEG = tuple(range(-8, 27, 2))
@@ -36,7 +36,7 @@ class Sampler:
         self.model = model
         self.fdm = open_model(model)
         self.sf = surfaces(self.fdm, model)
-        if _has(self.fdm, "fcs/fbw-override"):
+        if has_property(self.fdm, "fcs/fbw-override"):
             self.fdm["fcs/fbw-override"] = 1        # surfaces follow the commands directly
         f = self.fdm
         self.S, self.b, self.c = f["metrics/Sw-sqft"], f["metrics/bw-ft"], f["metrics/cbarw-ft"]
@@ -49,7 +49,7 @@ class Sampler:
         cmds = dict({"elevator-cmd-norm": 0.0, "aileron-cmd-norm": 0.0, "rudder-cmd-norm": 0.0,
                      "pitch-trim-cmd-norm": 0.0, "flap-cmd-norm": 0.0}, **(cmds or {}))
         for k, v in cmds.items():
-            if _has(f, f"fcs/{k}"):
+            if has_property(f, f"fcs/{k}"):
                 f[f"fcs/{k}"] = v
         last = None
         with quiet():

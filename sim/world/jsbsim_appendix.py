@@ -1,5 +1,5 @@
 """The report's Appendix aircraft (Table IV, sim/world/data/appendix_aircraft.toml) as a JSBSim
-aircraft, generated from the aircraft file, never typed by hand (issue 13: our 6-DOF,
+aircraft, generated from the aircraft file, never typed by hand (our 6-DOF,
 sim.sixdof, checked against JSBSim on the same aircraft).
 
 ``write_appendix_xml(folder, fc)`` writes ``folder/appendix_fc<N>/appendix_fc<N>.xml`` with the
@@ -26,7 +26,7 @@ from alpha69.sim.world.aero import AeroModel
 from alpha69.sim.world.aircraft import Aircraft, default_aircraft
 from alpha69.sim.world.atmosphere import RHO0
 from alpha69.sim.world.flight import fly
-from alpha69.sim.world.jsbsim_fly import open_model, quiet
+from alpha69.sim.world.jsbsim_model import open_model, quiet
 from alpha69.sim.world.trim import trim
 
 _ALPHA = np.radians(np.arange(-30.0, 40.5, 0.5))
@@ -42,7 +42,7 @@ def _mach_grid(fc_mach: float, breaks=()) -> list[float]:
 
 
 def _table2(rows, cols, f, row_prop="aero/alpha-rad", col_prop="velocities/mach") -> str:
-    lines = [f"<table>", f"  <independentVar lookup=\"row\">{row_prop}</independentVar>",
+    lines = ["<table>", f"  <independentVar lookup=\"row\">{row_prop}</independentVar>",
              f"  <independentVar lookup=\"column\">{col_prop}</independentVar>", "  <tableData>",
              "              " + " ".join(f"{c:.6f}" for c in cols)]
     for r in rows:

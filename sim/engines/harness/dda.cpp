@@ -1,81 +1,36 @@
 // Verilator harness of the DDA (report Section V.3): the same procedure as the Amaranth test
-// bench in sim/engines/dda_amaranth.py, in C++ for speed. At every word boundary: write the A/D
+// bench in sim/engines/dda/amaranth.py, in C++ for speed (the model's lifecycle, clock,
+// waveform and A/D schedule: common.h). At every word boundary: write the A/D
 // words that are due (machine held one clock per word, between word times), run one word time
 // of 20 clocks, read the check port's record; at every cycle end read the 8 D/A words.
 #include "dda.h"
-#include "Vtop.h"
-#ifdef DDA_ONE_EVAL
-#include "Vtop___024root.h"
-// the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes),
-// and its two phases after the input-combinational one (see Harness::clock_edge)
-void Vtop___024root___eval(Vtop___024root *vlSelf);
+#include "common.h"
+#ifdef HARNESS_ONE_EVAL
+// the two phases of the model's evaluation after the input-combinational one (clock_edge)
 bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
 bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
 #endif
-#include "verilated.h"
-#ifdef DDA_TRACE
-#include "verilated_vcd_c.h"
-#endif
-#include <vector>
 
 // Verilator spells the flattened port "check__y" (Amaranth) as "check___05Fy"
 #define CHECK(field) check___05F##field
 
 static const int BIT_TIMES = 20, UNITS = 48, CHANNELS = 15, DA_CHANNELS = 8, INC_ADDRS = 64;
 static const uint64_t CYCLE_CLOCKS = 960;
+static const uint64_t HALF_NS = 100;      // 5 MHz: 200 ns a clock
 
-struct Harness {
-    VerilatedContext ctx;
-    Vtop *top;
-    uint64_t clock = 0, cycle = 0;
-    int64_t last_io = -1;
-    std::vector<int64_t> ad_clock;
-    std::vector<uint8_t> ad_channel;
-    std::vector<uint32_t> ad_value;
-    size_t ad_next = 0;
+struct Harness : Model {
+    uint64_t cycle = 0;
+    Schedule<uint32_t> ad;                  // the A/D words
     std::vector<uint8_t> reload;
     std::vector<uint64_t> upset_clock;      // sorted; kind 1 Y bit, 2 R bit, 3 increment
     std::vector<uint8_t> upset_kind;
     size_t upset_next = 0;
-#ifdef DDA_TRACE
-    VerilatedVcdC *vcd = nullptr;
-    uint64_t vcd_from = 0, vcd_to = 0;
-#endif
-    Harness() { top = new Vtop(&ctx); }
-    ~Harness() {
-#ifdef DDA_TRACE
-        if (vcd) { vcd->close(); delete vcd; }
-#endif
-        top->final();
-        delete top;
-    }
-    inline void half(int level) {
-        top->clk = level;
-        top->eval();
-#ifdef DDA_TRACE
-        // 100 ns per half clock: one DDA clock (5 MHz) is 200 ns in the VCD (1 ns precision)
-        if (vcd && clock >= vcd_from && clock < vcd_to) vcd->dump(ctx.time());
-        ctx.timeInc(100);
-#endif
-    }
-    inline void tick() {
-#ifdef DDA_TRACE
-        if (vcd) { half(0); half(1); return; }
-#endif
-#ifdef DDA_ONE_EVAL
-        // One evaluation per clock (see wnc.cpp): the design uses only the rising edge.
-        top->clk = 1;
-        top->rootp->__Vtrigprevexpr___TOP__clk__0 = 0;
-        Vtop___024root___eval(top->rootp);
-#else
-        half(0); half(1);
-#endif
-    }
+    Harness() : Model(HALF_NS) {}
     // A clock edge with the inputs unchanged since the last evaluation (the clocks inside a word
     // time): Verilator's input-combinational phase would recompute what is already there, so
     // only the active and NBA phases run (Vtop___024root___eval without its first loop).
     inline void clock_edge() {
-#if defined(DDA_ONE_EVAL) && !defined(DDA_TRACE)
+#if defined(HARNESS_ONE_EVAL) && !defined(HARNESS_TRACE)
         top->clk = 1;
         Vtop___024root *root = top->rootp;
         root->__Vtrigprevexpr___TOP__clk__0 = 0;
@@ -106,43 +61,19 @@ struct Harness {
 
 extern "C" {
 
-int dda_has_trace(void) {
-#ifdef DDA_TRACE
-    return 1;
-#else
-    return 0;
-#endif
-}
+int dda_has_trace(void) { return HAS_TRACE; }
 
-int dda_fast_path(void) {
-#ifdef DDA_ONE_EVAL
-    return 1;
-#else
-    return 0;
-#endif
-}
+int dda_fast_path(void) { return FAST_PATH; }
 
 void *dda_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to) {
     Harness *h = new Harness();
-#ifdef DDA_TRACE
-    if (vcd_path && *vcd_path) {
-        h->ctx.traceEverOn(true);
-        h->ctx.timeunit(-9);
-        h->ctx.timeprecision(-9);
-        h->vcd = new VerilatedVcdC;
-        h->top->trace(h->vcd, 99);      // everything, the shift-register segments too: about
-                                        // 4 GB per million clocks, so trace a window
-        h->vcd->open(vcd_path);
-        h->vcd_from = vcd_from; h->vcd_to = vcd_to;
-    }
-#else
-    (void)vcd_path; (void)vcd_from; (void)vcd_to;
-#endif
+    // everything is traced, the shift-register segments too: about 4 GB per million clocks,
+    // so trace a window
+    h->open_vcd(vcd_path, vcd_from, vcd_to);
     Vtop *t = h->top;
-    t->run = 0; t->reload = 0; t->load_en = 0; t->ad_write_en = 0; t->clk = 0;
+    t->run = 0; t->reload = 0; t->load_en = 0; t->ad_write_en = 0;
     t->upset_y = 0; t->upset_r = 0; t->upset_inc = 0;
-    t->eval();                       // initial and settle, through the public entry point
-    t->rst = 1; h->tick(); t->rst = 0;
+    h->reset();
     return h;
 }
 
@@ -173,11 +104,7 @@ void dda_set_fault(void *p, int site, int value) {
 
 void dda_set_ad(void *p, const int64_t *clock, const uint8_t *channel, const uint32_t *value,
                 int n) {
-    Harness *h = (Harness *)p;
-    h->ad_clock.assign(clock, clock + n);
-    h->ad_channel.assign(channel, channel + n);
-    h->ad_value.assign(value, value + n);
-    h->ad_next = 0;
+    ((Harness *)p)->ad.assign(clock, channel, value, n);
 }
 
 void dda_set_reload(void *p, const uint8_t *reload, int n) {
@@ -200,19 +127,14 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
         uint64_t next = h->cycle + 1;
         t->reload = next < h->reload.size() ? h->reload[next] != 0 : 0;
         for (int u = 0; u < UNITS; u++) {
-            // A/D words with last_io < clock <= now (golden.ADSchedule.due)
+            // the A/D words due at this boundary, the machine held one clock per word
             int64_t now = (int64_t)h->clock;
-            while (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= h->last_io)
-                h->ad_next++;
-            if (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= now) {
+            if (h->ad.due(now)) {
                 t->run = 0;
-                while (h->ad_next < h->ad_clock.size() && h->ad_clock[h->ad_next] <= now) {
-                    h->write_ad(h->ad_channel[h->ad_next], h->ad_value[h->ad_next]);
-                    h->ad_next++;
-                }
+                h->ad.apply(now, [h](uint8_t ch, uint32_t value) { h->write_ad(ch, value); });
                 t->run = 1;
             }
-            h->last_io = now;
+            h->ad.last = now;
             while (h->upset_next < h->upset_clock.size()
                    && h->upset_clock[h->upset_next] < h->clock) h->upset_next++;
             if (h->upset_next < h->upset_clock.size()

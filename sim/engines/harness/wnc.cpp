@@ -1,79 +1,25 @@
 // Verilator harness of the whole-number computer (report Section V.4): the same procedure as the
-// Amaranth test bench in sim/engines/wnc_amaranth.py, in C++ for speed. At every word boundary: read the
+// Amaranth test bench in sim/engines/wnc/amaranth.py, in C++ for speed (the model's lifecycle,
+// clock, waveform and A/D schedule: common.h). At every word boundary: read the
 // retirement port, read the D/A words at a frame end, write the A/D words that are due (machine
 // held one clock per word, between word times), then run one word time of 16 clocks.
 #include "wnc.h"
-#include "Vtop.h"
-#ifdef WNC_ONE_EVAL
-#include "Vtop___024root.h"
-// the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes)
-void Vtop___024root___eval(Vtop___024root *vlSelf);
-#endif
-#include "verilated.h"
-#ifdef WNC_TRACE
-#include "verilated_vcd_c.h"
-#endif
-#include <string>
-#include <vector>
+#include "common.h"
 
 // Verilator spells the flattened port "retire__x" (Amaranth) as "retire___05Fx"
 #define RETIRE(field) retire___05F##field
 
 static const uint64_t BIT_TIMES = 16, FRAME_CLOCKS = 40000, SCRATCH_WORDS = 31;
+static const uint64_t HALF_NS = 250;      // 2 MHz: 500 ns a clock
 
-struct Harness {
-    VerilatedContext ctx;
-    Vtop *top;
-    uint64_t clock = 0, last_end = 0;
-    int64_t last_io = -1;
+struct Harness : Model {
+    uint64_t last_end = 0;
     uint64_t retired = 0;
-    std::vector<uint64_t> io_clock;
-    std::vector<uint8_t> io_addr;
-    std::vector<uint16_t> io_value;
-    size_t io_next = 0;
+    Schedule<uint16_t> io;                 // the A/D words
     std::vector<uint8_t> readout;
     int watch_pc = -1;                    // first retirement at this PC in each frame -> busy
     std::vector<uint32_t> busy;
-#ifdef WNC_TRACE
-    VerilatedVcdC *vcd = nullptr;
-    std::string vcd_path;
-    uint64_t vcd_from = 0, vcd_to = 0;
-#endif
-    Harness() { top = new Vtop(&ctx); }
-    ~Harness() {
-#ifdef WNC_TRACE
-        if (vcd) { vcd->close(); delete vcd; }
-#endif
-        top->final();
-        delete top;
-    }
-    inline void half(int level) {
-        top->clk = level;
-        top->eval();
-#ifdef WNC_TRACE
-        if (vcd) {
-            if (clock >= vcd_from && clock < vcd_to) vcd->dump(ctx.time());
-        }
-        ctx.timeInc(1);
-#endif
-    }
-    inline void tick() {
-#ifdef WNC_TRACE
-        if (vcd) { half(0); half(1); return; }
-#endif
-#ifdef WNC_ONE_EVAL
-        // One evaluation per clock: the design uses only the rising edge, so instead of evaluating
-        // the falling edge we tell Verilator's edge detector that the clock was low, and we call
-        // the model's evaluation directly. Verilator 5 internals (the build cache key includes
-        // the Verilator version); together they double the speed. No $display/$finish in the
-        // design, so the skipped bookkeeping has nothing to do.
-        top->clk = 1;
-        top->rootp->__Vtrigprevexpr___TOP__clk__0 = 0;
-        Vtop___024root___eval(top->rootp);
-#else
-        half(0); half(1);
-#endif
-    }
+    Harness() : Model(HALF_NS) {}
     uint16_t read_word(int addr) { top->da_addr = addr; top->eval(); return top->da_data; }
     void write_word(int addr, uint16_t value) {     // machine held by the caller
         top->io_write_en = 1; top->io_write_addr = addr; top->io_write_data = value;
@@ -94,31 +40,14 @@ struct Harness {
 
 extern "C" {
 
-int wnc_has_trace(void) {
-#ifdef WNC_TRACE
-    return 1;
-#else
-    return 0;
-#endif
-}
+int wnc_has_trace(void) { return HAS_TRACE; }
 
 void *wnc_create(const char *vcd_path, uint64_t vcd_from, uint64_t vcd_to) {
     Harness *h = new Harness();
-#ifdef WNC_TRACE
-    if (vcd_path && *vcd_path) {
-        h->ctx.traceEverOn(true);
-        h->vcd = new VerilatedVcdC;
-        h->top->trace(h->vcd, 99);
-        h->vcd->open(vcd_path);
-        h->vcd_from = vcd_from; h->vcd_to = vcd_to;
-    }
-#else
-    (void)vcd_path; (void)vcd_from; (void)vcd_to;
-#endif
+    h->open_vcd(vcd_path, vcd_from, vcd_to);
     Vtop *t = h->top;
-    t->run = 0; t->rom_load_en = 0; t->io_write_en = 0; t->clk = 0;
-    t->eval();                       // initial and settle, through the public entry point
-    t->rst = 1; h->tick(); t->rst = 0;
+    t->run = 0; t->rom_load_en = 0; t->io_write_en = 0;
+    h->reset();
     return h;
 }
 
@@ -137,11 +66,7 @@ void wnc_load(void *p, const uint16_t *rom, int n_rom, const uint16_t *scratch, 
 }
 
 void wnc_set_io(void *p, const uint64_t *clock, const uint8_t *addr, const uint16_t *value, int n) {
-    Harness *h = (Harness *)p;
-    h->io_clock.assign(clock, clock + n);
-    h->io_addr.assign(addr, addr + n);
-    h->io_value.assign(value, value + n);
-    h->io_next = 0;
+    ((Harness *)p)->io.assign(clock, addr, value, n);
 }
 
 void wnc_set_readout(void *p, const uint8_t *addr, int n) {
@@ -184,18 +109,14 @@ int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
             if (h->clock > 0)
                 for (int i = 0; i < nread; i++) frames[nf++] = h->read_word(h->readout[i]);
         }
-        // A/D words with last_io < clock <= now
-        while (h->io_next < h->io_clock.size() && (int64_t)h->io_clock[h->io_next] <= h->last_io)
-            h->io_next++;
-        if (h->io_next < h->io_clock.size() && h->io_clock[h->io_next] <= h->clock) {
+        // the A/D words due at this boundary, the machine held one clock per word
+        int64_t now = (int64_t)h->clock;
+        if (h->io.due(now)) {
             t->run = 0;
-            while (h->io_next < h->io_clock.size() && h->io_clock[h->io_next] <= h->clock) {
-                h->write_word(h->io_addr[h->io_next], h->io_value[h->io_next]);
-                h->io_next++;
-            }
+            h->io.apply(now, [h](uint8_t addr, uint16_t value) { h->write_word(addr, value); });
             t->run = 1;
         }
-        h->last_io = (int64_t)h->clock;
+        h->io.last = now;
         for (uint64_t i = 0; i < BIT_TIMES; i++) h->tick();
         h->clock += BIT_TIMES;
     }

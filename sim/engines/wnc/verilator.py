@@ -22,7 +22,7 @@ import numpy as np
 
 from alpha69.files import check_writable
 from alpha69.isa.wnc.golden import IOSchedule, TraceRecord
-from alpha69.isa.wnc.tables import CLOCK_HZ, FRAME_CLOCKS, SCRATCH_WORDS, Phase
+from alpha69.isa.wnc.tables import FRAME_CLOCKS, SCRATCH_WORDS, Phase
 from alpha69.rtl.wnc import MACHINE as RTL
 from alpha69.sim.engines.base import Engine, RunResult
 from alpha69.sim.engines.build import build as _build
@@ -165,8 +165,8 @@ class VerilatorEngine(Engine):
         finally:
             lib.wnc_destroy(h)              # closes the raw VCD
         if raw:
-            try:            # the harness steps time once per half clock
-                rewrite_vcd(raw, vcd, tick_s=0.5 / CLOCK_HZ, phase_names=phase_names())
+            try:            # the harness writes real time, 1 ns a unit (harness/common.h)
+                rewrite_vcd(raw, vcd, phase_names=phase_names())
             finally:
                 shutil.rmtree(os.path.dirname(raw), ignore_errors=True)
         state = {"clock": clock.value, "pc": pc.value, "a": a.value, "mq": mq.value,

@@ -54,15 +54,14 @@ class DDA(Machine):
     twin_name = "float model"
     plot_rows = ("alpha", "error", "alpha_rate")
     rtl = RTL
+    flight, upsets, exec_image, timing_report = fly_, upsets, exec_, timing_
     engines = {"verilator": "alpha69.sim.engines.dda.verilator:DDAVerilatorEngine",
                "amaranth": "alpha69.sim.engines.dda.amaranth:DDAAmaranthEngine",
                "golden": "alpha69.sim.engines.dda.golden:DDAGoldenEngine",
                "gates": "alpha69.sim.engines.dda.gates:DDAGatesEngine"}
-    upset_help = upsets.HELP
     # why a stuck-at fault may have no effect over a flight
     quiet_faults_note = "such as the units and D/A channels the alpha patch does not use"
     doc_sections = {"dda.md": {**SECTIONS, "dda_measured": measured_markdown}}
-    exec_options = exec_.OPTIONS
     image_kind = "DDA image"
     run_options = {"reload_every": "--reload-every", "check_points": "--check-points"}
     vcd_option = "--vcd-cycles"
@@ -86,12 +85,6 @@ class DDA(Machine):
     def describe_program(self, program) -> str:
         return program.nominal()[1].usage()
 
-    def fly(self, program, record, engine, **kw):
-        return fly_.fly(program, record, engine, **kw)
-
-    def parse_upset(self, text, program):
-        return upsets.parse_upset(text, program)
-
     def flight_steps(self, samples: int) -> int:
         return cycles_of(samples) + 1            # the power-up load cycle and the computing ones
 
@@ -101,12 +94,6 @@ class DDA(Machine):
                 raise UserError(f"--inject {u.text!r}: cycle {u.detail['cycle']} is after the "
                                 f"flight's end ({cycles_of(samples)} cycles after the "
                                 "power-up cycle)")
-
-    def random_upset(self, rng, program):
-        return upsets.random_upset(rng, program)
-
-    def upset_text(self, spec):
-        return upsets.upset_text(spec)
 
     def recovery(self, clean, bad, upset, spec, fly_again):
         """The machine's own state after a fault: every unit's Y back to the fault-free run's at
@@ -126,12 +113,6 @@ class DDA(Machine):
             out["y_restored_at_check_point"] = a.detail["final_y"] == b.detail["final_y"]
         return out
 
-    def timing(self, engine, seconds=None, progress=None):
-        return timing_.timing(self.program(), engine)
-
-    def print_timing(self, report, console):
-        timing_.print_timing(report, console)
-
     def summary_columns(self):
         return [SummaryColumn("max true\nalpha rate", _rate, 2),
                 SummaryColumn("scales\nq_fs / dC_z", _scales, 1)]
@@ -140,23 +121,7 @@ class DDA(Machine):
         return (f"slew capability {timing_.predicted_slew_dps():.0f} deg/s (one 0.025 deg "
                 f"increment a cycle of {CYCLE_SECONDS * 1e6:.0f} us)")
 
-    # --- exec ------------------------------------------------------------------------------
     first_difference = staticmethod(first_difference)
-
-    def load_image(self, path):
-        return exec_.load_image(path)
-
-    def run_arguments(self, args, image):
-        return exec_.run_arguments(args, image)
-
-    def format_records(self, records, image):
-        return exec_.format_records(records, image)
-
-    def format_state(self, state, image, records=None):
-        return exec_.format_state(state, image, records)
-
-    def alpha_words(self, run) -> np.ndarray:
-        return np.asarray(run.detail["alpha_words"])
 
 
 MACHINE = DDA()

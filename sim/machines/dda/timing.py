@@ -52,7 +52,8 @@ def slew_test(program, engine, cycles: int = 1200) -> dict:
             "ratio": float(rate / predicted_slew_dps()), "integrators": i, "servos": s}
 
 
-def timing(program, engine) -> dict:
+def timing(program, engine, flights=None, seconds=None, progress=None) -> dict:
+    """The cycle, the units used and the slew (the DDA needs no flights for them)."""
     st = slew_test(program, engine)
     return {"clock_hz": CLOCK_HZ, "word_bits": WORD_BITS, "units": UNITS,
             "cycle_clocks": CYCLE_CLOCKS, "cycle_us": CYCLE_SECONDS * 1e6,

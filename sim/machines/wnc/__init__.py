@@ -62,16 +62,15 @@ class WNC(Machine):
     twin_digits = 4             # its fixed-point error is tenths of a thousandth of a degree
     plot_rows = ("alpha", "error", "az", "weight")
     rtl = RTL
+    flight, upsets, exec_image, timing_report = fly_, upsets, exec_, timing_
     engines = {"verilator": "alpha69.sim.engines.wnc.verilator:VerilatorEngine",
                "amaranth": "alpha69.sim.engines.wnc.amaranth:AmaranthEngine",
                "golden": "alpha69.sim.engines.wnc.golden:GoldenEngine",
                "gates": "alpha69.sim.engines.wnc.gates:GatesEngine"}
-    upset_help = upsets.HELP
     # why a stuck-at fault may have no effect over a flight
     quiet_faults_note = "such as the divide's rare cases"
     state_words = upsets.STATE_WORDS
     doc_sections = {"isa.md": SECTIONS}
-    exec_options = exec_.OPTIONS
     image_kind = "ROM file"
     vcd_option = "--vcd-frames"
     vcd_default = "0:1"
@@ -86,30 +85,12 @@ class WNC(Machine):
     def describe_program(self, program) -> str:
         return program.image.usage()
 
-    def fly(self, program, record, engine, **kw):
-        return fly_.fly(program, record, engine, **kw)
-
-    def parse_upset(self, text, program):
-        return upsets.parse_upset(text, program)
-
-    def random_upset(self, rng, program):
-        return upsets.random_upset(rng, program)
-
-    def upset_text(self, spec):
-        return upsets.upset_text(spec)
-
     def recovery(self, clean, bad, upset, spec, fly_again):
         """Frames until alpha is back within the threshold for good (the readout of frame k is
         frame k's result: 0 frames = corrected by the frame the fault was made in)."""
         d = np.degrees(np.abs(bad.outputs["ALPHA"] - clean.outputs["ALPHA"]))
         later = np.flatnonzero(d[upset.clock // FRAME_CLOCKS:] > FAULT_THRESHOLD_DEG)
         return {"frames_to_recover": int(later[-1] + 1) if len(later) else 0}
-
-    def timing(self, engine, seconds, progress=None):
-        return timing_.timing(self.program(), engine, self.default_flights, seconds, progress)
-
-    def print_timing(self, report, console):
-        timing_.print_timing(report, console)
 
     def summary_columns(self):
         return [SummaryColumn("clocks/frame\nworst / mean", _clocks, 2),
@@ -121,24 +102,7 @@ class WNC(Machine):
         return (f"worst frame {worst} of {FRAME_CLOCKS} clocks ({worst / 2000:.2f} ms of 20 ms): "
                 f"{FRAME_CLOCKS / max(worst, 1) * 50:.0f} frames/s possible")
 
-    # --- exec ------------------------------------------------------------------------------
     first_difference = staticmethod(first_difference)
-
-    def load_image(self, path):
-        return exec_.load_image(path)
-
-    def run_arguments(self, args, image):
-        return exec_.run_arguments(args, image)
-
-    def format_records(self, records, image):
-        return exec_.format_records(records, image)
-
-    def format_state(self, state, image, records=None):
-        return exec_.format_state(state, image, records)
-
-    def alpha_words(self, run) -> np.ndarray:
-        """alpha's D/A word at every sample (the stuck-at campaign's frozen-word test)."""
-        return np.asarray(run.detail["alpha_words"])
 
 
 MACHINE = WNC()

@@ -48,10 +48,10 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
       f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
     cp_i = pick(unit="sd2", check_points=True)
     cp_ok = bool(cp_i.get("y_restored_at_check_point"))
-    a(f"| check points: \"whenever the angle passes through zero, the sine can be set ... "
-      f"If any errors have been made, they are corrected\" (V.3.3) | a wrong increment held "
-      f"in the s(alpha) chain: "
-      + (f"every Y register exact again at the check point, "
+    a("| check points: \"whenever the angle passes through zero, the sine can be set ... "
+      "If any errors have been made, they are corrected\" (V.3.3) | a wrong increment held "
+      "in the s(alpha) chain: "
+      + ("every Y register exact again at the check point, "
          f"{_fmt(cp_i.get('alpha_check_point_s'))} s after the fault"
          if cp_ok else "not restored at the check point")
       + "; without check points it is still there at the end | "
@@ -260,7 +260,7 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
 
 
 def _state(r):
-    if r.get("machine") != "dda":
+    if "y_restored" not in r:               # a machine without the DDA's register check
         return "-"
     if r.get("y_restored"):
         if r.get("check_points") and r.get("y_restored_at_check_point"):

@@ -1,0 +1,138 @@
+"""Bad input is one line and exit 1, never a traceback, the given path left as it was; nothing
+claimed that was not done (the fuzzing: tests/test_fuzz_readers.py)."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from alpha69 import cli
+from alpha69.errors import UserError
+from cli_helpers import POLY, one_line_error, trace_with
+
+
+# --- tracebacks instead of errors -----------------------------------------------------------------
+
+BAD_BYTES = b"\x00\xff\xfe binary \x80"
+
+
+@pytest.mark.parametrize("make_argv, words", [
+    (lambda d: ["asm", d / "fix.s", "-o", d / "o.hex"], "not a finite number"),
+    (lambda d: ["run", "--aircraft", d / "bin.toml", "-o", d / "r"], "not UTF-8"),
+    (lambda d: ["run", "--sensor-errors", d / "bin.toml", "-o", d / "r"], "not UTF-8"),
+    (lambda d: ["fly", "--fc", "3", "--sensor-errors", d / "bin.toml", "-o", d / "t.csv"],
+     "not UTF-8"),
+    (lambda d: ["fit", d], "is a directory"),
+    (lambda d: ["fit", d / "bin.toml", "-o", d / "x.inc"], "not UTF-8"),
+    (lambda d: ["run", "--seconds", "inf"], "--seconds"),
+    (lambda d: ["run", "--seconds", "0"], "--seconds"),
+    (lambda d: ["run", "--seed", "-5"], "--seed"),
+    (lambda d: ["fly", "--fc", "3", "--seed", "-5", "-o", d / "t.csv"], "--seed"),
+    (lambda d: ["accuracy", "--seconds", "0.1", "-o", d / "a.md"], "at least 1 s"),
+    (lambda d: ["run", "-o", "/proc/x"], "cannot"),
+    (lambda d: ["run", "-o", d / "fifo"], "not a folder"),
+    (lambda d: ["run", "-o", d / "file.hex"], "not a folder"),
+    (lambda d: ["timing", "--json", "/proc/x/t.json"], "cannot write"),
+    (lambda d: ["accuracy", "-o", "/proc/x/a.md"], "cannot write"),
+    (lambda d: ["verilog", "-o", "/proc/x"], "cannot"),
+    (lambda d: ["reproduce", "--plots", "/proc/x", "--output", d / "r.md"], "cannot"),
+    (lambda d: ["reproduce", "--output", "/proc/x/r.md"], "cannot write"),
+    (lambda d: ["exec", d / "file.hex", "--engine", "verilator", "--vcd", "/proc/x/a.vcd"],
+     "cannot write"),
+    (lambda d: ["fly", "--fc", "3", "-o", d / "t.csv", "--plot", "/proc/x/a.png"],
+     "cannot write"),
+    (lambda d: ["disasm", d / "file.hex", "-o", "/proc/x/a.s"], "cannot write"),
+    (lambda d: ["asm", POLY, "-o", d / "o.hex", "--listing", "/proc/x/a.lst"], "cannot write"),
+])
+def test_bad_input_fails_fast_in_one_line(tmp_path, capsys, make_argv, words):
+    (tmp_path / "fix.s").write_text(".fix 1e400, 15\n")
+    (tmp_path / "bin.toml").write_bytes(BAD_BYTES)
+    (tmp_path / "file.hex").write_text("not a ROM\n")
+    os.mkfifo(tmp_path / "fifo")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    t0 = time.perf_counter()
+    err = one_line_error(capsys, make_argv(tmp_path))
+    assert words in err
+    assert time.perf_counter() - t0 < 20            # checked before the work, not after it
+    assert sorted(p.name for p in tmp_path.iterdir()) == before     # nothing written
+    assert not Path("/proc/x").exists()
+
+
+def test_heavy_aircraft_is_no_trim_not_linalg(tmp_path):
+    from alpha69.sim.world.aircraft import DEFAULT_PATH, load_aircraft
+    from alpha69.sim.world.trim import trim
+    p = tmp_path / "heavy.toml"
+    p.write_text(DEFAULT_PATH.read_text().replace("mass_slug = 680.0", "mass_slug = 1e12"))
+    with pytest.raises(UserError, match="no level-flight trim"):
+        trim(3, load_aircraft(p))
+
+
+def test_ctrl_c_during_startup_is_one_line(monkeypatch, capsys):
+    def interrupted():
+        raise KeyboardInterrupt
+    monkeypatch.setattr(cli, "build_parser", interrupted)
+    assert cli.main(["run"]) == 130
+    assert capsys.readouterr().err.strip() == "alpha69: interrupted"
+
+
+# --- says it did what it did not ------------------------------------------------------------------
+
+def test_run_golden_vcd_refused(tmp_path, capsys):
+    err = one_line_error(capsys, ["run", "--engine", "golden", "--vcd", tmp_path / "b.vcd",
+                                  "-o", tmp_path / "r"])
+    assert "needs an engine that writes a waveform" in err and "--engine verilator" in err
+    assert not (tmp_path / "b.vcd").exists()
+
+
+def test_vcd_window_past_the_flight_refused(tmp_path, capsys):
+    err = one_line_error(capsys, ["run", "--engine", "amaranth", "--fc", "3", "--seconds", "0.1",
+                                  "--vcd", tmp_path / "w.vcd", "--vcd-frames", "100:101",
+                                  "-o", tmp_path / "r"])
+    assert "has only 6 frames" in err and not (tmp_path / "w.vcd").exists()
+
+
+@pytest.mark.parametrize("cut", [0, 3, 200])
+def test_truncated_rom_refused_by_exec_and_disasm(tmp_path, capsys, cut):
+    rom = tmp_path / "p.hex"
+    assert cli.main(["asm", str(POLY), "-o", str(rom)]) == 0
+    lines = rom.read_text().split("\n")
+    rom.write_text("\n".join(lines[:cut]) + "\n" if cut else "")
+    capsys.readouterr()
+    for cmd in ("exec", "disasm"):
+        err = one_line_error(capsys, [cmd, rom])
+        assert "@words" in err
+
+
+@pytest.mark.parametrize("extra", [["--fc", "3"], ["--seconds", "5"], ["--turbulence", "heavy"],
+                                   ["--maneuver", "pullup"], ["--sensor-errors", "x.toml"]])
+def test_input_refuses_options_it_would_ignore(tmp_path, capsys, extra):
+    err = one_line_error(capsys, ["run", "--input", tmp_path / "t.csv", *extra])
+    assert "--input" in err and extra[0] in err
+
+
+def test_exec_zero_instructions_refused(tmp_path, capsys):
+    rom = tmp_path / "p.hex"
+    assert cli.main(["asm", str(POLY), "-o", str(rom)]) == 0
+    for limit in ("--instructions", "--clocks", "--frames"):
+        assert "at least 1" in one_line_error(capsys, ["exec", rom, limit, "0"])
+
+
+def test_empty_source_is_an_error(tmp_path, capsys):
+    (tmp_path / "e.s").write_text("; a comment and nothing else\n")
+    err = one_line_error(capsys, ["asm", tmp_path / "e.s", "-o", tmp_path / "e.hex"])
+    assert "nothing to assemble" in err and not (tmp_path / "e.hex").exists()
+
+
+def test_implausible_traces_warn(tmp_path):
+    from alpha69.sim.world.trace import read_trace
+    said = []
+    read_trace(trace_with(tmp_path), warn=said.append)
+    assert said == []
+    read_trace(trace_with(tmp_path, t_scale=1000 * 20000), warn=said.append)  # milliseconds
+    assert any("milliseconds" in s for s in said)
+    said.clear()
+    read_trace(trace_with(tmp_path, t_scale=7), warn=said.append)
+    assert len(said) == 1 and "7 times the declared spacing" in said[0]

@@ -1,0 +1,164 @@
+"""Messages and help that say what they mean: located, free of numpy reprs, one line; the
+summary's rows and the progress bar; the README's promises."""
+
+from __future__ import annotations
+
+
+import pytest
+
+from alpha69 import cli
+from alpha69.cli import options as argtypes
+from alpha69.errors import UserError
+from cli_helpers import ROOT, one_line_error, trace_with
+
+
+def test_run_golden_summary_plot_and_progress(tmp_path, monkeypatch, capsys):
+    """A short run: the summary's rows on one line each when not a terminal, the plot's target
+    line labelled with the flight's own target, and a progress bar when on a terminal."""
+    from alpha69 import progress
+    from alpha69.sim.loop import outputs
+    figures = []
+    real_save = outputs.save_figure
+    monkeypatch.setattr(outputs, "save_figure",
+                        lambda fig, path, dpi=100: (figures.append(fig), real_save(fig, path, dpi)))
+    monkeypatch.setattr(progress, "on_terminal", lambda: True)
+    assert cli.main(["run", "--engine", "golden", "--fc", "10", "--maneuver", "gentle",
+                     "--seconds", "0.6", "-o", str(tmp_path / "r")]) == 0
+    out, err = capsys.readouterr()
+    row = next(line for line in out.splitlines() if "FC-10 gentle" in line)
+    assert "+-0.5" in row and "/" in row                          # one line, not wrapped
+    assert "FC-10 gentle" in err                                  # the bar's description
+    labels = figures[0].axes[1].get_legend_handles_labels()[1]    # the error panel
+    assert any("+-0.5 deg" in lab for lab in labels)
+
+
+# --- messages and help ----------------------------------------------------------------------------
+
+def test_trace_range_message_has_no_numpy_repr(tmp_path):
+    from alpha69.sim.world.trace import read_trace
+    p = trace_with(tmp_path)
+    text = p.read_text().replace(",0.5\n", ",1.05236\n", 1)
+    p.write_text(text)
+    with pytest.raises(UserError) as ei:
+        read_trace(p)
+    msg = str(ei.value)
+    assert "value 1.05236 out of range (-0.05 <= throttle_1 <= 1.05)" in msg, msg
+    assert "np." not in msg
+
+
+def test_trace_with_bom(tmp_path):
+    from alpha69.sim.world.trace import read_trace
+    p = trace_with(tmp_path)
+    p.write_bytes(b"\xef\xbb\xbf" + p.read_bytes())
+    assert len(read_trace(p)) == 5
+
+
+def test_assembly_messages(tmp_path):
+    from alpha69.asm import AsmError, assemble_text
+    from alpha69.asm.wnc.assembler import assemble_file
+    with pytest.raises(AsmError) as ei:
+        assemble_text(".fix 1e300, 15\n", "x.s")
+    assert len(str(ei.value)) < 200 and "1e+300" in str(ei.value)
+    with pytest.raises(AsmError) as ei:
+        assemble_text(".word " + "9" * 400 + "\n", "x.s")
+    assert len(str(ei.value)) < 100 and "e+399" in str(ei.value)
+    with pytest.raises(AsmError, match="already holds an instruction"):
+        assemble_text("LOAD 1\n.org 0\nLOAD 2\n", "x.s")
+    p = tmp_path / "u.s"
+    p.write_bytes(b"LOAD 1\n; caf\xe9\n")
+    with pytest.raises(AsmError, match=r"u.s:2:6: error: not UTF-8"):
+        assemble_file(p)
+    p.write_bytes(b"\xef\xbb\xbfLOAD 1\n")
+    assert assemble_file(p).rom[0] != 0 or assemble_file(p).words[0] is not None
+
+
+def test_usage_errors_exit_1_as_readme_says(capsys):
+    assert "exit with status 1" in (ROOT / "README.md").read_text()
+    assert one_line_error(capsys, ["run", "--engine", "nope"])
+    assert one_line_error(capsys, ["nosuchcommand"])
+    assert cli.main([]) == 1
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["accuracy", "--help"], ["1 percent", "--engine", "verilator (the RTL", "FILE.md"]),
+    (["run", "--help"], ["bank-sideslip", "very-heavy", "--seed", "golden (the Python"]),
+    (["fly", "--help"], ["pullup", "pushover", "--seed"]),
+    (["exec", "--help"], ["golden (the Python", "500 ns"]),
+    (["docs", "--help"], ["Regenerate the tables of docs/isa.md"]),
+    (["timing", "--help"], ["static_worst_case", "requirement"]),
+])
+def test_help_texts(capsys, argv, words):
+    assert cli.main(argv) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "%%" not in text
+    for w in words:
+        assert w in text, w
+
+
+def test_choice_lists_match_the_simulation():
+    from alpha69.sim.world.maneuvers import MANEUVERS
+    from alpha69.sim.world.turbulence import INTENSITY_FPS
+    assert tuple(MANEUVERS) == argtypes.MANEUVER_NAMES
+    assert tuple(INTENSITY_FPS) == argtypes.TURBULENCE_NAMES
+
+
+def test_timing_states_the_requirement_and_counts_every_class(capsys):
+    from alpha69.cli.summary import console
+    from alpha69.firmware.wnc.interface import build
+    from alpha69.firmware.wnc.timing import report
+    from alpha69.sim.machines.wnc.timing import print_timing, requirement
+    prog = build()
+    rep = report(prog.image, prog.idle)
+    rep["requirement"] = requirement(rep)
+    assert rep["requirement"]["pass"] is (rep["static_worst_case"]["clocks"] <= 40000)
+    print_timing(rep, console())
+    out = capsys.readouterr().out
+    assert "shifts" in out and "jumps" in out
+    assert "requirement" in out and ("PASS" in out or "FAIL" in out) and ">= 50 frames/s" in out
+    wc = rep["static_worst_case"]
+    assert sum(wc["counts"].values()) == wc["instructions"]     # the columns add up
+
+
+def test_readme_current():
+    text = (ROOT / "README.md").read_text()
+    assert "later the α program" not in text
+    assert "--json" in text and "500 ns" in text
+
+
+def test_progress_only_on_a_terminal(monkeypatch, capsys):
+    from alpha69 import progress
+    with progress.progress("quiet work", total=2) as bar:
+        bar.advance()
+        bar.line("step")
+    assert capsys.readouterr() == ("", "")                       # not a terminal: nothing
+    monkeypatch.setattr(progress, "on_terminal", lambda: True)
+    with progress.progress("loud work", total=2) as bar:
+        bar.line("verilating the WNC RTL")                     # build.py's progress= lines
+        bar.advance()
+    out, err = capsys.readouterr()
+    assert out == "" and "verilating the WNC RTL" in err
+
+
+def test_trace_is_streamed_not_read_whole(tmp_path):
+    """5,000 rows of 14 columns: the reader that held the whole file (lines, lists of floats)
+    peaked at 9.3 MB, the streamed one at 3.6 MB (8 bytes a value, the columns, numpy)."""
+    import tracemalloc
+    import numpy as np
+    from alpha69.sim.world import trace
+    from alpha69.sim.world.channels import FlightRecord
+    n = 5000
+    one = np.ones(n)
+    rec = FlightRecord({"t": np.arange(n) * 0.02, "ax": 0.1 * one, "ay": 0.1 * one,
+                        "az": -32.1234567 * one, "theta": 0.0512345 * one, "phi": 0.01 * one,
+                        "vt": 812.345678 * one, "hdot": 1.2345678 * one, "mach": 0.8123456 * one,
+                        "rho": 0.00212345 * one, "qbar": 640.123456 * one, "de": 0.0123 * one,
+                        "df": 0 * one, "throttle": 0.5123456 * one}, {})
+    path = trace.write_trace(rec, tmp_path / "t.csv")
+    tracemalloc.start()
+    try:
+        back = trace.read_trace(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert len(back) == n
+    assert peak < 6e6, peak                  # the whole-file reader: 9.3 MB

@@ -1,0 +1,71 @@
+"""Outputs a user names: written through a FIFO and a symlink with the umask's mode, an
+interrupted run leaves the old outputs as they were, a one-flight run has its own folder (the
+output helper itself: tests/test_files.py)."""
+
+from __future__ import annotations
+
+import os
+import stat
+import threading
+
+
+from alpha69 import cli
+from cli_helpers import POLY
+
+
+# --- destroys what it was given -----------------------------------------------------------------
+
+def test_asm_into_fifo_writes_through_and_keeps_it(tmp_path, fifo, capsys):
+    got = []
+    reader = threading.Thread(target=lambda: got.append(open(fifo, "rb").read()), daemon=True)
+    reader.start()
+    assert cli.main(["asm", str(POLY), "-o", str(fifo)]) == 0
+    reader.join(20)
+    assert got and got[0].startswith(b"// alpha69") and stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def test_asm_through_symlink_and_umask(tmp_path, capsys):
+    target = tmp_path / "real.hex"
+    target.write_text("old\n")
+    os.chmod(target, 0o664)
+    link = tmp_path / "link.hex"
+    link.symlink_to(target)
+    assert cli.main(["asm", str(POLY), "-o", str(link)]) == 0
+    assert link.is_symlink() and target.read_text().startswith("// alpha69")
+    assert stat.S_IMODE(os.stat(target).st_mode) == 0o664
+    old = os.umask(0o022)
+    try:
+        assert cli.main(["asm", str(POLY), "-o", str(tmp_path / "new.hex")]) == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(tmp_path / "new.hex").st_mode) == 0o644
+
+
+def test_interrupted_run_keeps_the_old_outputs(tmp_path, monkeypatch, capsys):
+    from alpha69.sim.loop import outputs
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "frames.csv").write_text("old frames\n")
+    (out / "alpha.png").write_bytes(b"old plot")
+
+    def ctrl_c(*a, **k):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(outputs, "plot", ctrl_c)
+    assert cli.main(["run", "--engine", "golden", "--fc", "3", "--seconds", "0.6",
+                     "-o", str(out)]) == 130
+    assert (out / "frames.csv").read_text() == "old frames\n"
+    assert (out / "alpha.png").read_bytes() == b"old plot"
+    assert sorted(p.name for p in out.iterdir()) == ["alpha.png", "frames.csv"]
+
+
+def test_one_flight_run_has_its_own_folder():
+    from argparse import Namespace
+    from alpha69.cli.run import default_output
+    from alpha69.sim.machines import machine
+    wnc, dda = machine("wnc"), machine("dda")
+    assert default_output(Namespace(input=None, fc=None, maneuver=None), wnc) == "build/run"
+    assert default_output(Namespace(input=None, fc=3, maneuver="pullup"), wnc) == \
+        "build/run/fc3-pullup"
+    assert default_output(Namespace(input="x/t.csv", fc=None, maneuver=None), wnc) == \
+        "build/run/t"
+    assert default_output(Namespace(input=None, fc=None, maneuver=None), dda) == "build/run-dda"
