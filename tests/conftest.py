@@ -14,7 +14,6 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
-from alpha69.sim.machines import machine
 from lockstep import engine_of
 
 _COMMON = dict(deadline=None, print_blob=True,
@@ -51,14 +50,6 @@ def rtl_engine(request):
 def dda_rtl_engine(request):
     """The DDA's scenarios run once on each RTL engine."""
     return engine_of("dda", request.param)
-
-
-@pytest.fixture(scope="session", params=[(m, e) for m in ("wnc", "dda") for e in RTL])
-def machine_rtl(request):
-    """(machine descriptor, engine): a scenario written once, run on every RTL engine of both
-    machines."""
-    m, e = request.param
-    return machine(m), engine_of(m, e)
 
 
 @pytest.fixture

@@ -11,6 +11,7 @@ import pytest
 
 from alpha69 import cli
 from alpha69.errors import UserError
+from alpha69.sim.machines import machine
 from cli_helpers import POLY, one_line_error, trace_with
 
 
@@ -85,6 +86,21 @@ def test_run_golden_vcd_refused(tmp_path, capsys):
                                   "-o", tmp_path / "r"])
     assert "needs an engine that writes a waveform" in err and "--engine verilator" in err
     assert not (tmp_path / "b.vcd").exists()
+
+
+@pytest.mark.parametrize("command", [["run", "--fc", "3", "--seconds", "0.1"], ["timing"]])
+def test_an_engine_the_machine_does_not_offer_is_refused(tmp_path, capsys, monkeypatch,
+                                                         command):
+    """The check that a machine has the engine asked for can fail (it once tested against every
+    engine name, so it never did): a DDA without a Verilator build refuses --engine verilator,
+    naming the engines it has, before any work."""
+    dda = machine("dda")
+    monkeypatch.setattr(type(dda), "engines", {"golden": dda.engines["golden"]})
+    err = one_line_error(capsys, [*command, "--machine", "dda", "--engine", "verilator",
+                                  "-o" if command[0] == "run" else "--json",
+                                  tmp_path / ("r" if command[0] == "run" else "t.json")])
+    assert "the DDA has no 'verilator' engine (choose golden)" in err
+    assert not list(tmp_path.iterdir())
 
 
 def test_vcd_window_past_the_flight_refused(tmp_path, capsys):

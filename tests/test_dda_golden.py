@@ -35,6 +35,29 @@ def test_integrator_step_is_the_exact_remainder_arithmetic(y, r, q, dx, dy1, dy2
                               or not WORD_MIN <= wrap(stage1) + dy2 * q <= WORD_MAX)
 
 
+def test_two_overflows_in_one_direction_cannot_happen():
+    """D8: the `lost` flag's path is unreachable; tried at every extreme of Y, R and q (the
+    largest sums) with every increment pattern, both integration rules."""
+    edges = sorted({WORD_MIN, WORD_MIN + 1, WORD_MIN + 2, -2, -1, 0, 1, 2,
+                    WORD_MAX - 2, WORD_MAX - 1, WORD_MAX})
+    ternary = (-1, 0, 1)
+    tried = 0
+    for y in edges:
+        for r in edges:
+            for q in edges:
+                for dx in ternary:
+                    for dy1 in ternary:
+                        for dy2 in ternary:
+                            for trap in (False, True):
+                                assert not integrator_step(y, r, q, dx, dy1, dy2, trap).lost, \
+                                    (y, r, q, dx, dy1, dy2, trap)
+                                tried += 1
+    assert tried == len(edges) ** 3 * 27 * 2
+    # while single overflows, both ways, do happen at these extremes
+    assert integrator_step(WORD_MAX, WORD_MAX, 0, 1, 0, 0, False).dz == 1
+    assert integrator_step(WORD_MIN, WORD_MIN, 0, 1, 0, 0, False).dz == -1
+
+
 @given(words, words, tern, tern, tern)
 def test_trapezoidal_is_the_mean_of_old_and_new_y_for_even_q(y, q, dx, dy1, dy2):
     q &= ~1

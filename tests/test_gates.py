@@ -148,6 +148,9 @@ def test_faults_command_appends_and_resumes(tmp_path, capsys):
     assert main(args) == 0                                         # resumed: nothing rerun
     assert len(res.read_text().splitlines()) == 4
     assert "| **All** | **4** |" in md.read_text()
+    # the window flown is named with what the aircraft did in it (level flight here)
+    assert "first 2 frames (0.04 s) of FC-3 pullup: true alpha 2.10 to 2.10 deg" in md.read_text()
+    assert "the manoeuvre has not begun" in md.read_text()
     assert main(args + ["--summary-only"]) == 0
     assert main(["faults", "--summary-only", "--results", str(tmp_path / "none.jsonl"),
                  "--markdown", str(md)]) == 1                      # nothing to summarise

@@ -1,4 +1,5 @@
-"""The main job `alpha69 run`, `alpha69 timing` and the engines' agreement on the alpha program."""
+"""The main job `alpha69 run` and `alpha69 timing` (the engines' agreement on a flight:
+tests/test_machines.py)."""
 
 import csv
 import json
@@ -9,27 +10,6 @@ import numpy as np
 import pytest
 
 from alpha69.cli import main
-from alpha69.firmware.wnc.timing import worst_case
-from alpha69.sim.loop.flights import FlightSpec, fly
-from alpha69.sim.machines import machine
-from lockstep import engine_of
-
-WNC = machine("wnc")
-
-
-@pytest.fixture(scope="module")
-def prog():
-    return WNC.program()
-
-
-def test_golden_and_verilator_give_identical_da_words(prog):
-    raw = fly(FlightSpec(3, "pullup", 3.0), seed=2)
-    g, v = (WNC.fly(prog, raw, engine_of("wnc", name)) for name in ("golden", "verilator"))
-    for k in g.outputs:
-        assert np.array_equal(g.outputs[k], v.outputs[k]), k     # frame by frame, bit for bit
-    assert g.busy == v.busy and None not in g.busy
-    assert max(g.busy) <= worst_case(prog.image, prog.idle).clocks
-
 
 def test_run_cli_writes_summary_csv_and_plot(tmp_path, capsys):
     out = tmp_path / "run"
@@ -99,3 +79,13 @@ def test_run_with_a_users_aircraft_table(tmp_path, capsys):
                  "--maneuver", "doublet", "--seconds", "1.5", "-o", str(tmp_path / "r")]) == 0
     out = capsys.readouterr().out
     assert "C_z fit for" in out and "FC-8 doublet" in out
+
+
+def test_timing_on_the_dda_runs_the_engine_asked_for(tmp_path, capsys):
+    """``timing --machine dda --engine gates`` measures the slew on the gate netlist (it was once
+    silently replaced by Verilator)."""
+    path = tmp_path / "t.json"
+    assert main(["timing", "--machine", "dda", "--engine", "gates", "--json", str(path)]) == 0
+    slew = json.loads(path.read_text())["slew"]
+    assert slew["engine"] == "gates" and "measured on gates" in capsys.readouterr().out
+    assert abs(slew["ratio"] - 1) < 0.05

@@ -103,8 +103,9 @@ class Machine:
         cls = self.engine_class(engine) if isinstance(engine, str) else type(engine)
         if not cls.can(capability):
             able = self.engines_that(capability)
-            raise UserError(f"{option} needs an engine that {CAPABILITIES[capability]}: on "
-                            f"{self.title}, {' or '.join(f'--engine {n}' for n in able)} "
+            which = (f"on {self.title}, {' or '.join(f'--engine {n}' for n in able)}" if able
+                     else f"{self.title} has none")
+            raise UserError(f"{option} needs an engine that {CAPABILITIES[capability]}: {which} "
                             f"(not {cls.name})")
 
     # --- the machine's own work: each in a module of the machine's folder -------------------

@@ -34,8 +34,10 @@ from alpha69.rtl.synth.faults import fault_netlist
 from alpha69.sim.loop.flights import SAMPLE_S, FlightSpec, fly
 from alpha69.sim.loop.metrics import FAULT_THRESHOLD_DEG
 from alpha69.sim.machines import machine as descriptor
+from alpha69.sim.world.channels import G
 
-__all__ = ["CLASSES", "ALPHA_TOLERANCE_DEG", "run_fault", "tasks", "classify", "site_table"]
+__all__ = ["CLASSES", "ALPHA_TOLERANCE_DEG", "run_fault", "tasks", "classify", "site_table",
+           "window"]
 
 CLASSES = ("no effect", "alpha wrong", "stuck", "overrun")
 ALPHA_TOLERANCE_DEG = FAULT_THRESHOLD_DEG
@@ -47,6 +49,17 @@ def _scenario(machine: str, fc: int, maneuver: str, frames: int):
     """The machine's alpha program and the flight it flies (once per process)."""
     m = descriptor(machine)
     return m, m.program(), fly(FlightSpec(fc, maneuver, frames * SAMPLE_S + EXTRA_S))
+
+
+def window(machine: str, fc: int, maneuver: str, frames: int) -> dict:
+    """What the campaign's flight does in the frames it measures: its length (s) and the range
+    of true alpha (deg) and of Az (g) there, so a report says whether the manoeuvre is in it."""
+    _, _, raw = _scenario(machine, fc, maneuver, frames)
+    seconds = frames * SAMPLE_S
+    inside = raw["t"] <= seconds + 1e-9
+    alpha, az = np.degrees(raw["alpha"][inside]), raw["az"][inside] / G
+    return {"seconds": seconds, "alpha_deg": (float(alpha.min()), float(alpha.max())),
+            "az_g": (float(az.min()), float(az.max()))}
 
 
 @functools.lru_cache(maxsize=2)
