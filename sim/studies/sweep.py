@@ -107,14 +107,7 @@ def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable
             _run_dask(todo, fn, scheduler, log, done, progress)
         elif workers <= 1:
             for k, a in todo:
-                try:
-                    r = fn(a)
-                except Exception as exc:
-                    raise SweepError(k, exc) from exc
-                log.write(k, r)
-                done[k] = r
-                if progress:
-                    progress(k)
+                _record(k, lambda: fn(a), log, done, progress)
         else:
             with ProcessPoolExecutor(max_workers=workers) as pool:
                 futs = {pool.submit(fn, a): k for k, a in todo}
@@ -133,15 +126,19 @@ def _collect(finished, futs, log, done, progress) -> None:
     """Record each future as it finishes (local processes or Dask alike): written to the log at
     once, so an interrupted sweep keeps it."""
     for fut in finished:
-        k = futs[fut]
-        try:
-            r = fut.result()
-        except Exception as exc:
-            raise SweepError(k, exc) from exc
-        log.write(k, r)
-        done[k] = r
-        if progress:
-            progress(k)
+        _record(futs[fut], fut.result, log, done, progress)
+
+
+def _record(k, result, log, done, progress) -> None:
+    """Task ``k``'s ``result()`` written to the log at once and kept; its failure names it."""
+    try:
+        r = result()
+    except Exception as exc:
+        raise SweepError(k, exc) from exc
+    log.write(k, r)
+    done[k] = r
+    if progress:
+        progress(k)
 
 
 def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
