@@ -7,11 +7,14 @@ input is a new entry and an old entry is never reused for it.
 else ``~/.cache/alpha69``. ``entry(kind, name, parts)`` is the entry's final path;
 ``building(final)`` is a private temporary folder beside it that becomes ``final`` by one rename
 when the ``with`` block ends without an error (two processes building the same entry at once both
-succeed: the later rename loses, harmlessly), and is removed otherwise.
+succeed: the later rename loses, harmlessly), and is removed otherwise. ``exclusive(final)``
+makes a second process that wants the same entry wait for the first and then find it built,
+instead of building it again (the tests' two workers start by asking for the same builds).
 """
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import os
 import shutil
@@ -20,7 +23,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterable
 
-__all__ = ["root", "key", "entry", "building"]
+__all__ = ["root", "key", "entry", "building", "exclusive"]
 
 
 def root() -> Path:
@@ -44,6 +47,15 @@ def key(parts: Iterable[str | bytes], length: int = 16) -> str:
 def entry(kind: str, name: str, parts: Iterable[str | bytes]) -> Path:
     """``<root>/<kind>/<name>-<hash of parts>``."""
     return root() / kind / f"{name}-{key(parts)}"
+
+
+@contextmanager
+def exclusive(final: Path):
+    """Held while ``final`` is built; whoever holds it next should look whether it exists."""
+    final.parent.mkdir(parents=True, exist_ok=True)
+    with open(final.parent / f".{final.name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)        # released when the file closes
+        yield
 
 
 @contextmanager

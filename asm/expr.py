@@ -174,14 +174,14 @@ def evaluate(expr: Expr, lookup: Callable[[Sym], Value], *, values: bool = True,
     def check(v: int | float, col: int) -> int | float:
         if isinstance(v, float):
             if not math.isfinite(v):
-                raise err("real value overflows", col)
+                raise err("real value overflows (beyond 1.8e308)", col)
         elif not -LIMIT <= v <= LIMIT:
-            raise err("value too large", col)
+            raise err("integer too large (beyond 2^64)", col)
         return v
 
     def ev(e: Expr) -> Value:
-        if isinstance(e, Num):
-            return Value(e.value if values else None, "abs")
+        if isinstance(e, Num):                   # 1e400 reads as inf: refused here
+            return Value(check(e.value, e.col) if values else None, "abs")
         if isinstance(e, Sym):
             return lookup(e)
         if isinstance(e, Unary):

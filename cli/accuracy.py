@@ -41,7 +41,14 @@ def cmd_accuracy(args) -> int:
     if args.seconds is not None and args.seconds < MIN_SECONDS:
         raise UserError(f"--seconds {args.seconds:g}: a flight must last at least "
                         f"{MIN_SECONDS:g} s (its first 0.5 s are not counted)")
+    from alpha69.sim.studies.sweep import check_results_file, connect
     out = check_writable(args.output)             # before the minute of work
-    run(args.engine, out, args.seconds, scheduler=args.scheduler, sweep_file=args.sweep_file)
+    check_results_file(args.sweep_file)
+    client, own = connect(args.scheduler) if args.scheduler else (None, False)
+    try:
+        run(args.engine, out, args.seconds, scheduler=client, sweep_file=args.sweep_file)
+    finally:
+        if own:
+            client.close()
     print(f"wrote {args.output}")
     return 0

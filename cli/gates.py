@@ -97,11 +97,25 @@ def cmd_gates(args) -> int:
 
 def cmd_faults(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.studies.sweep import check_results_file, connect
+    if args.results:
+        check_results_file(args.results)          # before the synthesis and the campaign
+    client, own = (connect(args.scheduler) if args.scheduler and not args.summary_only
+                   else (None, False))
+    try:
+        return _faults(args, client)
+    finally:
+        if own:
+            client.close()
+
+
+def _faults(args, client) -> int:
+    # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.rtl.synth import synthesise
     from alpha69.sim.machines import machine
     from alpha69.sim.studies import stuck_at
     from alpha69.sim.studies.stuck_at_report import summary_markdown
-    from alpha69.sim.studies.sweep import load_results, run_sweep
+    from alpha69.sim.studies.sweep import check_results_file, load_results
     m = machine(args.machine)
     outs = OutputSet()
     md = outs.add(args.markdown, ".md", folder=Path(args.markdown).parent)
@@ -117,7 +131,7 @@ def cmd_faults(args) -> int:
     net = hashlib.sha256(syn.netlist_text.encode()).hexdigest()[:16]
     results = Path(args.results or f"build/faults/{args.machine}-{net}-fc{args.fc}-"
                    f"{args.maneuver}-{args.frames}.jsonl")
-    results.parent.mkdir(parents=True, exist_ok=True)
+    check_results_file(results)
     tasks = stuck_at.tasks(chosen, args.fc, args.maneuver, args.frames, args.machine)
     if args.summary_only:
         done = load_results(results)
@@ -128,6 +142,15 @@ def cmd_faults(args) -> int:
             md.stage().write_text(summary_markdown(m, sites, got, args, len(every), 0.0))
         print(f"wrote {args.markdown} ({len(got)} of {len(tasks)} faults done)")
         return 0
+    return _campaign(args, m, sites, every, tasks, results, outs, md, client)
+
+
+def _campaign(args, m, sites, every, tasks, results, outs, md, scheduler) -> int:
+    """The campaign proper: the faults not yet in ``results`` run, then the summary."""
+    # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.studies import stuck_at
+    from alpha69.sim.studies.stuck_at_report import summary_markdown
+    from alpha69.sim.studies.sweep import run_sweep
     stuck_at.run_fault({**tasks[0][1], "site": 0})      # build once before the workers start
     t0, n0 = time.perf_counter(), [0]
 
@@ -137,7 +160,7 @@ def cmd_faults(args) -> int:
             rate = n0[0] / (time.perf_counter() - t0)
             print(f"{n0[0]} faults run ({rate:.2f} faults/s)", flush=True)
 
-    got = run_sweep(tasks, stuck_at.run_fault, results, scheduler=args.scheduler,
+    got = run_sweep(tasks, stuck_at.run_fault, results, scheduler=scheduler,
                     workers=args.workers, progress=tick)
     dt = time.perf_counter() - t0
     rate = n0[0] / dt if n0[0] else 0.0

@@ -139,3 +139,56 @@ def test_table_form_of_cz(tmp_path):
                                                                       abs=0.03)
     # and it trims near Table IV like the packaged file
     assert abs(trim(1, ac2).alpha - ac.fc(1).alpha0) * D < 0.1
+
+
+TEXT = DEFAULT_PATH.read_text()
+
+
+@pytest.mark.parametrize("old, new, key, words", [
+    # the numbers that once crashed fit or run (ZeroDivisionError, OverflowError, NaN)
+    ("q_psf = 92.70", "q_psf = 0", "flight_condition[0].q_psf", "must be positive"),
+    ("density_exponent = 0.8", "density_exponent = -1e12", "thrust.density_exponent",
+     "-1e+12 is outside 0 to 2"),
+    ("mach = 0.9\n", "mach = 1e308\n", "flight_condition[1].mach",
+     "is not va_fps over the speed of sound"),
+    ("C_z_de = -0.568179", "C_z_de = -1e308", "flight_condition[0].C_z_de",
+     "more than a whole thin wing lifts"),
+    ("va_fps = 279.3", "va_fps = 1e308", "flight_condition[0].u0_fps", "not va_fps = 1e+308"),
+    ("rho_slugft3 = 0.002378", "rho_slugft3 = 1e308", "flight_condition[0].q_psf",
+     "is not rho V^2 / 2 = more than a double holds"),
+    ("h_ft = 0.0\nmach = 0.25", "h_ft = 1e308\nmach = 0.25", "flight_condition[0].h_ft",
+     "outside the atmosphere"),
+    ("alpha0_deg = 11.2", "alpha0_deg = 1e308", "flight_condition[0].alpha0_deg",
+     "more than a right angle"),
+    ("u0_fps = 274.0", "u0_fps = 0", "flight_condition[0].u0_fps", "give a speed of 54.2 ft/s"),
+    ("de_deg = [-25.0, 15.0]", "de_deg = [-100.0, 15.0]", "limits.de_deg", "right angle"),
+    ("throttle = [0.0, 1.0]", "throttle = [0.0, 1e308]", "limits.throttle", "within [0, 1]"),
+    ("mach_gain = 0.6", "mach_gain = -1e308", "thrust.mach_gain", "makes the thrust negative"),
+    ("cz0 = [0.19030731", "cz0 = [1e308", "cz.cz0", "reach a C_z beyond 10"),
+    ("alpha_stall_deg = 28.0", "alpha_stall_deg = 1e308", "cz.alpha_stall_deg", "0 and 90"),
+    ("df_ref_deg = 30.0", "df_ref_deg = 1e-308", "flap.dcz0", "change C_z or C_D by more"),
+    ("dcz0 = -0.713618961", "dcz0 = 1e308", "flap.dcz0", "no flap does"),
+    ("cd0 = [0.020", "cd0 = [1e308", "drag.cd0", "outside 0 to 10"),
+    ("k = [0.10", "k = [-1", "drag.k", "drag holds the aircraft back"),
+    ("W_lb = 21889.0", "W_lb = 0", "constants.W_lb", "must be positive"),
+])
+def test_numbers_no_aircraft_has_are_refused_naming_the_key(tmp_path, old, new, key, words):
+    """sim/world/aircraft_limits.py: each limit is physics (q = rho V^2 / 2, Mach = V / a,
+    W = m g), the atmosphere we have, or a coefficient no aircraft reaches."""
+    assert old in TEXT
+    p = tmp_path / "odd.toml"
+    p.write_text(TEXT.replace(old, new, 1))
+    with pytest.raises(UserError) as e:
+        load_aircraft(p)
+    msg = str(e.value)
+    assert msg.startswith(f"{p}: error: key '{key}'") and words in msg, msg
+    assert len(msg) < 300
+
+
+def test_a_misspelt_table_is_named(tmp_path):
+    """Not "key 'drag': unknown key", which pointed the wrong way."""
+    p = tmp_path / "a.toml"
+    p.write_text(TEXT.replace("[[flight_condition]]", "[[flight_conditon]]"))
+    with pytest.raises(UserError, match="key 'flight_conditon': unknown table "
+                                        r"\(did you mean 'flight_condition'\?\)"):
+        load_aircraft(p)

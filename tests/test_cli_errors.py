@@ -21,7 +21,7 @@ BAD_BYTES = b"\x00\xff\xfe binary \x80"
 
 
 @pytest.mark.parametrize("make_argv, words", [
-    (lambda d: ["asm", d / "fix.s", "-o", d / "o.hex"], "not a finite number"),
+    (lambda d: ["asm", d / "fix.s", "-o", d / "o.hex"], "real value overflows (beyond 1.8e308)"),
     (lambda d: ["run", "--aircraft", d / "bin.toml", "-o", d / "r"], "not UTF-8"),
     (lambda d: ["run", "--sensor-errors", d / "bin.toml", "-o", d / "r"], "not UTF-8"),
     (lambda d: ["fly", "--fc", "3", "--sensor-errors", d / "bin.toml", "-o", d / "t.csv"],
@@ -62,13 +62,32 @@ def test_bad_input_fails_fast_in_one_line(tmp_path, capsys, make_argv, words):
     assert not Path("/proc/x").exists()
 
 
-def test_heavy_aircraft_is_no_trim_not_linalg(tmp_path):
-    from alpha69.sim.world.aircraft import DEFAULT_PATH, load_aircraft
-    from alpha69.sim.world.trim import trim
+HEAVY = ("mass_slug = 680.0", "mass_slug = 1e12")
+
+
+@pytest.mark.parametrize("command", ["fit", "run"])
+@pytest.mark.parametrize("edits, words", [
+    # 10^12 slugs: once fitted with exit 0, then "no level-flight trim" from run
+    ([HEAVY], "W_lb': 21889 lb is not mass_slug x g = 3.2174e+13 lb"),
+    ([("W_lb = 21889.0", "W_lb = 3.2e13")], "W_lb': 3.2e+13 lb is not mass_slug x g"),
+    # heavy and consistent: beyond the weights the alpha program's scales take
+    ([HEAVY, ("W_lb = 21889.0", "W_lb = 3.2174e13")],
+     "weight 3.2174e+13 lb is outside the accepted 5000..100000 lb"),
+])
+def test_an_impossible_aircraft_is_refused_with_its_reason(tmp_path, capsys, command, edits,
+                                                           words):
+    from alpha69.sim.world.aircraft import DEFAULT_PATH
+    text = DEFAULT_PATH.read_text()
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new)
     p = tmp_path / "heavy.toml"
-    p.write_text(DEFAULT_PATH.read_text().replace("mass_slug = 680.0", "mass_slug = 1e12"))
-    with pytest.raises(UserError, match="no level-flight trim"):
-        trim(3, load_aircraft(p))
+    p.write_text(text)
+    argv = ["fit", p, "-o", tmp_path / "x.inc"] if command == "fit" else \
+        ["run", "--aircraft", p, "--engine", "golden", "-o", tmp_path / "r"]
+    err = one_line_error(capsys, argv)
+    assert words in err and "heavy.toml" in err
+    assert sorted(q.name for q in tmp_path.iterdir()) == ["heavy.toml"]
 
 
 def test_ctrl_c_during_startup_is_one_line(monkeypatch, capsys):
@@ -152,3 +171,37 @@ def test_implausible_traces_warn(tmp_path):
     said.clear()
     read_trace(trace_with(tmp_path, t_scale=7), warn=said.append)
     assert len(said) == 1 and "7 times the declared spacing" in said[0]
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["faults", "--results", "{d}/dir", "--sample", "1"], "is a folder, not a results file"),
+    (["faults", "--results", "{d}/bin.jsonl", "--sample", "1"], "not UTF-8 text (byte 0xff)"),
+    (["faults", "--results", "/proc/x/r.jsonl", "--sample", "1"], "cannot"),
+    (["faults", "--scheduler", "bogus://x", "--sample", "1"], "not a scheduler address"),
+    (["accuracy", "--sweep-file", "{d}/dir", "-o", "{d}/a.md"], "is a folder"),
+    (["accuracy", "--sweep-file", "{d}/bin.jsonl", "-o", "{d}/a.md"], "not UTF-8 text"),
+    (["accuracy", "--scheduler", "tcp://127.0.0.1:abc", "-o", "{d}/a.md"],
+     "--scheduler 'tcp://127.0.0.1:abc': not a scheduler address"),
+    (["accuracy", "--scheduler", "bogus://x", "-o", "{d}/a.md"], "unknown address scheme"),
+    (["compare", "--work", "{d}/bin.jsonl", "-o", "{d}/c.md"], "is not a folder"),
+    (["compare", "--work", "/proc/x", "-o", "{d}/c.md"], "cannot"),
+])
+def test_sweep_files_and_schedulers_refused_before_the_work(tmp_path, capsys, argv, words):
+    (tmp_path / "dir").mkdir()
+    (tmp_path / "bin.jsonl").write_bytes(b"\xff\xfe{}\n")
+    before = sorted(p.name for p in tmp_path.iterdir())
+    t0 = time.perf_counter()
+    err = one_line_error(capsys, [a.format(d=tmp_path) for a in argv])
+    assert words in err and time.perf_counter() - t0 < 10
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_an_unreachable_scheduler_fails_fast_and_leaves_no_file(tmp_path, capsys):
+    """Once 32-42 s and an empty results file; now the scheduler is asked first (5 s)."""
+    sweep = tmp_path / "s" / "sweep.jsonl"
+    t0 = time.perf_counter()
+    err = one_line_error(capsys, ["accuracy", "--scheduler", "tcp://127.0.0.1:1",
+                                  "--sweep-file", sweep, "-o", tmp_path / "a.md"])
+    assert "tcp://127.0.0.1:1" in err and "no Dask scheduler answered within 5 s" in err
+    assert time.perf_counter() - t0 < 15
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

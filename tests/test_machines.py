@@ -20,6 +20,7 @@ from lockstep import engine_of
 
 PULL_UP_S = 1.0           # FC-3 pullup: the stick input starts here (sim/world/maneuvers.py)
 FRAMES = 40               # 0.8 s of the pull-up: alpha from about 2 to 5 deg
+UPSET_FRAMES = 15         # the upsets' flights: 0.3 s, an upset at 0.1 s
 
 
 @pytest.fixture(scope="module")
@@ -42,8 +43,8 @@ def subject(request):
     return m, m.program()
 
 
-def _flight(m, prog, record, engine, **options):
-    return m.fly(prog, record, engine, frames=FRAMES, fc=3, maneuver="pullup", **options)
+def _flight(m, prog, record, engine, frames=FRAMES, **options):
+    return m.fly(prog, record, engine, frames=frames, fc=3, maneuver="pullup", **options)
 
 
 def test_flight_is_the_same_on_golden_and_verilator(subject, pull_up):
@@ -65,29 +66,32 @@ def test_an_upset_reads_back_from_its_text_and_acts_alike_on_every_engine(subjec
     rng = random.Random(3)
     able = m.engines_that("upsets")
     assert "golden" in able
-    upsets = []
-    for _ in range(20):
-        spec = {**m.random_upset(rng, prog), "t_fault": 0.3}
+    specs = []
+    for _ in range(200):                                  # the text of every draw reads back
+        spec = {**m.random_upset(rng, prog), "t_fault": 0.1}
         text = m.upset_text(spec)
         u = m.parse_upset(text, prog)
         assert u.text == text and m.parse_upset(u.text, prog) == u
-        upsets.append(u)
-    # a high bit of a state that the flight keeps using: an effect that must show
-    clean = _flight(m, prog, pull_up, engine_of(m.name, "golden"))
-    runs = {}
-    for e in ("golden", "verilator"):
-        eng = engine_of(m.name, e)
-        if e not in able:
-            with pytest.raises(UserError, match="--inject needs an engine that"):
-                m.require(eng, "upsets", "--inject")
-            continue
-        runs[e] = [_flight(m, prog, pull_up, eng, upsets=[u]) for u in upsets]
-    changed = [not np.array_equal(r.outputs["ALPHA"], clean.outputs["ALPHA"])
-               for r in runs["golden"]]
-    assert any(changed)                                       # upsets do something
-    for e, rs in runs.items():
-        for u, r, g in zip(upsets, rs, runs["golden"]):
-            assert np.array_equal(r.outputs["ALPHA"], g.outputs["ALPHA"]), (e, u.text)
+        specs.append(spec)
+    golden = engine_of(m.name, "golden")
+    clean = _flight(m, prog, pull_up, golden, UPSET_FRAMES)
+    # twelve draws at a high bit, flown: the same on every engine that takes upsets, and some
+    # change alpha (an upset of an input word, or of one the program rewrites before reading
+    # it, changes nothing: the report's "corrected the next cycle", V.4.1)
+    strong = []
+    for spec in specs[:12]:
+        text = m.upset_text({**spec, "bit": m.word_bits - 2})
+        strong.append(m.parse_upset(text, prog))
+    want = [_flight(m, prog, pull_up, golden, UPSET_FRAMES, upsets=[u]) for u in strong]
+    assert any(not np.array_equal(w.outputs["ALPHA"], clean.outputs["ALPHA"]) for w in want)
+    eng = engine_of(m.name, "verilator")
+    if "verilator" not in able:
+        with pytest.raises(UserError, match="--inject needs an engine that"):
+            m.require(eng, "upsets", "--inject")
+        return
+    for u, w in zip(strong, want):
+        got = _flight(m, prog, pull_up, eng, UPSET_FRAMES, upsets=[u])
+        assert np.array_equal(got.outputs["ALPHA"], w.outputs["ALPHA"]), u.text
 
 
 @pytest.mark.parametrize("name", NAMES)

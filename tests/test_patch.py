@@ -126,6 +126,16 @@ ERRORS = [
                                      "-524288..524287", 1, 22),
     ("input a ad=0 w=#-524289", "w=#-524289 is outside", 1, 16),
     ("integrator a q=#0.5", "a raw word (#) must be an integer", 1, 16),
+    # numbers at a double's edge: one short line, never an OverflowError or 300 digits
+    ("integrator a dx=dt q=1e400", "real value overflows (beyond 1.8e308)", 1, 22),
+    ("integrator a q=-1e400", "real value overflows", 1, 17),
+    ("integrator a q=#1e400", "real value overflows", 1, 17),
+    ("integrator a y=1e308", "y=1e+308 is far outside the word", 1, 16),
+    ("input a ad=0 w=1e308", "w=1e+308 is far outside the word", 1, 16),
+    ("integrator a q=1e300", "q=1e+300 is 5.24288e+305 (x 2^19), outside", 1, 16),
+    ("integrator a q=#" + "9" * 40, "integer too large (beyond 2^64)", 1, 17),
+    ("input a ad=" + "9" * 19, "A/D channel 9.99999e+18 out of range", 1, 12),
+    ("input a ad=" + "9" * 30, "integer too large", 1, 12),
     ("integrator a dy=a q=1/1024", "integer division truncates it to 0", 1, 21),
     ("integrator a dx=dt dy=b! q=0.1\nintegrator b dx=dt dy=c! q=0.1\nintegrator c dy=a! q=0.1",
      "a loop the hardware cannot sequence: a -> c -> b -> a", 3, 17),
@@ -169,7 +179,7 @@ def test_errors_are_located(source, fragment, line, col):
         assemble_patch(source, "t.dda")
     assert fragment in str(e.value)
     assert str(e.value).startswith(f"t.dda:{line}:{col}: error: ")
-    assert "\n" not in str(e.value)
+    assert "\n" not in str(e.value) and len(str(e.value)) < 200
 
 
 def test_byte_order_mark_is_allowed(tmp_path):

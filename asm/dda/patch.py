@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
+from alpha69.errors import describe_number
 from alpha69.readers import read_text
 from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DT_ADDR, INTEGRATORS,
                                     SERVOS, UNITS, WORD_BITS, WORD_MAX, WORD_MIN, DDAProgram,
@@ -129,30 +130,36 @@ class _Compiler:
     def integer(self, expr: Expr, line: int, col: int, what: str, lo: int, hi: int) -> int:
         v = self.number(expr, line)
         if isinstance(v, float):
-            raise self.err(f"{what} must be an integer, not {v!r}", line, col)
+            raise self.err(f"{what} must be an integer, not {describe_number(v)}", line, col)
         if not lo <= v <= hi:
-            raise self.err(f"{what} {v} out of range {lo}-{hi}", line, col)
+            raise self.err(f"{what} {describe_number(v)} out of range {lo}-{hi}", line, col)
         return v
 
     def word(self, key: str, v: Value | None) -> int:
         if v is None:
             return 0
         x = self.number(v.expr, v.line)
+        shown = describe_number(x)          # a message quotes a short form of any value
         if v.raw:
             if isinstance(x, float):
-                raise self.err(f"{key}=#{x!r}: a raw word (#) must be an integer", v.line, v.col)
+                raise self.err(f"{key}=#{shown}: a raw word (#) must be an integer", v.line,
+                               v.col)
             if not WORD_MIN <= x <= WORD_MAX:
-                raise self.err(f"{key}=#{x} is outside the 20-bit word's range "
+                raise self.err(f"{key}=#{shown} is outside the 20-bit word's range "
                                f"{WORD_MIN}..{WORD_MAX}", v.line, v.col)
             return x
         if isinstance(x, int) and _divides(v.expr):
-            raise self.err(f"{key}= is a fraction, and integer division truncates it to {x}: "
+            raise self.err(f"{key}= is a fraction, and integer division truncates it to {shown}: "
                            f"write a real (1.0/1024)", v.line, v.col)
-        w = fix_quantize(x, FRAC_BITS)
-        if not WORD_MIN <= w <= WORD_MAX:
-            raise self.err(f"{key}={x!r} is {w} (x 2^{FRAC_BITS}), outside {WORD_MIN}..{WORD_MAX}"
-                           f" (fractions -1 to {word_fraction(WORD_MAX)!r}; #n gives a raw word)",
-                           v.line, v.col)
+        try:
+            w = fix_quantize(x, FRAC_BITS)
+        except OverflowError:               # x * 2^19 beyond a double: far outside the word
+            w = None
+        if w is None or not WORD_MIN <= w <= WORD_MAX:
+            where = (f"is {describe_number(w)} (x 2^{FRAC_BITS}), outside {WORD_MIN}..{WORD_MAX}"
+                     if w is not None else "is far outside the word")
+            raise self.err(f"{key}={shown} {where} (fractions -1 to "
+                           f"{word_fraction(WORD_MAX)!r}; #n gives a raw word)", v.line, v.col)
         return w
 
     # --- the whole patch ------------------------------------------------------------------------

@@ -9,7 +9,6 @@ it never needs a value), pass 2 evaluates and encodes. The language is described
 
 from __future__ import annotations
 
-import math
 import os
 
 from alpha69.asm.expr import MAX_DEPTH, Expr, Sym, Value, evaluate, fix_quantize
@@ -229,9 +228,6 @@ class _Assembler(SourceReader):
             frac = self.integer(fe, loc, 0, 2 * WORD_BITS, "fraction bits")
             v = self.value(ve, loc).value
             lo, hi = -(1 << (WORD_BITS - 1)), (1 << (WORD_BITS - 1)) - 1
-            if isinstance(v, float) and not math.isfinite(v):
-                raise self.err(st, ve, f".fix value {v!r} is not a finite number (too large "
-                                       "for a double?)")
             if abs(v) > 1 << 40 or abs(v) * (1 << frac) > 1 << 40:   # no point in the digits
                 raise self.err(st, ve, f"{describe_number(v)} at {frac} fraction bits is far "
                                        f"outside the 16-bit two's complement range {lo}..{hi} "

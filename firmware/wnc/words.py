@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from alpha69.errors import UserError
+from alpha69.errors import UserError, describe_number
 
 __all__ = ["Scales", "scales", "seg_mach", "s_fits", "q15", "SEG_DEGREE", "SEGMENTS",
            "SEG_WORDS", "X_TABLE", "X_SUB", "X_SUP", "MACH_FS", "ALPHA_FS", "S_UNIT", "ROWS"]
@@ -155,12 +155,15 @@ def scales(f) -> Scales:
         cz_fs *= 2
     zmax = (abs(f.zt[1]) + abs(f.zt[2])) / (8.0 * wt_fs)
     if zmax >= 0.24:
-        raise UserError(f"fit: Z thrust up to {zmax * 8 * wt_fs:.0f} lb is not below "
-                        f"{0.24 * 8 * wt_fs:.0f} lb (2 x the weight scale)", file=f.path)
+        raise UserError(f"fit: Z thrust up to {describe_number(zmax * 8 * wt_fs)} lb is not "
+                        f"below {0.24 * 8 * wt_fs:.0f} lb (2 x the weight scale)", file=f.path)
     return sc
 
 
 def q15(name: str, value: float, path=None) -> int:
+    if not math.isfinite(value):
+        raise UserError(f"fit: constant {name} is {value}: the aircraft's numbers overflow the "
+                        "fit", file=path)
     n = round(value * 32768)
     if not -32768 <= n <= 32767:
         raise UserError(f"fit: constant {name} = {value:.6g} is outside the 16-bit fraction's "

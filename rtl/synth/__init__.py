@@ -76,8 +76,15 @@ def synthesise(machine: Machine, *, progress=None) -> Synthesis:
     final = buildcache.entry("synth", machine.name, [
         machine.name, text, _yosys_version(), repr(mos)]
         + [(LIBRARY / f).read_text() for f in SYNTH_FILES])
-    if (final / "netlist.v").exists():
-        return Synthesis(machine, final)
+    if not (final / "netlist.v").exists():
+        with buildcache.exclusive(final):
+            if not (final / "netlist.v").exists():
+                _run_yosys(machine, final, text, progress)
+    return Synthesis(machine, final)
+
+
+def _run_yosys(machine: Machine, final, text: str, progress) -> None:
+    mos = machine.mos_shift_registers
     (progress or (lambda line: None))(f"synthesising the {machine.name.upper()} with Yosys "
                                       "(first time: a minute or two)")
     with buildcache.building(final) as work:
@@ -94,7 +101,6 @@ def synthesise(machine: Machine, *, progress=None) -> Synthesis:
             raise RuntimeError(f"Yosys failed on the {machine.name} RTL:\n{tail}")
         (work / "stat_top.txt").replace(work / "stat.txt")
         (work / "mos_modules.v").write_text("".join(rtl_module(text, m) for m in mos))
-    return Synthesis(machine, final)
 
 
 def rtl_module(text: str, name: str) -> str:

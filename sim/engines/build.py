@@ -16,11 +16,19 @@ interface, so every build first verilates, then looks for them in the generated 
 where they are missing (another Verilator release) the harness is compiled without
 ``-DHARNESS_ONE_EVAL`` and uses the public ``eval()``: slower, never broken.
 ``fast_path_available()`` is that check, tested in ``tests/test_engines.py``.
+
+Verilator's own runtime (``verilated.cpp`` and its companions) is most of a build's compile
+time and the same for every design built with the same flags, so its objects are cached once
+(``build/verilator/runtime-<hash>/``, the hash covering the Verilator version, the CPU, the
+compiler flags and whether waveforms are on) and copied into each later build's object folder,
+where make finds them up to date: the WNC, the DDA, their test variants and their gate netlists
+share one compiled runtime.
 """
 
 from __future__ import annotations
 
 import functools
+import os
 import platform
 import re
 import shutil
@@ -105,7 +113,6 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     name = machine.name
     cmd = verilator_command()
     text = verilog_text(machine, fault) if source is None else source
-    macro = name.upper()
     flags = FLAGS + (["--trace"] if trace else [])
     cflags = CFLAGS + (" -DHARNESS_TRACE" if trace else "") + "".join(
         f" -D{d}" for d in defines)
@@ -118,28 +125,70 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     lib = final / f"lib{name}.so"
     if lib.exists():
         return lib
+    with buildcache.exclusive(final):          # another worker building it: wait, then reuse
+        if not lib.exists():
+            _compile(final, cmd, text, name, flags, cflags, makeflags, trace,
+                     tuple(fast_symbols) if fast_path else None, verbose, progress)
+    return lib
+
+
+def _compile(final: Path, cmd: str, text: str, name: str, flags: list[str], cflags: str,
+             makeflags: str, trace: bool, fast_symbols, verbose: bool, progress) -> None:  # noqa
+    """Verilate and compile ``text`` into ``final`` (``fast_symbols``: the fast path's
+    internals, or None for the public API)."""
+    # the split netlists' precompiled-header flag (SPLIT_MAKEFLAGS) is not the runtime's
+    runtime = buildcache.entry("verilator", "runtime", [
+        _verilator_version(cmd), _cpu(), MAKEFLAGS, CFLAGS, LDFLAGS, str(trace)])
     say = progress or (lambda line: None)
     with buildcache.building(final) as work:
         (work / f"{name}.v").write_text(text)
-        say(f"verilating the {macro} RTL")
+        say(f"verilating the {name.upper()} RTL")
         _run([cmd, f"{name}.v", *flags, "--Mdir", "obj"], work, verbose)
         generated = "".join(p.read_text(errors="replace") for p in (work / "obj").glob(
             "Vtop___024root*.h")) + "".join(
             p.read_text(errors="replace") for p in (work / "obj").glob("Vtop___024root*.cpp"))
-        fast = fast_path and fast_path_available(generated, fast_symbols)
+        fast = fast_symbols is not None and fast_path_available(generated, fast_symbols)
         if fast:
             cflags += " -DHARNESS_ONE_EVAL"
-        say(f"compiling the {macro} model and harness"
+        say(f"compiling the {name.upper()} model and harness"
             + ("" if fast else " (public-API evaluation)"))
         harness_cpp = HARNESS / f"{name}.cpp"
-        _run([cmd, f"{name}.v", *flags, "--build", "-MAKEFLAGS", makeflags,
-              "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
+        _run([cmd, f"{name}.v", *flags, "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
               "-CFLAGS", f"{cflags} -I{HARNESS}", "-o", f"lib{name}.so", "--Mdir", "obj"],
              work, verbose)
+        # what ``verilator --build`` runs, with the cached runtime put in first
+        _reuse_runtime(runtime, work / "obj")
+        _run(["make", "-C", "obj", "-f", "Vtop.mk", "-j", "2", *makeflags.split()], work,
+             verbose)
         shutil.move(str(work / "obj" / f"lib{name}.so"), work / f"lib{name}.so")
         (work / "fast_path").write_text("1\n" if fast else "0\n")
+        _keep_runtime(runtime, work / "obj")
         shutil.rmtree(work / "obj", ignore_errors=True)
-    return lib
+
+
+def _runtime_files(obj: Path) -> list[Path]:
+    """Verilator's runtime objects in a build's object folder, with their dependency files."""
+    return [p for p in obj.glob("verilated*") if p.suffix in (".o", ".d")]
+
+
+def _reuse_runtime(runtime: Path, obj: Path) -> None:
+    """Copy the cached runtime objects in, dated now: newer than the makefile just generated,
+    which verilated.mk makes them depend on, so make leaves them be."""
+    if runtime.is_dir():
+        for p in runtime.iterdir():
+            shutil.copyfile(p, obj / p.name)
+            os.utime(obj / p.name)
+
+
+def _keep_runtime(runtime: Path, obj: Path) -> None:
+    if runtime.is_dir():
+        return
+    files = _runtime_files(obj)
+    if not any(p.suffix == ".o" for p in files):
+        return
+    with buildcache.building(runtime) as work:
+        for p in files:
+            shutil.copy2(p, work / p.name)
 
 
 def _run(args: list[str], cwd: Path, verbose: bool) -> None:

@@ -8,6 +8,7 @@ import functools
 
 import numpy as np
 
+from alpha69.errors import UserError
 from alpha69.firmware.fit import Fit, fit, parse_range
 from alpha69.sim.world.aero import AeroModel
 from alpha69.sim.world.aircraft import load_aircraft
@@ -26,7 +27,13 @@ def fit_aircraft(path: str | None, aircraft=None, **options) -> Fit:
     ``alpha_range`` (rad), ``mach_range``, ``weighting``."""
     if path is None and aircraft is None and not options:
         return appendix_fit()
-    return fit(AeroModel(aircraft if aircraft is not None else load_aircraft(path)), **options)
+    ac = aircraft if aircraft is not None else load_aircraft(path)
+    try:
+        return fit(AeroModel(ac), **options)
+    except (OverflowError, ZeroDivisionError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        # the reader's limits (sim/world/aircraft_limits.py) should leave nothing to get here
+        raise UserError(f"the fit fails on this aircraft's numbers ({exc}): some value is far "
+                        "outside any aircraft's", file=ac.path) from None
 
 
 def fit_options(alpha_range: str | None, mach_range: str | None, weighting: str) -> dict:

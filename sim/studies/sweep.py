@@ -25,8 +25,13 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
 from alpha69.errors import UserError
+from alpha69.files import check_folder
+from alpha69.readers import read_text
 
-__all__ = ["run_sweep", "load_results", "SweepError"]
+__all__ = ["run_sweep", "load_results", "check_results_file", "connect", "SweepError",
+           "CONNECT_S"]
+
+CONNECT_S = 5.0     # s: a reachable Dask scheduler answers well within this; then: refused
 
 
 class SweepError(RuntimeError):
@@ -37,21 +42,58 @@ class SweepError(RuntimeError):
         self.key = key
 
 
+def check_results_file(out_path) -> Path:
+    """Before any work: ``out_path`` is a results file that can be read and appended to, or
+    can be made (a folder, a device, a file that is not UTF-8 text, a folder that cannot be
+    made: one line naming it)."""
+    p = Path(out_path)
+    if p.is_dir():
+        raise UserError("is a folder, not a results file", file=str(p))
+    if p.exists() and not p.is_file():
+        raise UserError("not a regular file: a results file is read and appended to",
+                        file=str(p))
+    check_folder(p.parent)
+    if p.exists():
+        read_text(p, "results file")
+        if not os.access(p, os.W_OK):
+            raise UserError("cannot append to it: permission denied", file=str(p))
+    return p
+
+
 def load_results(out_path) -> dict[str, Any]:
     """The results already in ``out_path`` (missing file: none). A line that does not parse
     (the one being written when a sweep was killed) is skipped."""
     out: dict[str, Any] = {}
-    p = Path(out_path)
+    p = check_results_file(out_path)
     if not p.exists():
         return out
-    with open(p, encoding="utf-8") as f:
-        for line in f:
-            try:
-                row = json.loads(line)
-                out[str(row["key"])] = row["result"]
-            except (ValueError, KeyError, TypeError):
-                continue
+    for line in read_text(p, "results file").splitlines():
+        try:
+            row = json.loads(line)
+            out[str(row["key"])] = row["result"]
+        except (ValueError, KeyError, TypeError):
+            continue
     return out
+
+
+def connect(scheduler):
+    """(a ``distributed.Client`` of ``scheduler``, whether this call opened it): a bad address
+    or a scheduler that does not answer within ``CONNECT_S`` is one line naming it."""
+    try:
+        # deferred: Dask is the optional extra of --scheduler (pip install 'alpha69[sweep]')
+        from distributed import Client
+    except ImportError:
+        raise UserError("--scheduler needs Dask: pip install 'dask[distributed]' (or "
+                        "pip install -e '.[sweep]')") from None
+    if isinstance(scheduler, Client):
+        return scheduler, False
+    try:
+        return Client(scheduler, timeout=CONNECT_S), True
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise UserError(f"--scheduler {scheduler!r}: no Dask scheduler answered within "
+                        f"{CONNECT_S:g} s ({exc.__class__.__name__}: {exc})"
+                        if isinstance(exc, (OSError, TimeoutError)) else
+                        f"--scheduler {scheduler!r}: not a scheduler address ({exc})") from None
 
 
 def _normalise(tasks) -> list[tuple[str, Any]]:
@@ -99,12 +141,19 @@ def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable
     items = _normalise(tasks)
     done = load_results(out_path)
     todo = [(k, a) for k, a in items if k not in done]
-    log = _Log(out_path)
+    # the scheduler first: an address that does not answer leaves no results file behind
+    client, own = connect(scheduler) if scheduler is not None and todo else (None, False)
+    try:
+        log = _Log(out_path)
+    except BaseException:
+        if own:
+            client.close()
+        raise
     try:
         if not todo:
             pass
-        elif scheduler is not None:
-            _run_dask(todo, fn, scheduler, log, done, progress)
+        elif client is not None:
+            _run_dask(todo, fn, client, own, log, done, progress)
         elif workers <= 1:
             for k, a in todo:
                 _record(k, lambda: fn(a), log, done, progress)
@@ -141,18 +190,9 @@ def _record(k, result, log, done, progress) -> None:
         progress(k)
 
 
-def _run_dask(todo, fn, scheduler, log, done, progress) -> None:
-    try:
-        # deferred: Dask is the optional extra of --scheduler (pip install 'alpha69[sweep]')
-        from distributed import Client, as_completed as dask_completed
-    except ImportError:
-        raise UserError("--scheduler needs Dask: pip install 'dask[distributed]' (or "
-                        "pip install -e '.[sweep]')") from None
-    own = not isinstance(scheduler, Client)
-    try:
-        client = Client(scheduler, timeout=30) if own else scheduler
-    except (OSError, TimeoutError) as exc:
-        raise UserError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from None
+def _run_dask(todo, fn, client, own, log, done, progress) -> None:
+    # deferred: Dask is the optional extra of --scheduler (connect() has checked it is there)
+    from distributed import as_completed as dask_completed
     try:
         # pure=False: every task runs, even two with equal arguments
         futs = {client.submit(fn, a, key=f"alpha69-{k}", pure=False): k for k, a in todo}

@@ -22,6 +22,9 @@ from pathlib import Path
 
 from alpha69.errors import UserError, clip
 from alpha69.readers import read_toml
+from alpha69.sim.world.aircraft_limits import (check_constants, check_cz, check_drag,
+                                               check_elevator, check_flap, check_flight_condition,
+                                               check_limits, check_thrust)
 
 DEFAULT_PATH = Path(__file__).with_name("data") / "appendix_aircraft.toml"
 
@@ -164,12 +167,14 @@ class _Reader:
 
     def only(self, allowed) -> None:
         """Unknown keys are errors (a misspelt key must not silently fall back to a default)."""
-        for key in self.t:
+        for key, v in self.t.items():
             if key not in allowed:
                 near = difflib.get_close_matches(str(key), sorted(allowed), n=1)
                 hint = (f" (did you mean '{near[0]}'?)" if near
                         else f" (known: {', '.join(sorted(allowed))})")
-                raise self._err(str(key), "unknown key" + hint)
+                table = isinstance(v, dict) or (isinstance(v, list) and v
+                                                and all(isinstance(x, dict) for x in v))
+                raise self._err(str(key), ("unknown table" if table else "unknown key") + hint)
 
 
 def _increasing(r: _Reader, key: str, xs) -> None:
@@ -182,10 +187,12 @@ def _cz_spec(r: _Reader) -> CzSpec:
     mach = r.nums("mach")
     _increasing(r, "mach", mach)
     if model == "reconstructed":
-        return CzSpec(model, mach, cz0=r.nums("cz0", len(mach)),
+        spec = CzSpec(model, mach, cz0=r.nums("cz0", len(mach)),
                       cz_alpha=r.nums("cz_alpha", len(mach)),
                       alpha_stall=r.num("alpha_stall_deg") * _DEG,
                       alpha_stall_neg=r.num("alpha_stall_neg_deg") * _DEG)
+        check_cz(spec, r._err)
+        return spec
     if model == "table":
         alpha = r.nums("alpha_deg")
         _increasing(r, "alpha_deg", alpha)
@@ -198,7 +205,9 @@ def _cz_spec(r: _Reader) -> CzSpec:
                     _finite_number(x) for x in row):
                 raise r._err(f"cz[{i}]", f"expected {len(alpha)} numbers (one per alpha)")
             table.append(tuple(float(x) for x in row))
-        return CzSpec(model, mach, alpha=tuple(a * _DEG for a in alpha), cz=tuple(table))
+        spec = CzSpec(model, mach, alpha=tuple(a * _DEG for a in alpha), cz=tuple(table))
+        check_cz(spec, r._err)
+        return spec
     raise r._err("model", f"expected \"reconstructed\" or \"table\", got {model!r}")
 
 
@@ -243,11 +252,14 @@ def _flight_condition(r: _Reader) -> FlightCondition:
         raise r._err("id", "expected an integer")
     d = {k: r.num(k) for k in DERIVATIVES}
     _elevator_sign(r, "C_z_de", [d["C_z_de"]])
-    return FlightCondition(
+    check_elevator([d["C_z_de"]], r._err)
+    fc = FlightCondition(
         id=int(n), h=r.num("h_ft"), mach=r.num("mach"), rho=r.num("rho_slugft3"),
         va=r.num("va_fps"), q=r.num("q_psf"), alpha0=r.num("alpha0_deg") * _DEG,
         u0=r.num("u0_fps"), w0=r.num("w0_fps"), de0=r.num("de0_deg") * _DEG,
         df=r.num("df_deg", 0.0) * _DEG, cm0=r.num("C_m_0"), d=d)
+    check_flight_condition(fc, r._err)
+    return fc
 
 
 def load_aircraft(path: str | Path | None = None) -> Aircraft:
@@ -258,6 +270,7 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
     r = _Reader(ps, top)
     if top.get("format") != 1:
         raise r._err("format", "expected format = 1")
+    r.only(KEYS[""] | FIRMWARE_KEYS[""])    # a misspelt table named before the kind is chosen
     if "flight_condition" not in top:
         return _firmware_aircraft(r, p)
     r.only(KEYS[""])
@@ -271,6 +284,7 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
         lo, hi = lim.nums(key, 2)
         if lo >= hi:
             raise lim._err(key, "expected [low, high] with low < high")
+        check_limits({key: (lo, hi)}, lim._err)
         scale = 1.0 if key == "throttle" else _DEG
         limits[key.removesuffix("_deg")] = (lo * scale, hi * scale)
     fcs_raw = top.get("flight_condition")
@@ -298,6 +312,10 @@ def load_aircraft(path: str | Path | None = None) -> Aircraft:
         limits=limits, flight_conditions=fcs)
     if ac.mass <= 0 or min(ac.Ix, ac.Iy, ac.Iz) <= 0 or ac.S <= 0:
         raise r._err("constants", "mass, inertias and S must be positive")
+    check_constants(ac.mass, ac.W, k._err)
+    check_flap(ac.flap, limits["df"][1], ac.cz, fl._err)
+    check_drag(ac.drag, dr._err)
+    check_thrust(ac.thrust, [f.mach for f in fcs.values()], th._err)
     return ac
 
 
@@ -320,6 +338,7 @@ def _firmware_aircraft(r: _Reader, p: Path) -> Aircraft:
     else:
         mach, czde = (1.0,), (el.num("C_z_de"),)
     _elevator_sign(el, "C_z_de", czde)
+    check_elevator(czde, el._err)
     flap = {"df_ref": math.radians(30.0), "dcz0": 0.0, "dcz_alpha": 0.0, "dcd0": 0.0}
     if "flap" in r.t:
         fl = r.sub("flap", KEYS["flap"])
@@ -335,17 +354,22 @@ def _firmware_aircraft(r: _Reader, p: Path) -> Aircraft:
                       density_exponent=th.num("density_exponent", 0.0),
                       mach_gain=th.num("mach_gain", 0.0),
                       line_angle=th.num("line_angle_deg") * _DEG)
+        check_thrust(thrust, (), th._err)
     limits = {}
     if "limits" in r.t:
         lim = r.sub("limits", FIRMWARE_KEYS["limits"])
         lo, hi = lim.nums("df_deg", 2)
         if lo >= hi:
             raise lim._err("df_deg", "expected [low, high] with low < high")
+        check_limits({"df_deg": (lo, hi)}, lim._err)
         limits["df"] = (lo * _DEG, hi * _DEG)
+    cz = _cz_spec(r.sub("cz", KEYS["cz"]))
+    if "flap" in r.t:
+        check_flap(flap, limits.get("df", (0.0, flap["df_ref"]))[1], cz, fl._err)
     nan = float("nan")
     return Aircraft(
         name=str(r.t.get("name", p.stem)), path=ps, S=S, b=nan, c=nan, W=W, mass=W / 32.174,
-        Ix=nan, Iy=nan, Iz=nan, Ixz=nan, cz=_cz_spec(r.sub("cz", KEYS["cz"])), flap=flap,
+        Ix=nan, Iy=nan, Iz=nan, Ixz=nan, cz=cz, flap=flap,
         drag={"mach": (1.0,), "cd0": (0.0,), "k": (0.0,), "cd_beta2": 0.0}, thrust=thrust,
         limits=limits, flight_conditions={}, elevator=(tuple(mach), tuple(czde)))
 
