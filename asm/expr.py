@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+from alpha69.errors import describe_number
 from alpha69.asm.lexer import AsmError, Token
 
 __all__ = ["Num", "Sym", "Unary", "Binary", "Expr", "Value", "Parser", "evaluate", "fix_quantize",
@@ -176,7 +177,7 @@ def evaluate(expr: Expr, lookup: Callable[[Sym], Value], *, values: bool = True,
             if not math.isfinite(v):
                 raise err("real value overflows (beyond 1.8e308)", col)
         elif not -LIMIT <= v <= LIMIT:
-            raise err("integer too large (beyond 2^64)", col)
+            raise err(f"integer {describe_number(v)} is too large (beyond 2^64)", col)
         return v
 
     def ev(e: Expr) -> Value:

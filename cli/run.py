@@ -176,6 +176,10 @@ def cmd_run(args) -> int:
         aircraft.require_flight()            # the built-in flights fly it: 6-DOF data needed
     if args.sensor_errors:
         sensor_config(args.sensor_errors)    # a bad file fails now, not after a build
+    flights = None
+    if args.input:                           # a trace the loop cannot fly fails now, too
+        with progress(f"reading {args.input}") as bar:
+            flights = [trace_flight(args.input, progress=bar)]
     fit = None
     if aircraft is not None:
         fit = fit_aircraft(args.aircraft, aircraft,
@@ -194,18 +198,13 @@ def cmd_run(args) -> int:
             engine.prepare(progress=bar.line, trace=bool(args.vcd))   # the first build: seconds
         except RuntimeError as exc:                  # Verilator or Yosys missing or failing
             raise UserError(str(exc)) from None
-        if args.input:
-            bar.describe(f"reading {args.input}")
-            flights = [trace_flight(args.input, progress=bar)]
-        else:
+        if flights is None:
             specs = ([FlightSpec(args.fc, args.maneuver or "steady", args.seconds or 8.0)]
                      if args.fc is not None else
                      [FlightSpec(s.fc, s.maneuver, args.seconds or s.seconds)
                       for s in machine.default_flights])
             flights = builtin_flights(specs, args.turbulence, args.sensor_errors, args.seed,
                                       aircraft)
-        bar.set(0)
-        bar.total(len(flights) * 2)
         vcd = None
         if vcd_out is not None:
             vcd = {"path": str(vcd_out.stage()), "window": window,

@@ -205,3 +205,57 @@ def test_an_unreachable_scheduler_fails_fast_and_leaves_no_file(tmp_path, capsys
     assert "tcp://127.0.0.1:1" in err and "no Dask scheduler answered within 5 s" in err
     assert time.perf_counter() - t0 < 15
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def _long_trace(tmp_path):
+    """A 1 s trace of level flight at 50 Hz, as `alpha69 fly` writes it."""
+    p = tmp_path / "fc3.csv"
+    assert cli.main(["fly", "--fc", "3", "--seconds", "1.0", "-o", str(p)]) == 0
+    return p
+
+
+def _rows(p):
+    lines = p.read_text().splitlines()
+    head = next(i for i, line in enumerate(lines) if not line.startswith("#")) + 1
+    return lines[:head], lines[head:]
+
+
+@pytest.mark.parametrize("shape, words", [
+    ("one row", "spans 0 s (1 row): too short to fly"),
+    ("short", "spans 0.08 s (5 rows): too short to fly"),
+    ("milliseconds", "samples are 20000 ms apart, but the trace declares 50 Hz: is the time "
+                     "column in milliseconds?"),
+    ("gap", "a gap of 1e+15 s after t = 1 s (row 51"),
+])
+def test_a_trace_the_loop_cannot_fly_is_refused_before_the_work(tmp_path, capsys, shape,
+                                                               words):
+    """Once "nan / nan" for a one-row trace, a MemoryError for a 10^15 s gap, and a run of
+    more than 5 minutes after a warning for a trace in milliseconds."""
+    if shape == "short":
+        p = trace_with(tmp_path)
+    elif shape == "milliseconds":
+        p = trace_with(tmp_path, t_scale=1000)
+    else:
+        p = _long_trace(tmp_path)
+        head, rows = _rows(p)
+        if shape == "one row":
+            rows = rows[:1]
+        else:
+            last = rows[-1].split(",")
+            rows.append(",".join(["1e15"] + last[1:]))
+        p.write_text("\n".join(head + rows) + "\n")
+    out = tmp_path / "r"
+    t0 = time.perf_counter()
+    err = one_line_error(capsys, ["run", "--input", p, "--engine", "golden", "-o", out])
+    assert words in err and p.name in err, err
+    assert time.perf_counter() - t0 < 10 and not out.exists()
+    assert "warning" not in capsys.readouterr().err
+
+
+def test_a_trace_beyond_this_computers_memory_is_refused(tmp_path, capsys, monkeypatch):
+    from alpha69.sim.loop import traces
+    monkeypatch.setattr(traces, "_memory", lambda: 100_000)       # 100 kB
+    err = one_line_error(capsys, ["run", "--input", _long_trace(tmp_path), "--engine", "golden",
+                                  "-o", tmp_path / "r"])
+    assert "spans 1 s: 50 frames of 20 ms, about 0.205 MB to fly, more than half this " \
+           "computer's memory (0.1 MB)" in err

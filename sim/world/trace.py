@@ -31,7 +31,7 @@ from alpha69.files import write_text_atomic
 from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 
 __all__ = ["REQUIRED", "FORMAT", "LIMITS", "write_trace", "read_trace", "columns_of",
-           "plausibility"]
+           "declared_spacing", "plausibility", "print_warning"]
 
 FORMAT = "alpha69 sensor trace v1"
 REQUIRED = ("t", "ax", "ay", "az", "theta", "phi", "vt", "hdot", "mach", "rho", "qbar", "de",
@@ -139,10 +139,10 @@ def read_trace(path: str | Path, progress=None, warn=None) -> FlightRecord:
     with fh:
         if progress is not None:
             progress.total(size or None)
-        return _read(fh, file, progress, warn or _stderr_warning)
+        return _read(fh, file, progress, warn or print_warning)
 
 
-def _stderr_warning(message: str) -> None:
+def print_warning(message: str) -> None:
     print(f"alpha69: {message}", file=sys.stderr)
 
 
@@ -301,15 +301,24 @@ def plausibility(record: FlightRecord) -> list[str]:
     out = []
     span = float(t[-1] - t[0])
     if span > _MAX_PLAUSIBLE_S:
-        out.append(f"the trace spans {span:.0f} s ({span / 3600:.1f} h) of flight: are the "
+        out.append(f"the trace spans {describe_number(span)} s ({describe_number(span / 3600)} h) "
+                   "of flight: are the "
                    "times in seconds (column t_s), not milliseconds?")
-    if len(t) >= 2:
-        dt = float(np.median(np.diff(t)))
-        rate = record.meta.get("sensors.sample_rate_hz", record.meta.get("sample_rate_hz"))
-        if isinstance(rate, (int, float)) and rate > 0 and dt > 0:
-            ratio = dt * rate
-            if not 0.5 <= ratio <= 2.0:
-                out.append(f"samples are {dt * 1000:.4g} ms apart, but the trace declares "
-                           f"{describe_number(rate)} Hz ({1000 / rate:.4g} ms): {ratio:.3g} "
-                           "times the declared spacing")
+    spacing = declared_spacing(record)
+    if spacing is not None and not 0.5 <= spacing["ratio"] <= 2.0:
+        dt, rate = spacing["dt"], spacing["rate"]
+        out.append(f"samples are {dt * 1000:.4g} ms apart, but the trace declares "
+                   f"{describe_number(rate)} Hz ({1000 / rate:.4g} ms): "
+                   f"{spacing['ratio']:.3g} times the declared spacing")
     return out
+
+
+def declared_spacing(record: FlightRecord) -> dict | None:
+    """The median sample spacing ``dt`` (s), the A/D ``rate`` (Hz) the trace's header declares
+    and their product ``ratio`` (1: as declared); None without a declared rate."""
+    t = record["t"]
+    rate = record.meta.get("sensors.sample_rate_hz", record.meta.get("sample_rate_hz"))
+    if len(t) < 2 or not isinstance(rate, (int, float)) or isinstance(rate, bool) or rate <= 0:
+        return None
+    dt = float(np.median(np.diff(t)))
+    return {"dt": dt, "rate": float(rate), "ratio": dt * rate}

@@ -31,13 +31,14 @@ __all__ = ["DDAAmaranthEngine"]
 class DDAAmaranthEngine(Engine):
     name = "amaranth"
     machine = "dda"
-    rtl = vcd = upsets = True
+    rtl = vcd = upsets = frame_progress = True
 
     def __init__(self, fault: str | None = None):
         self.fault = fault
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
-            vcd=None, upsets=()) -> RunResult:
+            vcd=None, upsets=(), progress=None) -> RunResult:
+        """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
         upset_at: dict[int, set] = {}
         for c, kind in check_upsets(upsets):
@@ -93,6 +94,8 @@ class DDAAmaranthEngine(Engine):
                         await ctx.tick().repeat(BIT_TIMES)
                     clock += BIT_TIMES
                 out["da"].append(read_da(ctx))
+                if progress is not None:
+                    progress(k + 1)
             if records and ctx.get(dut.check.valid):
                 out["records"].append(record(ctx, n - 1))
             ctx.set(dut.run, 0)             # the shift registers' words show while held

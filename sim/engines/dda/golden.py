@@ -17,16 +17,22 @@ __all__ = ["DDAGoldenEngine"]
 class DDAGoldenEngine(Engine):
     name = "golden"
     machine = "dda"
-    upsets = True
+    upsets = frame_progress = True
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
-            upsets=()) -> RunResult:
+            upsets=(), progress=None) -> RunResult:
+        """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
         dda = DDA(program)
         da: list[list[int]] = []
+
+        def cycle(d):
+            da.append(list(d.da))
+            if progress is not None:
+                progress(len(da))
         t0 = time.perf_counter()
-        recs = dda.run(n, ad=schedule(ad), reload=set(reload), records=records,
-                       on_cycle=lambda d: da.append(list(d.da)), upsets=upsets)
+        recs = dda.run(n, ad=schedule(ad), reload=set(reload), records=records, on_cycle=cycle,
+                       upsets=upsets)
         dt = time.perf_counter() - t0
         return RunResult(recs, dda.state(), da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0,
                          self.name)

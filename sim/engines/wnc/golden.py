@@ -41,11 +41,12 @@ def check_upsets(upsets) -> list[tuple[int, object, int]]:
 class GoldenEngine(Engine):
     name = "golden"
     machine = "wnc"
-    upsets = True
+    upsets = frame_progress = True
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout: list[int] | None = None, trace=True,
-            watch_pc: int | None = None, upsets=()) -> RunResult:
+            watch_pc: int | None = None, upsets=(), progress=None) -> RunResult:
+        """``progress``: called with the number of frames done at every frame boundary."""
         stop_clock(clocks, frames, instructions)
         pending = check_upsets(upsets)
         machine = Machine(rom, scratch)
@@ -55,6 +56,8 @@ class GoldenEngine(Engine):
         def hook(k, mach):
             if k >= 1 and readout:
                 got.append([mach.read(a) for a in readout])
+            if progress is not None:
+                progress(k)
 
         def watch(r):
             if r.kind == "retire" and r.pc == watch_pc:

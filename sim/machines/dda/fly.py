@@ -149,6 +149,8 @@ def fly(program: AlphaProgram, record, engine, *, fc=None, maneuver="", upsets=(
         extra = {"vcd": vcd["path"], "vcd_window": vcd["window"]}
     if engine_upsets:
         extra["upsets"] = engine_upsets
+    if progress is not None and engine.frame_progress:    # cycles done -> samples done
+        extra["progress"] = lambda c: progress(min(n, int(c / FRAME_CYCLES)))
     res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False, **extra)
     da = np.asarray([d[0] for d in res.da], dtype=float) * (ALPHA_FS / (1 << 19))
     # sample k (time k x 20 ms) is cycle k x 20 ms / 192 us + 1 (cycle 0 is the load cycle):
