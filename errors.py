@@ -1,7 +1,10 @@
 """Errors a user can cause (bad source, bad file, bad option), reported as one line by the CLI,
-and the helpers that keep a message one short line (``clip``, ``describe_number``)."""
+and the helpers that keep a message one short line (``clip``, ``describe_number``) and say
+how much memory a refused run would have had (``memory_bytes``)."""
 
 from __future__ import annotations
+
+import os
 
 
 class UserError(Exception):
@@ -47,3 +50,11 @@ def describe_number(v) -> str:
         return f"{float(v):.6g}"
     except (TypeError, ValueError, OverflowError):
         return str(v)
+
+
+def memory_bytes() -> int:
+    """This computer's physical memory (a run refused as too large says how much there is)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 1 << 34

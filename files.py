@@ -1,29 +1,29 @@
-"""Writing the files a user names: one output helper for every file, that gets the edge cases
-right.
+"""Writing the files a user names: one output helper for every file, edge cases right.
 
-Output. :func:`check_writable` (or :class:`OutputSet` for several files) is called before a
-command does its work, so a path that cannot be written fails in a second, not after a minute.
-Writing then goes by the kind of thing the path names:
+:func:`check_writable` (or :class:`OutputSet` for several files) is called before a command
+does its work, so a path that cannot be written fails in a second; writing goes by its kind:
 
 * a regular file or a new name: a temporary file in the same folder, renamed over it at the end
   (a failure never leaves a partial file); an existing file keeps its mode, a new one gets
   ``0666 & ~umask`` like any other program's output;
 * a symlink: written through, to its target (the link stays a link);
-* a FIFO, a character device, a socket: opened and written directly (never replaced), a write
-  error (``/dev/full``) reported;
+* a FIFO, a character device, a socket: written directly (never replaced), a write error
+  (``/dev/full``) reported; a FIFO once something reads it (said on stderr after 2 s);
 * a folder: refused.
 
-:class:`OutputSet` commits all files of one command together at the end, or none of them.
-
-Input is ``alpha69.readers``'s.
+:class:`OutputSet` commits all files of one command together at the end, or none of them
+(input is ``alpha69.readers``'s).
 """
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 import stat
+import sys
 import tempfile
+import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -141,7 +141,8 @@ class Output:
 
     def _copy_into_special(self) -> None:
         # O_WRONLY without O_CREAT: if the FIFO or device has gone, fail rather than create a file
-        fd = os.open(self.target, os.O_WRONLY)
+        fd = _open_fifo(self.target, self.name) if stat.S_ISFIFO(os.stat(self.target).st_mode) \
+            else os.open(self.target, os.O_WRONLY)
         with open(fd, "wb", closefd=True) as dst, open(self._tmp, "rb") as src:
             shutil.copyfileobj(src, dst)
 
@@ -177,6 +178,26 @@ class Output:
 
     def __str__(self) -> str:
         return self.name
+
+
+def _open_fifo(path: Path, name: str, notice_s: float = 2.0) -> int:
+    """A FIFO opened once something reads it, as ``>`` would, but interruptibly, and saying on
+    stderr what the command waits for when no reader has come within ``notice_s``."""
+    t0, said = time.monotonic(), False
+    while True:
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+        except OSError as exc:
+            if exc.errno != errno.ENXIO:            # ENXIO: no reader yet
+                raise
+            if not said and time.monotonic() - t0 > notice_s:
+                print(f"alpha69: {name}: waiting for a reader of the FIFO (Ctrl-C to stop)",
+                      file=sys.stderr)
+                said = True
+            time.sleep(0.05)
+        else:
+            os.set_blocking(fd, True)
+            return fd
 
 
 def _identity(path) -> tuple | None:
@@ -256,6 +277,7 @@ class OutputSet:
         self._inputs = {k: str(p) for p in inputs if p is not None
                         for k in [_identity(p)] if k is not None}
         self._seen: dict[tuple, str] = {}
+        self._made: list[Path] = []
 
     def add(self, path: str | os.PathLike, suffix: str = "", *,
             folder: str | os.PathLike | None = None) -> Output:
@@ -284,7 +306,13 @@ class OutputSet:
 
     def __enter__(self) -> "OutputSet":
         for f in self._folders:
+            missing = []
+            probe = f
+            while not probe.exists() and probe.parent != probe:
+                missing.append(probe)
+                probe = probe.parent
             _make_folder(f)
+            self._made += reversed(missing)          # outermost first; removed innermost first
         for out in self.outputs:
             if isinstance(out, _Deferred):
                 out.resolve_now()
@@ -293,20 +321,47 @@ class OutputSet:
     def __exit__(self, kind, exc, tb) -> bool:
         if kind is not None:
             self.discard()
+            self._unmake_folders()
             if issubclass(kind, OSError):
                 raise UserError(f"cannot write: {_reason(exc)}") from None
             return False
-        staged = [o for o in self.outputs if o._tmp is not None]
+        # a device or a FIFO first: it is the one that can still fail (a full device, a reader
+        # gone); the regular files then arrive by renames, so they appear only if it took
+        staged = sorted((o for o in self.outputs if o._tmp is not None),
+                        key=lambda o: not o.special)
+        done = False
         try:
             for out in staged:
                 out.commit()
+            done = True
         finally:
             self.discard()
+            if not done:
+                self._unmake_folders()
         return False
+
+    def _unmake_folders(self) -> None:
+        """The folders this set made, removed again if nothing landed in them."""
+        for f in reversed(self._made):
+            try:
+                f.rmdir()
+            except OSError:
+                pass
 
     def discard(self) -> None:
         for out in self.outputs:
             out.discard()
+
+    @contextmanager
+    def pending(self):
+        """Around the work that stages files before the set commits (a waveform written while
+        the run runs): on an error or Ctrl-C, whatever was staged goes again."""
+        try:
+            yield self
+        except BaseException:
+            self.discard()
+            self._unmake_folders()
+            raise
 
 
 class _Deferred(Output):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from alpha69 import __version__
@@ -53,10 +54,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# options whose value is a range "LO:HI" that may start with a minus sign, which argparse
+# would take for an option: "--vcd-cycles -1:2" is read as "--vcd-cycles=-1:2"
+RANGE_OPTIONS = ("--vcd-frames", "--vcd-cycles", "--alpha-range", "--mach-range")
+_RANGE = re.compile(r"-[\d.]*[:,]")
+
+
+def _glue_ranges(argv: list[str]) -> list[str]:
+    out: list[str] = []
+    for a in argv:
+        if out and out[-1] in RANGE_OPTIONS and _RANGE.match(a):
+            out[-1] = f"{out[-1]}={a}"
+        else:
+            out.append(a)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_glue_ranges(list(sys.argv[1:] if argv is None else argv)))
         if not getattr(args, "func", None):
             parser.print_help(sys.stderr)
             return 1

@@ -73,6 +73,19 @@ def _check_options(args, machine) -> None:
                                 f"{machine.title} runs {', '.join(machine.exec_options.values())}")
 
 
+def _load(machine, path: str):
+    """The image, or, for another machine's image, the hint to say which machine."""
+    try:
+        return machine.load_image(path)
+    except UserError:
+        for other in (descriptor(n) for n in NAMES if n != machine.name):
+            if other.recognises(path):
+                raise UserError(f"this is a {other.image_kind}, for {other.title}; "
+                                f"{machine.title} runs a {machine.image_kind}: pass --machine "
+                                f"{other.name}", file=path) from None
+        raise
+
+
 def _prepare(engine, trace: bool) -> None:
     try:
         with progress(f"{engine.name} build") as bar:       # the first build takes a while
@@ -89,7 +102,7 @@ def cmd_exec(args) -> int:
     if args.vcd:
         machine.require(engine, "vcd", "--vcd")
         vcd_out = check_writable(args.vcd, ".vcd", inputs=[args.rom])   # before the run
-    image = machine.load_image(args.rom)
+    image = _load(machine, args.rom)
     run_args = machine.run_arguments(args, image)
     _prepare(engine, bool(args.vcd))
     if args.vcd:

@@ -8,6 +8,8 @@ on another.
 from __future__ import annotations
 
 import json
+import shutil
+import tempfile
 from pathlib import Path
 
 from alpha69.cli import options
@@ -145,6 +147,24 @@ def vcd_window(args, machine):
     return a * machine.step_clocks, b * machine.step_clocks
 
 
+def check_vcd_space(args, machine, engine, window) -> None:
+    """Before the work: room for the waveform's window where it is written (the harness writes
+    it raw into the temporary folder, then it is rewritten beside the output)."""
+    if not args.vcd or not engine.vcd_window:
+        return
+    steps = (window[1] - window[0]) // machine.step_clocks
+    need = steps * machine.vcd_bytes_per_step
+    text = getattr(args, machine.vcd_option[2:].replace("-", "_")) or machine.vcd_default
+    for where in {tempfile.gettempdir(), str(Path(args.vcd).resolve().parent)}:
+        try:
+            free = shutil.disk_usage(where).free
+        except OSError:
+            continue                    # the output's own check names a missing folder
+        if need > free:
+            raise UserError(f"{machine.vcd_option} {text}: {steps} {machine.step}s of VCD, about "
+                            f"{need / 1e9:.3g} GB, and {where} has {free / 1e9:.3g} GB free")
+
+
 def cmd_run(args) -> int:
     if args.jsbsim:
         from alpha69.cli.jsbsim import cmd_run_jsbsim   # deferred: the JSBSim extra, optional
@@ -164,9 +184,10 @@ def cmd_run(args) -> int:
     window = vcd_window(args, machine)
     if args.vcd:
         machine.require(engine, "vcd", "--vcd")
+    check_vcd_space(args, machine, engine, window)
     program_options, fly_options = machine.run_settings(args)
     folder = check_folder(args.output or default_output(args, machine))   # before the work
-    outputs = OutputSet()
+    outputs = OutputSet(inputs=[args.input, args.aircraft, args.sensor_errors])
     csv_out = outputs.add(folder / "frames.csv", folder=folder)
     png_out = outputs.add(folder / "alpha.png", ".png", folder=folder)
     vcd_out = outputs.add(args.vcd, ".vcd") if args.vcd else None
@@ -193,7 +214,8 @@ def cmd_run(args) -> int:
         r = fit.report
         con.print(f"C_z fit for {args.aircraft}: alpha error rms "
                   f"{r['alpha_error_deg_rms']:.3f} deg, max {r['alpha_error_deg_max']:.3f} deg")
-    with progress(f"alpha69 run --machine {machine.name}") as bar:
+    with outputs.pending(), \
+            progress(f"alpha69 run --machine {machine.name}") as bar:
         try:
             engine.prepare(progress=bar.line, trace=bool(args.vcd))   # the first build: seconds
         except RuntimeError as exc:                  # Verilator or Yosys missing or failing

@@ -12,7 +12,7 @@ import pytest
 from alpha69 import cli
 from alpha69.errors import UserError
 from alpha69.sim.machines import machine
-from cli_helpers import POLY, one_line_error, trace_with
+from cli_helpers import POLY, ROOT, one_line_error, trace_with
 
 
 # --- tracebacks instead of errors -----------------------------------------------------------------
@@ -259,3 +259,35 @@ def test_a_trace_beyond_this_computers_memory_is_refused(tmp_path, capsys, monke
                                   "-o", tmp_path / "r"])
     assert "spans 1 s: 50 frames of 20 ms, about 0.205 MB to fly, more than half this " \
            "computer's memory (0.1 MB)" in err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["exec", "{d}/c.img"], "this is a DDA image, for the DDA; the whole-number computer runs a "
+                            "ROM file: pass --machine dda"),
+    (["exec", "--machine", "dda", "{d}/p.hex"], "this is a ROM file, for the whole-number "
+                                                "computer; the DDA runs a DDA image: pass "
+                                                "--machine wnc"),
+    (["exec", "--machine", "dda", "{d}/c.img", "--cycles", "1e20"],
+     "--cycles: expected a whole number, got '1e20'"),
+    (["exec", "--machine", "dda", "{d}/c.img", "--cycles", "1000000000000"],
+     "--cycles 1000000000000: the run would keep its D/A words (about 512 B a cycle)"),
+    (["exec", "{d}/p.hex", "--frames", "100000000000"],
+     "the run would keep its trace (a record an instruction, about 256 B)"),
+    (["run", "--machine", "dda", "--vcd", "{d}/w.vcd", "--vcd-cycles", "-1:2"],
+     "--vcd-cycles '-1:2': need 0 <= FIRST < LAST"),
+    (["run", "--vcd", "{d}/w.vcd", "--vcd-frames", "0:100000000"], "frames of VCD, about"),
+    (["compare", "--seconds", "nan", "-o", "{d}/c.md"], "argument --seconds: must be more than 0"),
+    (["compare", "--seconds", "-1", "-o", "{d}/c.md"], "argument --seconds: must be more than 0"),
+])
+def test_runs_refused_before_the_work_with_the_reason(tmp_path, capsys, argv, words):
+    assert cli.main(["dda-asm", str(ROOT / "firmware" / "dda" / "circle.dda"), "-o",
+                     str(tmp_path / "c.img")]) == 0
+    assert cli.main(["asm", str(POLY), "-o", str(tmp_path / "p.hex")]) == 0
+    capsys.readouterr()
+    before = sorted(p.name for p in tmp_path.iterdir())
+    t0 = time.perf_counter()
+    err = one_line_error(capsys, [a.format(d=tmp_path) for a in argv])
+    assert words in err and time.perf_counter() - t0 < 10, err
+    if "the run would keep" in err:                       # the cap is in the message
+        assert "more than half this computer's memory" in err and ": at most --" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before

@@ -3,6 +3,8 @@ summary's rows and the progress bar; the README's promises."""
 
 from __future__ import annotations
 
+import json
+import os
 
 import pytest
 
@@ -162,3 +164,52 @@ def test_trace_is_streamed_not_read_whole(tmp_path):
         tracemalloc.stop()
     assert len(back) == n
     assert peak < 6e6, peak                  # the whole-file reader: 9.3 MB
+
+
+def test_every_option_of_every_command_has_help():
+    import argparse
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    missing = [f"{name} {'/'.join(a.option_strings) or a.dest}"
+               for name, p in sub.choices.items() for a in p._actions
+               if not isinstance(a, argparse._HelpAction) and not (a.help or "").strip()]
+    assert missing == []
+    assert all((sub_action.help or "").strip() for sub_action in sub._choices_actions)
+
+
+@pytest.mark.parametrize("name", ["wnc", "dda"])
+def test_the_summary_on_a_narrow_terminal_drops_columns_never_the_verdict(name, capsys):
+    """Once cut with ellipses on 80 columns ("+-0.2..." hid met/missed)."""
+    from rich.console import Console
+    from alpha69.cli.summary import summary_table
+    from alpha69.sim.loop.flights import FlightSpec, fly
+    from alpha69.sim.machines import machine
+    m = machine(name)
+    runs = [m.fly(m.program(), fly(FlightSpec(8, "doublet", 1.0)), m.engine("golden"),
+                  fc=8, maneuver="doublet")]
+    for width in (80, 100, 200):
+        con = Console(width=width, record=True, file=open(os.devnull, "w"))
+        con.print(summary_table(runs, m, "golden", width))
+        text = con.export_text()
+        assert "…" not in text and max(map(len, text.splitlines())) <= width, text
+        assert "met" in text or "missed" in text, text
+    wide = Console(width=200, record=True, file=open(os.devnull, "w"))
+    wide.print(summary_table(runs, m, "golden", None))
+    assert len(wide.export_text().splitlines()[2]) >= len(text.splitlines()[2])
+
+
+def test_a_damaged_comparison_cache_is_measured_again(tmp_path):
+    """A truncated cached section once made every later `compare` crash (JSONDecodeError)."""
+    from alpha69.sim.studies import compare
+    calls = []
+
+    def measure():
+        calls.append(1)
+        return {"x": 1.5}
+    path = tmp_path / "step-abc.json"
+    path.write_text('{"x": 1.')                       # cut short by an interrupted write
+    assert compare._cached(tmp_path, "step", "abc", measure) == {"x": 1.5}
+    assert calls == [1] and json.loads(path.read_text()) == {"x": 1.5}
+    assert compare._cached(tmp_path, "step", "abc", measure) == {"x": 1.5}
+    assert calls == [1]                               # read back, not measured again
+    assert [p.name for p in tmp_path.iterdir()] == ["step-abc.json"]   # no temporary left

@@ -5,9 +5,14 @@ output helper itself: tests/test_files.py)."""
 from __future__ import annotations
 
 import os
+import signal
 import stat
+import subprocess
+import sys
 import threading
+import time
 
+import pytest
 
 from alpha69 import cli
 from cli_helpers import POLY
@@ -69,3 +74,44 @@ def test_one_flight_run_has_its_own_folder():
     assert default_output(Namespace(input="x/t.csv", fc=None, maneuver=None), wnc) == \
         "build/run/t"
     assert default_output(Namespace(input=None, fc=None, maneuver=None), dda) == "build/run-dda"
+
+
+def test_outputs_of_a_run_appear_together_or_not_at_all(tmp_path, capsys):
+    """``run --json /dev/full``: once the error was clear but frames.csv and alpha.png were
+    already there; now the device is written first and nothing else lands (not even the
+    folder the run would have made)."""
+    out = tmp_path / "new" / "run"
+    assert cli.main(["run", "--engine", "golden", "--fc", "3", "--seconds", "0.6", "-o",
+                     str(out), "--json", "/dev/full"]) == 1
+    assert "/dev/full: error: cannot write: No space left on device" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("machine, window", [("wnc", ["--vcd-frames", "0:40"]),
+                                             ("dda", ["--vcd-cycles", "0:600"])])
+def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, machine, window):
+    """Once 23-56 s to act and a .vcd.tmp (up to 7 MB, 3.6 GB for the DDA) left behind; now
+    the harness comes back to Python every fraction of a second and the set discards what it
+    staged."""
+    env = {**os.environ, "TMPDIR": str(tmp_path)}         # the raw waveform's folder, too
+    out = tmp_path / "out"
+    out.mkdir()
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "import signal, sys; signal.signal(signal.SIGINT, "
+         "signal.default_int_handler); from alpha69.cli import main; sys.exit(main())",
+         "run", "--machine", machine, "--engine", "verilator", "--fc", "3", "--seconds", "2",
+         "--vcd", str(out / "w.vcd"), *window, "-o", str(out / "r")],
+        env=env, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:      # the waveform is growing
+        if any(p.is_file() and p.stat().st_size > 1_000_000 for p in tmp_path.rglob("*.vcd*")):
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, proc.stderr.read()
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    rc = proc.wait(30)
+    stopped = time.monotonic() - t0
+    assert rc == 130 and "interrupted" in proc.stderr.read()
+    assert stopped < 5, stopped
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["out"]

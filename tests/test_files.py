@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import stat
 import threading
+import time
 
 import pytest
 
@@ -62,6 +63,24 @@ def test_fifo_is_written_directly(tmp_path):
     reader.join(10)
     assert got == [b"through the pipe"]
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)          # still a FIFO, not a regular file
+
+
+def test_fifo_without_a_reader_waits_and_says_so(tmp_path, capsys):
+    """Once it blocked for ever in silence: now the wait is said on stderr, and the write goes
+    through when a reader comes."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got = []
+
+    def late_reader():
+        time.sleep(2.5)
+        got.append(open(fifo, "rb").read())
+    reader = threading.Thread(target=late_reader, daemon=True)
+    reader.start()
+    write_text_atomic(fifo, "after a while")
+    reader.join(10)
+    assert got == [b"after a while"]
+    assert "pipe: waiting for a reader of the FIFO (Ctrl-C to stop)" in capsys.readouterr().err
 
 
 def test_symlink_to_fifo(tmp_path):

@@ -27,7 +27,7 @@ from alpha69.asm.wnc.assembler import join_constant
 from alpha69.asm.wnc.image import Image, Symbol, WordInfo
 from alpha69.asm.lexer import AsmError
 
-__all__ = ["format_hex", "write_hex", "read_hex", "parse_hex", "write_text_atomic"]
+__all__ = ["format_hex", "write_hex", "read_hex", "parse_hex", "write_text_atomic", "MAGIC"]
 
 _ROLE_LETTER = {"instruction": "i", "address-word": "a", "constant-hi": "h", "constant-lo": "l",
                 "word": "w"}
@@ -37,12 +37,13 @@ _HEX = re.compile(r"[0-9A-Fa-f]{1,3}\Z", re.ASCII)
 _ADDR = re.compile(r"[0-9A-Fa-f]{1,8}\Z", re.ASCII)
 _DEC = re.compile(r"[0-9]{1,9}\Z", re.ASCII)
 _KINDS = ("rom", "scratch", "equ")
+MAGIC = "// alpha69 whole-number computer ROM"     # how a ROM file begins
 _USES = ("var", "reg", "input", "output", "-")
 
 
 def format_hex(image: Image, comments: dict[int, str] | None = None) -> str:
     """The ROM file text. ``comments`` (address -> text) annotate word lines."""
-    out = [f"// alpha69 whole-number computer ROM: {ROM_WORDS} words x 10 bits, $readmemh format",
+    out = [f"{MAGIC}: {ROM_WORDS} words x 10 bits, $readmemh format",
            f"// {image.usage()}", f"// @words {len(image.rom)}"]
     for s in image.symbols.values():
         value = repr(s.value) if isinstance(s.value, float) else str(s.value)

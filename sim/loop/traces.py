@@ -7,11 +7,9 @@ invented data, and small enough for this computer's memory.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
-from alpha69.errors import UserError, describe_number
+from alpha69.errors import UserError, describe_number, memory_bytes
 from alpha69.sim.loop.flights import SAMPLE_S
 from alpha69.sim.loop.metrics import SETTLE_S
 from alpha69.sim.world.channels import FlightRecord
@@ -30,10 +28,7 @@ BYTES_PER_FRAME = 4096
 
 
 def _memory() -> int:
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):
-        return 1 << 34
+    return memory_bytes()
 
 
 def _size(n: float) -> str:

@@ -19,7 +19,7 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Callable
 
-from alpha69.errors import UserError
+from alpha69.errors import UserError, describe_number, memory_bytes
 from alpha69.sim.engines.base import CAPABILITIES, Engine
 from alpha69.sim.loop.flights import DEFAULT_FLIGHTS, SAMPLE_S, FlightSpec
 
@@ -206,8 +206,31 @@ class Machine:
     def load_image(self, path):
         return self.exec_image.load_image(path)
 
+    def recognises(self, path) -> bool:
+        """Whether ``path`` begins as this machine's image files do (the hint for an image
+        given to the wrong machine); never an error."""
+        try:
+            with open(path, "rb") as f:
+                head = f.read(200).decode("utf-8", errors="replace")
+        except OSError:
+            return False
+        return head.startswith(self.exec_image.MAGIC)
+
     def run_arguments(self, args, image) -> dict:
-        return self.exec_image.run_arguments(args, image)
+        """``engine.run``'s arguments for ``alpha69 exec``'s options; a run that would not fit
+        in half this computer's memory is refused with the longest that would."""
+        run_args = self.exec_image.run_arguments(args, image)
+        need, what = self.exec_image.footprint(run_args)
+        have = memory_bytes()
+        if need > have / 2:
+            limit = {k: v for k, v in run_args.items()
+                     if k in ("clocks", "frames", "instructions", "cycles")}
+            (key, n), = limit.items()
+            most = max(1, int(n * have / 2 / need))
+            raise UserError(f"--{key} {describe_number(n)}: the run would keep {what}, about "
+                            f"{describe_number(need / 1e9)} GB, more than half this computer's "
+                            f"memory ({have / 1e9:.3g} GB): at most --{key} {most}")
+        return run_args
 
     def format_records(self, records, image) -> str:
         return self.exec_image.format_records(records, image)

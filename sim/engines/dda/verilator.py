@@ -97,7 +97,10 @@ class DDAVerilatorEngine(Engine):
     rtl = vcd = vcd_window = upsets = True
     RTL = RTL
     fast_symbols = FAST_SYMBOLS
-    CHUNK = 4096             # cycles per call into the harness
+    # cycles per call into the harness: Python gets control back (Ctrl-C) about every 0.3 s,
+    # or every few cycles while a waveform is written (about 4 MB of VCD a cycle)
+    CHUNK = 2048
+    VCD_CHUNK = 8
 
     def __init__(self, fault: str | None = None, trace_build: bool = False):
         self.fault = fault
@@ -140,7 +143,7 @@ class DDAVerilatorEngine(Engine):
             lib.dda_set_upsets(h, _array(ctypes.c_uint64, (c for c, _ in upsets)),
                                _array(ctypes.c_uint8, (_UPSET_CODE[k] for _, k in upsets)),
                                len(upsets))
-            chunk = min(self.CHUNK, n) or 1
+            chunk = min(self.VCD_CHUNK if vcd else self.CHUNK, n) or 1
             recs = (Record * (chunk * UNITS))()
             da_buf = (ctypes.c_int32 * (chunk * DA_CHANNELS))()
             out, da = [], []

@@ -73,7 +73,12 @@ void wnc_set_readout(void *p, const uint8_t *addr, int n) {
     ((Harness *)p)->readout.assign(addr, addr + n);
 }
 
-int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
+uint64_t wnc_clock(void *p) { return ((Harness *)p)->clock; }
+
+// Runs to clock ``stop`` (or ``max_instr`` retirements): 0. Comes back early with 1 when the
+// buffers are full, with 2 at the first word boundary at or after ``slice_end`` (so that the
+// caller gets control back often: Ctrl-C acts within a slice); called again, it carries on.
+int wnc_run(void *p, uint64_t stop, uint64_t slice_end, int64_t max_instr, int keep_trace,
             wnc_record *rec, int rec_cap, int *n_rec, uint16_t *frames, int frames_cap,
             int *n_frames) {
     Harness *h = (Harness *)p;
@@ -119,6 +124,10 @@ int wnc_run(void *p, uint64_t stop, int64_t max_instr, int keep_trace,
         h->io.last = now;
         for (uint64_t i = 0; i < BIT_TIMES; i++) h->tick();
         h->clock += BIT_TIMES;
+        if (h->clock >= slice_end) {
+            status = 2;
+            break;
+        }
     }
     *n_rec = nr;
     *n_frames = nf;

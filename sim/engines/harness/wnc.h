@@ -26,10 +26,13 @@ void wnc_set_io(void *h, const uint64_t *clock, const uint8_t *addr, const uint1
 // D/A words read at every frame end (clock 40,000 k, k >= 1)
 void wnc_set_readout(void *h, const uint8_t *addr, int n);
 // Run until clock >= stop or max_instr retirements (max_instr < 0: no limit). Returns 0 when done,
-// 1 when a buffer filled first (consume the buffers and call again to continue).
-int wnc_run(void *h, uint64_t stop, int64_t max_instr, int keep_trace,
+// 1 when a buffer filled first, 2 at the first word boundary at or after slice_end (consume the
+// buffers and call again to continue).
+int wnc_run(void *h, uint64_t stop, uint64_t slice_end, int64_t max_instr, int keep_trace,
             wnc_record *rec, int rec_cap, int *n_rec,
             uint16_t *frames, int frames_cap, int *n_frames);
+// the clocks run since reset
+uint64_t wnc_clock(void *h);
 // the frame-relative clock at which an instruction at ``pc`` first retired in each frame (its fetch
 // began then): how long the frame's work took when ``pc`` is the idle loop. UINT32_MAX: never.
 void wnc_set_watch(void *h, int pc);

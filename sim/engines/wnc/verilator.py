@@ -63,7 +63,9 @@ def _load(path: str):
     lib.wnc_set_io.argtypes = [P, ctypes.POINTER(U64), u8p, u16p, I]
     lib.wnc_set_readout.argtypes = [P, u8p, I]
     lib.wnc_run.restype = I
-    lib.wnc_run.argtypes = [P, U64, I64, I, ctypes.POINTER(Record), I, ctypes.POINTER(I),
+    lib.wnc_clock.restype = U64
+    lib.wnc_clock.argtypes = [P]
+    lib.wnc_run.argtypes = [P, U64, U64, I64, I, ctypes.POINTER(Record), I, ctypes.POINTER(I),
                             u16p, I, ctypes.POINTER(I)]
     lib.wnc_state.argtypes = [P, ctypes.POINTER(U64), u16p, u16p, u16p, u16p]
     lib.wnc_set_watch.argtypes = [P, I]
@@ -84,6 +86,10 @@ class VerilatorEngine(Engine):
     RTL = RTL
     fast_symbols: tuple[str, ...] = ()        # none beyond build.FAST_SYMBOLS
     CHUNK = 1 << 16          # records per call into the harness
+    # clocks per call at most: Python gets control back (Ctrl-C) about every 0.05 s, every
+    # 0.1 s while a waveform is written (about 75 bytes of VCD a clock)
+    SLICE = 1 << 20
+    VCD_SLICE = 1 << 17
 
     def __init__(self, fault: str | None = None, trace_build: bool = False):
         self.fault = fault
@@ -136,8 +142,10 @@ class VerilatorEngine(Engine):
             gc.disable()              # many small records: the collector would rescan the heap
             try:
                 while True:
-                    status = lib.wnc_run(h, stop_c, limit, int(bool(trace)), recs, self.CHUNK,
-                                         ctypes.byref(nr), fbuf, fbuf_len, ctypes.byref(nf))
+                    slice_end = lib.wnc_clock(h) + (self.VCD_SLICE if raw else self.SLICE)
+                    status = lib.wnc_run(h, stop_c, slice_end, limit, int(bool(trace)), recs,
+                                         self.CHUNK, ctypes.byref(nr), fbuf, fbuf_len,
+                                         ctypes.byref(nf))
                     if trace:
                         out.extend(_records(recs, nr.value))
                     n = len(readout)

@@ -15,17 +15,21 @@ Without an ``ad`` event a channel's A/D register holds 0 (D20).
 
 from __future__ import annotations
 
-from alpha69.asm.dda.image import read_image
+from alpha69.asm.dda.image import MAGIC, read_image
 from alpha69.errors import UserError, clip
 from alpha69.readers import read_text
 from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, DA_NONE,
                                     UNITS, WORD_MAX, WORD_MIN, DDAProgram, decode_program_word,
                                     is_servo)
 
-__all__ = ["OPTIONS", "DEFAULT_CYCLES", "load_image", "read_events", "run_arguments",
+__all__ = ["OPTIONS", "MAGIC", "DEFAULT_CYCLES", "footprint", "load_image", "read_events", "run_arguments",
            "format_records", "format_state"]
 
 DEFAULT_CYCLES = 100          # 19.2 ms of machine time
+# what a run keeps in memory a cycle (measured on alpha.dda: 270 B of D/A words; 9.8 kB more
+# with --trace, a record a unit)
+CYCLE_BYTES = 512
+TRACE_CYCLE_BYTES = 12_288
 OPTIONS = {"cycles": "--cycles", "events": "--events"}
 
 
@@ -74,6 +78,13 @@ def run_arguments(args, program) -> dict:
     ad, reload = read_events(args.events, cycles) if args.events else ([], set())
     return {"program": program, "cycles": cycles, "ad": ad, "reload": reload,
             "records": bool(args.trace)}
+
+
+def footprint(run_args: dict) -> tuple[int, str]:
+    """About how many bytes the run keeps, and what it keeps them for."""
+    per = TRACE_CYCLE_BYTES if run_args["records"] else CYCLE_BYTES
+    what = "its D/A words and trace" if run_args["records"] else "its D/A words"
+    return (run_args["cycles"] + 1) * per, f"{what} (about {per} B a cycle)"
 
 
 def format_records(records, program) -> str:

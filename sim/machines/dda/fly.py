@@ -135,10 +135,7 @@ def fly(program: AlphaProgram, record, engine, *, fc=None, maneuver="", upsets=(
     slots = {u.name: u.slot for u in cp.units}
     engine_upsets = []
     for u in upsets:
-        d = u.detail
-        if d["unit"] not in slots:
-            raise UserError(f"--inject: no unit {d['unit']!r} in alpha.dda (units: "
-                            f"{', '.join(slots)})")
+        d = u.detail                     # its unit checked by parse_upset
         if d["cycle"] >= cycles + 1:
             raise UserError(f"--inject: cycle {d['cycle']} is after the flight's end ({cycles} "
                             f"cycles after the power-up cycle)")

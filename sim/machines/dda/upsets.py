@@ -11,7 +11,9 @@ UNIT is a unit name of the alpha patch (``alpha.dda``); cycle 0 is the power-up 
 
 from __future__ import annotations
 
-from alpha69.errors import UserError
+import difflib
+
+from alpha69.errors import UserError, clip
 from alpha69.isa.dda.tables import CYCLE_CLOCKS, CYCLE_SECONDS, WORD_BITS
 from alpha69.sim.machines.base import Upset
 
@@ -38,8 +40,11 @@ def parse_upset(text: str, program) -> Upset:
                         "CYCLE >= 1")
     names = program.unit_names()
     if parts[1] not in names:
-        raise UserError(f"--inject: no unit {parts[1]!r} in alpha.dda (units: "
-                        f"{', '.join(names)})")
+        near = difflib.get_close_matches(parts[1], names, n=1)
+        hint = (f"did you mean {near[0]!r}?" if near else
+                f"its {len(names)} units are {', '.join(names[:6])}, ...: the listing of "
+                "`alpha69 dda-asm` names them all")
+        raise UserError(f"--inject: no unit {clip(parts[1])!r} in alpha.dda ({hint})")
     return Upset(text, cycle * CYCLE_CLOCKS, (), {"kind": parts[0], "unit": parts[1],
                                                   "cycle": cycle, "bit": bit})
 

@@ -5,14 +5,19 @@ the initial scratchpad words of ``--set``, the run's limit (clocks, frames or in
 
 from __future__ import annotations
 
-from alpha69.asm.wnc.hexfile import read_hex
+from alpha69.asm.wnc.hexfile import MAGIC, read_hex
 from alpha69.errors import UserError, clip, describe_number
 from alpha69.isa.wnc import fixed
 from alpha69.isa.wnc.tables import (FRAME_CLOCKS, INDEX_ADDR, SCRATCH_WORDS, Order, decode,
                                     is_extended)
 
-__all__ = ["OPTIONS", "load_image", "run_arguments", "format_records", "format_state",
+__all__ = ["OPTIONS", "MAGIC", "footprint", "load_image", "run_arguments", "format_records", "format_state",
            "initial_scratch", "is_idle"]
+
+# what a run keeps in memory: its trace, one record an instruction (measured: about 210 B a
+# record, one record per 40 clocks of alpha.s; the shortest order, 32 clocks, bounds it)
+RECORD_BYTES = 256
+CLOCKS_PER_RECORD = 32
 
 # the exec options that are this machine's (the command refuses them on another machine)
 OPTIONS = {"clocks": "--clocks", "frames": "--frames", "instructions": "--instructions",
@@ -59,6 +64,16 @@ def run_arguments(args, image) -> dict:
     limits = {"clocks": args.clocks, "frames": args.frames, "instructions": args.instructions}
     limits = {k: v for k, v in limits.items() if v is not None} or {"clocks": FRAME_CLOCKS}
     return {"rom": image.rom, "scratch": initial_scratch(image, args.set or []), **limits}
+
+
+def footprint(run_args: dict) -> tuple[int, str]:
+    """About how many bytes the run keeps, and what it keeps them for."""
+    if "instructions" in run_args:
+        n = run_args["instructions"]
+    else:
+        clocks = run_args.get("clocks") or run_args["frames"] * FRAME_CLOCKS
+        n = clocks // CLOCKS_PER_RECORD + 1
+    return n * RECORD_BYTES, f"its trace (a record an instruction, about {RECORD_BYTES} B)"
 
 
 def format_records(records, image) -> str:
