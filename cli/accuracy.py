@@ -38,10 +38,10 @@ def register(sub) -> None:
 def cmd_accuracy(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.sim.studies.accuracy import run
+    from alpha69.sim.studies.sweep import check_results_file, connect
     if args.seconds is not None and args.seconds < MIN_SECONDS:
         raise UserError(f"--seconds {args.seconds:g}: a flight must last at least "
                         f"{MIN_SECONDS:g} s (its first 0.5 s are not counted)")
-    from alpha69.sim.studies.sweep import check_results_file, connect
     out = check_writable(args.output)             # before the minute of work
     check_results_file(args.sweep_file)
     client, own = connect(args.scheduler) if args.scheduler else (None, False)

@@ -10,7 +10,6 @@ from pathlib import Path
 import pytest
 
 from alpha69 import cli
-from alpha69.errors import UserError
 from alpha69.sim.machines import machine
 from cli_helpers import POLY, ROOT, one_line_error, trace_with
 
