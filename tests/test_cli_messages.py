@@ -213,3 +213,34 @@ def test_a_damaged_comparison_cache_is_measured_again(tmp_path):
     assert compare._cached(tmp_path, "step", "abc", measure) == {"x": 1.5}
     assert calls == [1]                               # read back, not measured again
     assert [p.name for p in tmp_path.iterdir()] == ["step-abc.json"]   # no temporary left
+
+
+@pytest.mark.parametrize("name", ["wnc", "dda"])
+def test_the_progress_bar_moves_by_frame(name):
+    """Once a step per flight: a one-flight run sat at 50 % while the machine computed."""
+    from alpha69.sim.loop.flights import FlightSpec
+    from alpha69.sim.loop.run import builtin_flights, fly_all
+    from alpha69.sim.machines import machine
+
+    class Bar:
+        def __init__(self):
+            self.done, self.whole, self.steps = 0, None, []
+
+        def set(self, n):
+            self.done = n
+
+        def total(self, n):
+            self.whole = n
+
+        def advance(self, n=1):
+            self.done += n
+            self.steps.append(self.done)
+
+        def describe(self, text):
+            pass
+    m, bar = machine(name), Bar()
+    flights = builtin_flights([FlightSpec(3, "steady", 0.6)])
+    fly_all(m, m.program(), m.engine("golden"), flights, bar=bar)
+    assert bar.whole == 2 * 31 and bar.done == bar.whole          # 31 samples of 20 ms, twice
+    during = [s for s in bar.steps if 31 < s < 62]
+    assert len(during) >= 10, bar.steps                           # frame by frame in between

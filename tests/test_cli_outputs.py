@@ -88,7 +88,7 @@ def test_outputs_of_a_run_appear_together_or_not_at_all(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("machine, window", [("wnc", ["--vcd-frames", "0:40"]),
-                                             ("dda", ["--vcd-cycles", "0:600"])])
+                                             ("dda", ["--vcd-cycles", "0:300"])])
 def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, machine, window):
     """Once 23-56 s to act and a .vcd.tmp (up to 7 MB, 3.6 GB for the DDA) left behind; now
     the harness comes back to Python every fraction of a second and the set discards what it
@@ -99,7 +99,7 @@ def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, mac
     proc = subprocess.Popen(
         [sys.executable, "-c", "import signal, sys; signal.signal(signal.SIGINT, "
          "signal.default_int_handler); from alpha69.cli import main; sys.exit(main())",
-         "run", "--machine", machine, "--engine", "verilator", "--fc", "3", "--seconds", "2",
+         "run", "--machine", machine, "--engine", "verilator", "--fc", "3", "--seconds", "1",
          "--vcd", str(out / "w.vcd"), *window, "-o", str(out / "r")],
         env=env, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120

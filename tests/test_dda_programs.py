@@ -11,11 +11,17 @@ import pytest
 
 from alpha69.firmware.dda.classic import at_cycles, circle, compiled, powered, reversal, slots
 
+# the circle's measurements (classic.circle, classic.reversal: cached) are shared with
+# test_docs_dda_is_current: the same worker runs them all
+CIRCLE = pytest.mark.xdist_group("dda-circle")
+
+
 @pytest.fixture(scope="module")
 def circles():
     return {rule: circle(rule, 3) for rule in ("rectangular", "trapezoidal")}
 
 
+@CIRCLE
 def test_circle_keeps_amplitude_and_phase(circles):
     for rule, revs in circles.items():
         for radius, phase in revs:
@@ -23,6 +29,7 @@ def test_circle_keeps_amplitude_and_phase(circles):
             assert abs(phase) < 1.0, rule                # degrees after up to three turns
 
 
+@CIRCLE
 def test_circle_trapezoidal_drifts_less_than_rectangular(circles):
     """Section 3.2: trapezoidal integration reduces the irreversibility error; with a loop (one
     delayed connection) it cannot remove it."""
@@ -31,13 +38,14 @@ def test_circle_trapezoidal_drifts_less_than_rectangular(circles):
     assert drift["trapezoidal"] < 0.7 * drift["rectangular"]
 
 
+@CIRCLE
 @pytest.mark.parametrize("rule", ["rectangular", "trapezoidal"])
 def test_reversing_the_independent_variable(rule):
     """Section 3.2: 'a DDA computing system will exhibit systematic error when the polarity of
     the independent variable is reversed'. Drive the circle by an A/D channel ramping up 1500
     counts and back down: the trapezoidal rule comes back exactly to the start (measured: with
     the loop's one delayed connection too), the rectangular one does not."""
-    err = reversal(rule, 1500)
+    err = reversal(rule)                        # 1500 counts, as docs/dda.md measures it
     assert err == 0 if rule == "trapezoidal" else err >= 1
 
 
@@ -101,6 +109,7 @@ def test_increment_generator_tracks_a_ramp_up_to_one_count_per_cycle(counts_per_
         assert lag == int(counts_per_cycle * n) - n     # slews at exactly one count per cycle
 
 
+@CIRCLE
 def test_docs_dda_is_current():
     """docs/dda.md's generated tables and measured figures are what the code gives now."""
     from pathlib import Path

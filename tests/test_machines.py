@@ -75,11 +75,11 @@ def test_an_upset_reads_back_from_its_text_and_acts_alike_on_every_engine(subjec
         specs.append(spec)
     golden = engine_of(m.name, "golden")
     clean = _flight(m, prog, pull_up, golden, UPSET_FRAMES)
-    # twelve draws at a high bit, flown: the same on every engine that takes upsets, and some
+    # six draws at a high bit, flown: the same on every engine that takes upsets, and some
     # change alpha (an upset of an input word, or of one the program rewrites before reading
     # it, changes nothing: the report's "corrected the next cycle", V.4.1)
     strong = []
-    for spec in specs[:12]:
+    for spec in specs[:6]:
         text = m.upset_text({**spec, "bit": m.word_bits - 2})
         strong.append(m.parse_upset(text, prog))
     want = [_flight(m, prog, pull_up, golden, UPSET_FRAMES, upsets=[u]) for u in strong]

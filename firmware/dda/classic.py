@@ -7,6 +7,7 @@ docs/dda.md, so the figures in the doc are the ones the code gives.
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -50,7 +51,8 @@ def _rule(rule: str) -> dict:
     return {".rule trapezoidal": f".rule {rule}"}
 
 
-def circle(rule: str, revolutions: int) -> list[tuple[float, float]]:
+@functools.lru_cache(maxsize=None)          # 20,000 golden cycles a rule: measured once
+def circle(rule: str, revolutions: int) -> tuple[tuple[float, float], ...]:
     """circle.dda under ``rule``: per revolution, the radius (a fraction of the initial one) and
     the phase error in degrees, found from sin's upward zero crossing (interpolated)."""
     cp = compiled("circle.dda", **_rule(rule))
@@ -75,9 +77,10 @@ def circle(rule: str, revolutions: int) -> list[tuple[float, float]]:
         crossing = n - 1 + (0 - prev) / (cur - prev) if cur != prev else n - 1
         radius = math.hypot(d.y[s["sin"]], d.y[s["cos"]]) / a0
         out.append((radius, 360.0 * (crossing - target) / period))
-    return out
+    return tuple(out)
 
 
+@functools.lru_cache(maxsize=None)
 def reversal(rule: str, counts: int = 1500) -> float:
     """circle.dda driven by an A/D channel that ramps ``counts`` up and back down (the
     independent variable reversed, 3.2): the distance from the start, in increments of Y."""

@@ -169,7 +169,7 @@ class DDA:
                     for _, ch, v in ad.due(self._last_io, now):
                         self.ad[ch] = v
                     self._last_io = now
-                rec = self._load_word(k, u) if load else self._word(k, u)
+                rec = self._load_word(k, u) if load else self._word(k, u, records)
                 if records:
                     out.append(rec)
             if load:
@@ -208,7 +208,7 @@ class DDA:
         return UnitRecord(k, u, self.y[u], self.r[u], dz, False, False, w, 0, True, False,
                           self.cp[u], u < CHANNELS)
 
-    def _word(self, k: int, u: int) -> UnitRecord:
+    def _word(self, k: int, u: int, record: bool = True) -> UnitRecord | None:
         inc, cp, p = self.inc, self.cp, self.program
         ins, trap, check = self._decoded[u]
         # the inputs as the increment memory holds them at the start of the word time
@@ -235,5 +235,7 @@ class DDA:
         self.alarm = self.alarm or res.y_overflow or res.lost
         for j in self._da_of.get(u, ()):
             self.da[j] = y
+        if not record:                   # the record only when a trace is kept
+            return None
         return UnitRecord(k, u, y, r, dz, res.y_overflow, res.lost, w, ch, False, checked,
                           unit_cp, ch_cp)

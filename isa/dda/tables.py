@@ -25,6 +25,7 @@ the previous computation cycle").
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 __all__ = [
     "CLOCK_HZ", "WORD_BITS", "BIT_TIMES", "INTEGRATORS", "SERVOS", "UNITS", "CYCLE_CLOCKS",
@@ -180,8 +181,7 @@ def _in_range(v: int) -> bool:
 
 # --- One unit time (3.1, Figure 25; the four serial adder/subtractors of Figure 28) --------------
 
-@dataclass(frozen=True)
-class UnitResult:
+class UnitResult(NamedTuple):          # a tuple: made 48 times a cycle by the golden model
     y: int                     # Y' written back
     r: int                     # R' written back
     dz: int                    # output increment, -1/0/+1

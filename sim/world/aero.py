@@ -255,9 +255,10 @@ class AeroModel:
         t = self.thrust(throttle, mach, rho)
         eps = ac.thrust["line_angle"]
         cy, cl, cm, cn = self.moments(alpha, beta, va, p, q, r, de, da, dr)
-        X = qs * self.cx(alpha, beta, mach, de, df) + t * math.cos(eps)
+        cz = self.cz(alpha, mach, de, df)          # once: the X force's polar needs it too
+        X = qs * self.cx_from_cz(alpha, beta, mach, cz, df) + t * math.cos(eps)
         Y = qs * cy
-        Z = qs * self.cz(alpha, mach, de, df) + self.z_thrust(throttle, mach, rho)
+        Z = qs * cz - t * math.sin(eps)            # z_thrust(throttle, mach, rho)
         L = qs * ac.b * cl
         M = qs * ac.c * cm + t * ac.thrust["offset_z"]
         N = qs * ac.b * cn
