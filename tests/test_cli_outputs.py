@@ -4,11 +4,10 @@ output helper itself: tests/test_files.py)."""
 
 from __future__ import annotations
 
+import _thread
 import os
-import signal
 import stat
-import subprocess
-import sys
+import tempfile
 import threading
 import time
 
@@ -87,31 +86,33 @@ def test_outputs_of_a_run_appear_together_or_not_at_all(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("machine, window", [("wnc", ["--vcd-frames", "0:40"]),
+@pytest.mark.parametrize("machine, window", [("wnc", ["--vcd-frames", "0:50"]),
                                              ("dda", ["--vcd-cycles", "0:300"])])
-def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, machine, window):
+def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, monkeypatch, capsys,
+                                                                   machine, window):
     """Once 23-56 s to act and a .vcd.tmp (up to 7 MB, 3.6 GB for the DDA) left behind; now
-    the harness comes back to Python every fraction of a second and the set discards what it
-    staged."""
-    env = {**os.environ, "TMPDIR": str(tmp_path)}         # the raw waveform's folder, too
+    the harness comes back to Python every fraction of a second (Ctrl-C is seen there) and the
+    run's outputs discard what they staged. The interrupt comes while the Verilated model is
+    writing the waveform: the main thread is inside the harness then."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))     # the raw waveform's folder
     out = tmp_path / "out"
     out.mkdir()
-    proc = subprocess.Popen(
-        [sys.executable, "-c", "import signal, sys; signal.signal(signal.SIGINT, "
-         "signal.default_int_handler); from alpha69.cli import main; sys.exit(main())",
-         "run", "--machine", machine, "--engine", "verilator", "--fc", "3", "--seconds", "1",
-         "--vcd", str(out / "w.vcd"), *window, "-o", str(out / "r")],
-        env=env, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:      # the waveform is growing
-        if any(p.is_file() and p.stat().st_size > 1_000_000 for p in tmp_path.rglob("*.vcd*")):
-            break
-        time.sleep(0.05)
-    assert proc.poll() is None, proc.stderr.read()
-    t0 = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    rc = proc.wait(30)
-    stopped = time.monotonic() - t0
-    assert rc == 130 and "interrupted" in proc.stderr.read()
-    assert stopped < 5, stopped
+    sent = []
+
+    def interrupt_when_the_waveform_grows():
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if any(p.is_file() and p.stat().st_size > 1_000_000
+                   for p in tmp_path.rglob("*.vcd*")):
+                sent.append(time.monotonic())
+                _thread.interrupt_main()
+                return
+            time.sleep(0.02)
+    watcher = threading.Thread(target=interrupt_when_the_waveform_grows, daemon=True)
+    watcher.start()
+    rc = cli.main(["run", "--machine", machine, "--engine", "verilator", "--fc", "3", "--seconds",
+                   "1", "--vcd", str(out / "w.vcd"), *window, "-o", str(out / "r")])
+    stopped = time.monotonic() - sent[0]
+    assert rc == 130 and "interrupted" in capsys.readouterr().err
+    assert stopped < 1, stopped          # without the slices: 3-3.5 s here (measured)
     assert sorted(p.name for p in tmp_path.rglob("*")) == ["out"]
