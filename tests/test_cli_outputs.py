@@ -4,7 +4,7 @@ output helper itself: tests/test_files.py)."""
 
 from __future__ import annotations
 
-import _thread
+import ctypes
 import os
 import stat
 import tempfile
@@ -98,6 +98,7 @@ def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, mon
     out = tmp_path / "out"
     out.mkdir()
     sent = []
+    runner = threading.get_ident()        # the test's thread (not the main one under xdist)
 
     def interrupt_when_the_waveform_grows():
         deadline = time.monotonic() + 120
@@ -105,7 +106,10 @@ def test_ctrl_c_during_a_waveform_stops_at_once_and_leaves_nothing(tmp_path, mon
             if any(p.is_file() and p.stat().st_size > 1_000_000
                    for p in tmp_path.rglob("*.vcd*")):
                 sent.append(time.monotonic())
-                _thread.interrupt_main()
+                # Ctrl-C as Python delivers it: a KeyboardInterrupt at that thread's next
+                # bytecode, i.e. once the harness hands control back
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(runner),
+                                                           ctypes.py_object(KeyboardInterrupt))
                 return
             time.sleep(0.02)
     watcher = threading.Thread(target=interrupt_when_the_waveform_grows, daemon=True)
