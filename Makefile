@@ -15,10 +15,10 @@ run: $(STAMP)
 	$(BIN)/alpha69 run
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+	$(BIN)/python -m pytest -n 2 -q
 
 check-long: $(STAMP)
-	HYPOTHESIS_PROFILE=long $(BIN)/python -m pytest -n 2 --dist loadgroup -q
+	HYPOTHESIS_PROFILE=long $(BIN)/python -m pytest -n 2 -q
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py

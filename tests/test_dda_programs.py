@@ -11,17 +11,11 @@ import pytest
 
 from alpha69.firmware.dda.classic import at_cycles, circle, compiled, powered, reversal, slots
 
-# the circle's measurements (classic.circle, classic.reversal: cached) are shared with
-# test_docs_dda_is_current: the same worker runs them all
-CIRCLE = pytest.mark.xdist_group("dda-circle")
-
-
 @pytest.fixture(scope="module")
 def circles():
     return {rule: circle(rule, 3) for rule in ("rectangular", "trapezoidal")}
 
 
-@CIRCLE
 def test_circle_keeps_amplitude_and_phase(circles):
     for rule, revs in circles.items():
         for radius, phase in revs:
@@ -29,7 +23,6 @@ def test_circle_keeps_amplitude_and_phase(circles):
             assert abs(phase) < 1.0, rule                # degrees after up to three turns
 
 
-@CIRCLE
 def test_circle_trapezoidal_drifts_less_than_rectangular(circles):
     """Section 3.2: trapezoidal integration reduces the irreversibility error; with a loop (one
     delayed connection) it cannot remove it."""
@@ -38,7 +31,6 @@ def test_circle_trapezoidal_drifts_less_than_rectangular(circles):
     assert drift["trapezoidal"] < 0.7 * drift["rectangular"]
 
 
-@CIRCLE
 @pytest.mark.parametrize("rule", ["rectangular", "trapezoidal"])
 def test_reversing_the_independent_variable(rule):
     """Section 3.2: 'a DDA computing system will exhibit systematic error when the polarity of
@@ -109,7 +101,6 @@ def test_increment_generator_tracks_a_ramp_up_to_one_count_per_cycle(counts_per_
         assert lag == int(counts_per_cycle * n) - n     # slews at exactly one count per cycle
 
 
-@CIRCLE
 def test_docs_dda_is_current():
     """docs/dda.md's generated tables and measured figures are what the code gives now."""
     from pathlib import Path
