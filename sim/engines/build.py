@@ -50,6 +50,10 @@ MAKEFLAGS = "OPT_FAST=-O3 OPT_GLOBAL=-O3"
 # the PyPI package's verilated.mk leaves empty
 SPLIT_MAKEFLAGS = " CFG_CXXFLAGS_PCH_I=-include"
 CFLAGS = "-fPIC -O3 -march=native -fno-semantic-interposition"
+# a gate netlist (source=...) is thousands of flat statements: -O1 compiles it in two thirds of
+# the time and runs it as fast (measured on the WNC's fault netlist: 27 s against 36 s to build,
+# 0.97 against 0.80 M clocks/s)
+NETLIST_OPT = "-O1"
 LDFLAGS = "-shared -Wl,-Bsymbolic"
 
 # the generated internals every harness's fast path uses (Verilator 5.0xx); see the docstring
@@ -114,9 +118,10 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     cmd = verilator_command()
     text = verilog_text(machine, fault) if source is None else source
     flags = FLAGS + (["--trace"] if trace else [])
-    cflags = CFLAGS + (" -DHARNESS_TRACE" if trace else "") + "".join(
-        f" -D{d}" for d in defines)
-    makeflags = MAKEFLAGS + (SPLIT_MAKEFLAGS if source is not None else "")
+    base = CFLAGS if source is None else CFLAGS.replace("-O3", NETLIST_OPT)
+    cflags = base + (" -DHARNESS_TRACE" if trace else "") + "".join(f" -D{d}" for d in defines)
+    makeflags = (MAKEFLAGS if source is None else
+                 MAKEFLAGS.replace("OPT_FAST=-O3", f"OPT_FAST={NETLIST_OPT}") + SPLIT_MAKEFLAGS)
     sources = _harness_sources(name)
     final = buildcache.entry("verilator", name + ("-" + tag if tag else ""), [
         name, text, " ".join(flags), makeflags, cflags, LDFLAGS, str(fast_path),
@@ -127,18 +132,19 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
         return lib
     with buildcache.exclusive(final):          # another worker building it: wait, then reuse
         if not lib.exists():
-            _compile(final, cmd, text, name, flags, cflags, makeflags, trace,
+            _compile(final, cmd, text, name, flags, base, cflags, makeflags, trace,
                      tuple(fast_symbols) if fast_path else None, verbose, progress)
     return lib
 
 
-def _compile(final: Path, cmd: str, text: str, name: str, flags: list[str], cflags: str,
-             makeflags: str, trace: bool, fast_symbols, verbose: bool, progress) -> None:  # noqa
+def _compile(final: Path, cmd: str, text: str, name: str, flags: list[str], base: str,
+             cflags: str, makeflags: str, trace: bool, fast_symbols, verbose: bool,
+             progress) -> None:
     """Verilate and compile ``text`` into ``final`` (``fast_symbols``: the fast path's
     internals, or None for the public API)."""
-    # the split netlists' precompiled-header flag (SPLIT_MAKEFLAGS) is not the runtime's
+    # the split netlists' precompiled-header flag is not the runtime's; their -O1 is
     runtime = buildcache.entry("verilator", "runtime", [
-        _verilator_version(cmd), _cpu(), MAKEFLAGS, CFLAGS, LDFLAGS, str(trace)])
+        _verilator_version(cmd), _cpu(), MAKEFLAGS, base, LDFLAGS, str(trace)])
     say = progress or (lambda line: None)
     with buildcache.building(final) as work:
         (work / f"{name}.v").write_text(text)
