@@ -45,10 +45,15 @@ def add_run_options(p) -> None:
                    help="an upset. DDA (any engine): inc:UNIT:CYCLE (a wrong increment out of "
                         "UNIT at the end of its word), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (the "
                         "Y/R bit written back at clock 960 CYCLE + 20 slot + BIT flipped), UNIT "
-                        "a unit name of alpha.dda; WNC (golden engine): word:NAME:FRAME:BIT (a "
-                        "bit of scratchpad word NAME of alpha.s at the start of FRAME) or "
-                        "reg:A|MQ:CLOCK:BIT (a register bit at the first word boundary at or "
-                        "after CLOCK)")
+                        "a unit name of alpha.dda; WNC: ff:NAME:CLOCK:BIT (a bit of RTL "
+                        "register NAME, e.g. arith.acc.accumulator, inverted right after the "
+                        "clock edge that ends CLOCK), mem:NAME:WORD:CLOCK:BIT (a bit of word "
+                        "WORD of scratchpad.storage, WORD a number or a word of alpha.s), "
+                        "word:NAME:FRAME:BIT (scratchpad word NAME of alpha.s as FRAME begins) "
+                        "or reg:A|MQ:CLOCK:BIT (at the first word boundary at or after CLOCK); "
+                        "the RTL engines take all, the golden engine those at the ends of word "
+                        "times on A, MQ, the extension, PC or the scratchpad "
+                        "(docs/interpretations.md R3 lists the names)")
     p.add_argument("--fc", type=options.flight_condition,
                    help="one flight condition (1, 3, 7, 8, 10, 11)")
     p.add_argument("--maneuver", choices=options.MANEUVER_NAMES, metavar="NAME",

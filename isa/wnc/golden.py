@@ -117,6 +117,7 @@ class Machine:
         self.clock = 0
         # internal flip-flops (not architectural, but part of the exact state)
         self.e = 0            # accumulator extension (17th bit) in multiply and divide
+        self._word_hook: Callable[["Machine"], None] | None = None     # run()'s
         self._reset_instruction()
 
     # --- instruction context --------------------------------------------------------------------
@@ -160,10 +161,15 @@ class Machine:
         getattr(self, "_p_" + phase.name.lower())()
         self._step += 1
         self.clock += BIT_TIMES
+        if self._word_hook is not None:      # the state at the boundary, before anything reads it
+            self._word_hook(self)
         if self._step < len(self._phases):
             return None
+        # the word written as the retirement port shows it: the accumulator (the same word, but
+        # after an upset of the accumulator at this boundary, the flipped one)
+        write = None if self._write is None else (self._write[0], self.a)
         rec = TraceRecord("retire", self._start, self.clock - self._start, self._pc0, self._word,
-                          self._ext, self.a, self.mq, self.x, self._write)
+                          self._ext, self.a, self.mq, self.x, write)
         self._reset_instruction()
         return rec
 
@@ -319,8 +325,10 @@ class Machine:
 
         ``io`` writes A/D words at word boundaries; ``frame_hook(k, machine)`` is called at the
         start of every frame k (clock 40,000 k, before its first fetch), after the interrupt;
-        ``word_hook(machine)`` at every word boundary, after the frame hook and before the A/D
-        writes (upsets).
+        ``word_hook(machine)`` at every word boundary (the run's first too) as soon as the word
+        time ending there has changed the state: before the boundary's trace record, the
+        interrupt, the frame hook and the A/D writes (upsets: the RTL's flip after the clock
+        edge that ends the word time).
         Returns the trace records (retirements and interrupts) unless ``trace`` is a callback.
         """
         if clocks is None and instructions is None and frames is None:
@@ -332,6 +340,16 @@ class Machine:
             stop = min(stop, (self.clock // FRAME_CLOCKS + frames) * FRAME_CLOCKS)
         out: list[TraceRecord] = []
         emit = trace if callable(trace) else (out.append if trace else None)
+        self._word_hook = word_hook
+        if word_hook is not None:
+            word_hook(self)
+        try:
+            self._run(stop, instructions, io, frame_hook, emit)
+        finally:
+            self._word_hook = None
+        return out
+
+    def _run(self, stop, instructions, io, frame_hook, emit) -> None:
         retired = 0
         last_io = self.clock - 1
         while self.clock < stop:
@@ -342,8 +360,6 @@ class Machine:
                         emit(rec)
                 if frame_hook is not None:
                     frame_hook(self.clock // FRAME_CLOCKS, self)
-            if word_hook is not None:
-                word_hook(self)
             if io is not None:
                 for _, addr, value in io.due(last_io, self.clock):
                     self.io_write(addr, value)
@@ -355,7 +371,6 @@ class Machine:
                     emit(rec)
                 if instructions is not None and retired >= instructions:
                     break
-        return out
 
     def state(self) -> dict:
         """Architectural state, as the RTL's final-state readout gives it."""

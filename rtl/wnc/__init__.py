@@ -17,5 +17,8 @@ from alpha69.rtl.wnc.units import REPORT, UNITS
 
 __all__ = ["WNC", "MACHINE"]
 
+# the program memory is mask-programmed: loaded before start, never written in operation, so
+# an upset has no bit of it to flip (rtl/state.py)
 MACHINE = Machine("wnc", "the whole-number computer", "whole-number computer (Figure 29)", WNC,
-                  UNITS, REPORT, memories="program ROM, scratchpad")
+                  UNITS, REPORT, memories="program ROM, scratchpad",
+                  extra={"read_only": ("rom.storage",)})

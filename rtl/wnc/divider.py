@@ -43,8 +43,10 @@ class DivideControl(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        sa, sd, ovf, s_r, correct = Signal(), Signal(), Signal(), Signal(), Signal()
-        nz_sum, nz_acc = Signal(), Signal()
+        # named: the flip-flops an upset reaches are named by the design (rtl/state.py)
+        sa, sd, ovf = Signal(name="sa"), Signal(name="sd"), Signal(name="ovf")
+        s_r, correct = Signal(name="s_r"), Signal(name="correct")
+        nz_sum, nz_acc = Signal(name="nz_sum"), Signal(name="nz_acc")
         nz_sum_now = (nz_sum & ~self.first) | self.sum
         nz_acc_now = (nz_acc & ~self.first) | self.acc_lsb
         check = self.phase == Phase.DIV_CHECK

@@ -40,7 +40,7 @@ from alpha69 import buildcache
 from alpha69.rtl import Machine
 from alpha69.rtl.export import verilog_text
 
-__all__ = ["build", "verilator_command", "HARNESS", "fast_path_available"]
+__all__ = ["build", "verilator_command", "HARNESS", "fast_path_available", "build_lanes"]
 
 HARNESS = Path(__file__).parent / "harness"
 FLAGS = ["--cc", "--top-module", "top", "-j", "2", "-O3", "--x-assign", "fast",
@@ -103,7 +103,7 @@ def _harness_sources(machine: str) -> list[Path]:
 def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
           verbose: bool = False, fast_path: bool = True, progress=None,
           source: str | None = None, tag: str = "", defines: tuple[str, ...] = (),
-          fast_symbols: tuple[str, ...] = ()) -> Path:
+          fast_symbols: tuple[str, ...] = (), config: str = "") -> Path:
     """Build (or find in the cache) the shared library of ``machine``; return its path.
 
     ``trace``: the variant that can write VCD. ``fault``: a test-only RTL variant.
@@ -113,7 +113,8 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     ``rtl.synth``, same top module and ports); ``tag`` names its cache entries
     (``wnc-gates-<hash>``); ``defines``: extra harness macros (``WNC_FAULTS``);
     ``fast_symbols``: the generated internals the harness's fast path needs besides
-    ``FAST_SYMBOLS``."""
+    ``FAST_SYMBOLS``; ``config``: a Verilator configuration file (``.vlt``) compiled with the
+    design (the upset variant's writable registers, ``rtl.state.verilator_config``)."""
     name = machine.name
     cmd = verilator_command()
     text = verilog_text(machine, fault) if source is None else source
@@ -126,30 +127,34 @@ def build(machine: Machine, *, trace: bool = False, fault: str | None = None,
     final = buildcache.entry("verilator", name + ("-" + tag if tag else ""), [
         name, text, " ".join(flags), makeflags, cflags, LDFLAGS, str(fast_path),
         _verilator_version(cmd), _cpu()] + [p.read_text() for p in sources]
-        + ([repr(tuple(fast_symbols))] if fast_symbols else []))
+        + ([repr(tuple(fast_symbols))] if fast_symbols else []) + ([config] if config else []))
     lib = final / f"lib{name}.so"
     if lib.exists():
         return lib
     with buildcache.exclusive(final):          # another worker building it: wait, then reuse
         if not lib.exists():
             _compile(final, cmd, text, name, flags, base, cflags, makeflags, trace,
-                     tuple(fast_symbols) if fast_path else None, verbose, progress)
+                     tuple(fast_symbols) if fast_path else None, verbose, progress, config)
     return lib
 
 
 def _compile(final: Path, cmd: str, text: str, name: str, flags: list[str], base: str,
              cflags: str, makeflags: str, trace: bool, fast_symbols, verbose: bool,
-             progress) -> None:
+             progress, config: str = "") -> None:
     """Verilate and compile ``text`` into ``final`` (``fast_symbols``: the fast path's
-    internals, or None for the public API)."""
+    internals, or None for the public API; ``config``: a ``.vlt`` file's text)."""
     # the split netlists' precompiled-header flag is not the runtime's; their -O1 is
     runtime = buildcache.entry("verilator", "runtime", [
         _verilator_version(cmd), _cpu(), MAKEFLAGS, base, LDFLAGS, str(trace)])
     say = progress or (lambda line: None)
     with buildcache.building(final) as work:
         (work / f"{name}.v").write_text(text)
+        sources = [f"{name}.v"]
+        if config:                  # a configuration file goes before the Verilog it configures
+            (work / f"{name}.vlt").write_text(config)
+            sources.insert(0, f"{name}.vlt")
         say(f"verilating the {name.upper()} RTL")
-        _run([cmd, f"{name}.v", *flags, "--Mdir", "obj"], work, verbose)
+        _run([cmd, *sources, *flags, "--Mdir", "obj"], work, verbose)
         generated = "".join(p.read_text(errors="replace") for p in (work / "obj").glob(
             "Vtop___024root*.h")) + "".join(
             p.read_text(errors="replace") for p in (work / "obj").glob("Vtop___024root*.cpp"))
@@ -159,7 +164,7 @@ def _compile(final: Path, cmd: str, text: str, name: str, flags: list[str], base
         say(f"compiling the {name.upper()} model and harness"
             + ("" if fast else " (public-API evaluation)"))
         harness_cpp = HARNESS / f"{name}.cpp"
-        _run([cmd, f"{name}.v", *flags, "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
+        _run([cmd, *sources, *flags, "-LDFLAGS", LDFLAGS, "--exe", str(harness_cpp),
               "-CFLAGS", f"{cflags} -I{HARNESS}", "-o", f"lib{name}.so", "--Mdir", "obj"],
              work, verbose)
         # what ``verilator --build`` runs, with the cached runtime put in first
@@ -201,3 +206,45 @@ def _run(args: list[str], cwd: Path, verbose: bool) -> None:
     proc = subprocess.run(args, cwd=cwd, capture_output=not verbose, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"Verilator build failed:\n{(proc.stderr or '')[-4000:]}")
+
+
+# --- the lane engine's libraries (sim/engines/lanes): generated C++, compiled by g++ alone ---
+
+LANES_CXX = os.environ.get("CXX", "g++")
+LANES_CXXFLAGS = "-march=native -fPIC -shared -fno-semantic-interposition -Wno-psabi"
+
+
+@functools.lru_cache(maxsize=None)
+def _cxx_version(cxx: str) -> str:
+    return subprocess.run([cxx, "--version"], capture_output=True, text=True).stdout.strip()
+
+
+def build_lanes(machine: str, model_text: str, harness: Path, includes: list[Path], *,
+                lanes: int, opt: str = "-O3", progress=None) -> Path:
+    """The lane engine's shared library (``sim/engines/lanes``): the generated ``model.h``
+    (``model_text``) with the machine's lane harness ``harness`` (a ``.cpp`` including the
+    headers of ``includes``), compiled by g++ at ``opt`` for ``lanes`` lanes. Cached
+    (``alpha69.buildcache``) under ``build/lanes/<machine>-<lanes>-<hash>/``, the hash covering
+    the model text, the harness and headers, the flags, the compiler's version and the CPU's
+    features, like the Verilator builds; built in a private folder renamed into place."""
+    cxx = LANES_CXX
+    flags = f"{opt} {LANES_CXXFLAGS} -DLANES={lanes}"
+    headers = sorted(p for d in includes for p in d.iterdir() if p.suffix in (".h", ".cpp"))
+    final = buildcache.entry("lanes", f"{machine}-{lanes}", [
+        machine, model_text, flags, _cxx_version(cxx), _cpu(), harness.read_text()]
+        + [p.read_text() for p in headers])
+    lib = final / f"lib{machine}_lanes.so"
+    if lib.exists():
+        return lib
+    with buildcache.exclusive(final):
+        if not lib.exists():
+            (progress or (lambda line: None))(
+                f"compiling the {machine.upper()} lane model ({lanes} lanes)")
+            with buildcache.building(final) as work:
+                (work / "model.h").write_text(model_text)
+                cmd = [cxx, *flags.split(), f"-I{work}", *(f"-I{d}" for d in includes),
+                       str(harness), "-o", str(work / lib.name)]
+                proc = subprocess.run(cmd, capture_output=True, text=True)
+                if proc.returncode != 0:
+                    raise RuntimeError(f"lane model build failed:\n{proc.stderr[-4000:]}")
+    return lib

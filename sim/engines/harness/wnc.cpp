@@ -3,8 +3,22 @@
 // clock, waveform and A/D schedule: common.h). At every word boundary: read the
 // retirement port, read the D/A words at a frame end, write the A/D words that are due (machine
 // held one clock per word, between word times), then run one word time of 16 clocks.
+//
+// WNC_UPSETS (the upset build, sim/engines/wnc/verilator.py): the design's registers and
+// scratchpad are public_flat_rw (rtl/state.py's .vlt), found by their Verilator scope and name,
+// and a schedule of bit flips inverts each right after the clock edge that ends its clock (the
+// clocks counted as ``clock`` counts them: run clocks only, 0 the first after reset).
 #include "wnc.h"
 #include "common.h"
+#ifdef WNC_UPSETS
+#include <string>
+#include "verilated_syms.h"
+#ifdef HARNESS_ONE_EVAL
+// the two phases of the model's evaluation after the input-combinational one (clock_edge)
+bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
+bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
+#endif
+#endif
 
 // Verilator spells the flattened port "retire__x" (Amaranth) as "retire___05Fx"
 #define RETIRE(field) retire___05F##field
@@ -19,6 +33,43 @@ struct Harness : Model {
     std::vector<uint8_t> readout;
     int watch_pc = -1;                    // first retirement at this PC in each frame -> busy
     std::vector<uint32_t> busy;
+#ifdef WNC_UPSETS
+    struct Target { const VerilatedVar *var; int bits, words; };
+    struct Flip { int64_t clock; int target, word, bit; };
+    std::vector<Target> targets;
+    std::vector<Flip> flips;              // sorted by clock
+    size_t flip_next = 0;
+    // A clock edge with the inputs and the writable registers unchanged since the last
+    // evaluation: the input-combinational phase, which in this build also re-evaluates all the
+    // logic that reads a writable register (where a flip would change it), has nothing to do,
+    // so only the active and NBA phases run (as dda.cpp's clock_edge).
+    inline void clock_edge() {
+#if defined(HARNESS_ONE_EVAL) && !defined(HARNESS_TRACE)
+        top->clk = 1;
+        Vtop___024root *root = top->rootp;
+        root->__Vtrigprevexpr___TOP__clk__0 = 0;
+        do {
+            while (Vtop___024root___eval_phase__act(root)) {}
+        } while (Vtop___024root___eval_phase__nba(root));
+#else
+        tick();
+#endif
+    }
+    // the flips after the edge ending clock ``c``, then the logic that reads them settled
+    inline void flips_at(int64_t c) {
+        if (flip_next >= flips.size() || flips[flip_next].clock != c) return;
+        bool any = false;
+        while (flip_next < flips.size() && flips[flip_next].clock == c) {
+            const Flip &f = flips[flip_next++];
+            const Target &t = targets[f.target];
+            uint8_t *p = (uint8_t *)t.var->datap();
+            if (t.var->udims()) p = (uint8_t *)t.var->datapAdjustIndex(p, 1, f.word);
+            p[f.bit >> 3] ^= (uint8_t)(1u << (f.bit & 7));     // little-endian words
+            any = true;
+        }
+        if (any) top->eval();
+    }
+#endif
     Harness() : Model(HALF_NS) {}
     uint16_t read_word(int addr) { top->da_addr = addr; top->eval(); return top->da_data; }
     void write_word(int addr, uint16_t value) {     // machine held by the caller
@@ -86,6 +137,9 @@ int wnc_run(void *p, uint64_t stop, uint64_t slice_end, int64_t max_instr, int k
     int nr = 0, nf = 0, nread = (int)h->readout.size();
     int status = 0;
     t->run = 1;
+#ifdef WNC_UPSETS
+    if (h->clock == 0) h->flips_at(-1);        // before the first clock: the loaded images
+#endif
     for (;;) {
         // room for two records and one readout, or come back with empty buffers
         if ((keep_trace && nr + 2 > rec_cap) || (nread && nf + nread > frames_cap)) {
@@ -122,7 +176,15 @@ int wnc_run(void *p, uint64_t stop, uint64_t slice_end, int64_t max_instr, int k
             t->run = 1;
         }
         h->io.last = now;
+#ifdef WNC_UPSETS
+        // the first clock a full evaluation (the inputs may have changed), the others only the
+        // edge; a flip re-evaluates (flips_at)
+        h->tick();
+        h->flips_at(now);
+        for (uint64_t i = 1; i < BIT_TIMES; i++) { h->clock_edge(); h->flips_at(now + (int64_t)i); }
+#else
         for (uint64_t i = 0; i < BIT_TIMES; i++) h->tick();
+#endif
         h->clock += BIT_TIMES;
         if (h->clock >= slice_end) {
             status = 2;
@@ -143,6 +205,41 @@ void wnc_set_fault(void *p, int site, int value) {
     h->top->fault_value = value;
     h->top->run = 0;            // one clock with the machine held latches the selection
     h->tick();
+}
+#endif
+
+#ifdef WNC_UPSETS
+int wnc_upset_target(void *p, const char *scope, const char *var, int *bits, int *words) {
+    Harness *h = (Harness *)p;
+    // Verilator's scopes are named under the model's own name ("TOP.top.arith.acc")
+    std::string name = std::string(h->top->name()) + "." + scope;
+    const VerilatedScope *s = h->ctx.scopeFind(name.c_str());
+    VerilatedVar *v = s ? s->varFind(var) : nullptr;
+    if (!v || !v->isPublicRW() || v->udims() > 1 || v->entBits() > 64) return -1;
+    *bits = (int)v->entBits();
+    *words = v->udims() ? v->elements(1) : 1;
+    h->targets.push_back({v, *bits, *words});
+    return (int)h->targets.size() - 1;
+}
+
+int wnc_set_upsets(void *p, const int64_t *clock, const int *target, const int *word,
+                   const int *bit, int n) {
+    Harness *h = (Harness *)p;
+    h->flips.clear();
+    h->flip_next = 0;
+    for (int i = 0; i < n; i++) {
+        if (target[i] < 0 || target[i] >= (int)h->targets.size()) return -1;
+        const Harness::Target &t = h->targets[target[i]];
+        if (word[i] < 0 || word[i] >= t.words || bit[i] < 0 || bit[i] >= t.bits) return -1;
+        if (i && clock[i] < clock[i - 1]) return -1;
+        h->flips.push_back({clock[i], target[i], word[i], bit[i]});
+    }
+    return 0;
+}
+
+int wnc_upsets_pending(void *p) {
+    Harness *h = (Harness *)p;
+    return (int)(h->flips.size() - h->flip_next);
 }
 #endif
 

@@ -41,4 +41,15 @@ int wnc_busy(void *h, uint32_t *out, int cap);
 void wnc_state(void *h, uint64_t *clock, uint16_t *pc, uint16_t *a, uint16_t *mq, uint16_t *mem);
 int wnc_has_trace(void);
 
+// The upset build (WNC_UPSETS) only. A register or memory of the design by its Verilator scope
+// and variable (rtl/state.py): its id, bits per word and words; -1 if the build has no such
+// writable variable.
+int wnc_upset_target(void *h, const char *scope, const char *var, int *bits, int *words);
+// bit ``bit`` of word ``word`` of target ``target`` inverted right after the clock edge that ends
+// clock ``clock`` (-1: before the first clock), sorted by clock; -1 if one is out of range
+int wnc_set_upsets(void *h, const int64_t *clock, const int *target, const int *word,
+                   const int *bit, int n);
+// the flips not yet made (their clocks not reached)
+int wnc_upsets_pending(void *h);
+
 }

@@ -10,6 +10,11 @@ due (machine held one clock per word); then run one word time (16 clocks).
 ``vcd=`` writes the whole run (``vcd_window`` is not supported here: runs are short) with the phase
 and instruction names decoded; any internal signal of the design can be added to ``traces``.
 The bench clock is the machine's (500 ns); ``vcd.py`` makes the names readable.
+
+Upsets (``upsets=``, ``engines/wnc/common.py``): the design is elaborated once and the bench
+inverts the named register's or memory word's bit (``rtl.state.objects``) between two clock
+edges, right after the edge that ends the upset's clock; a word time with an upset is run a clock
+at a time.
 """
 
 from __future__ import annotations
@@ -19,15 +24,18 @@ import shutil
 import tempfile
 import time
 
+from amaranth.hdl import Fragment
 from amaranth.sim import Simulator
 
 from alpha69.files import check_writable
 from alpha69.isa.wnc.golden import IOSchedule, TraceRecord
 from alpha69.isa.wnc.tables import BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS, SCRATCH_WORDS
-from alpha69.rtl.wnc import WNC
+from alpha69.rtl.state import objects
+from alpha69.rtl.wnc import MACHINE as RTL, WNC
 from alpha69.sim.engines.base import Engine, RunResult
 from alpha69.sim.engines.vcd import rewrite_vcd
-from alpha69.sim.engines.wnc.common import busy_frames, busy_from_trace, check_image, stop_clock
+from alpha69.sim.engines.wnc.common import (busy_frames, busy_from_trace, check_image,
+                                            check_upsets, stop_clock, unreached)
 
 __all__ = ["AmaranthEngine", "record_of"]
 
@@ -45,22 +53,35 @@ def record_of(get, dut, start: int, clock: int) -> TraceRecord:
 class AmaranthEngine(Engine):
     name = "amaranth"
     machine = "wnc"
-    rtl = vcd = frame_progress = True
+    rtl = vcd = frame_progress = upsets = True
 
     def __init__(self, fault: str | None = None):
         self.fault = fault
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
-            vcd_window=None, watch_pc: int | None = None, progress=None) -> RunResult:
+            vcd_window=None, watch_pc: int | None = None, progress=None,
+            upsets=()) -> RunResult:
         """``progress``: called with the number of frames done at every frame boundary (this
         engine takes seconds a frame, so a caller can show it)."""
         keep = trace
         trace = trace or watch_pc is not None       # the busy figures come from the trace
         stop = stop_clock(clocks, frames, instructions)
         rom, scratch = check_image(rom, scratch)
+        pending = check_upsets(upsets)
         dut = WNC(fault=self.fault)
+        top = dut
+        if pending:                 # elaborated here, so that the bench holds its very signals
+            top = Fragment.get(dut, None)
+            state = objects(top, RTL)
         out = {"trace": [], "frames": [], "state": None, "clock": 0}
+
+        def flips_at(ctx, c):       # the flips right after the edge ending clock c
+            while pending and pending[0][0] == c:
+                _, target, word, bit = pending.pop(0)
+                t, obj = state[target]
+                cell = obj[word] if t.kind == "mem" else obj
+                ctx.set(cell, ctx.get(cell) ^ (1 << bit))
 
         async def bench(ctx):
             ctx.set(dut.run, 0)
@@ -75,6 +96,7 @@ class AmaranthEngine(Engine):
                 if w:
                     await write_word(ctx, addr, w)
             ctx.set(dut.run, 1)
+            flips_at(ctx, -1)
             clock, last_end, last_io, retired = 0, 0, -1, 0
             while True:
                 valid = ctx.get(dut.retire.valid)
@@ -106,7 +128,12 @@ class AmaranthEngine(Engine):
                             await write_word(ctx, addr, value)
                         ctx.set(dut.run, 1)
                 last_io = clock
-                await ctx.tick().repeat(BIT_TIMES)
+                if pending and pending[0][0] < clock + BIT_TIMES:
+                    for i in range(BIT_TIMES):
+                        await ctx.tick()
+                        flips_at(ctx, clock + i)
+                else:
+                    await ctx.tick().repeat(BIT_TIMES)
                 clock += BIT_TIMES
             out["clock"] = clock
             out["state"] = {"clock": clock, "pc": ctx.get(dut.program_counter),
@@ -124,7 +151,7 @@ class AmaranthEngine(Engine):
             await ctx.tick()
             ctx.set(dut.io_write_en, 0)
 
-        sim = Simulator(dut)
+        sim = Simulator(top)
         sim.add_clock(1 / CLOCK_HZ)                 # the machine's 2 MHz: 500 ns a clock
         sim.add_testbench(bench)
         t0 = time.perf_counter()
@@ -142,6 +169,7 @@ class AmaranthEngine(Engine):
         else:
             sim.run()
         dt = time.perf_counter() - t0
+        unreached(pending, out["clock"])
         busy = []
         if watch_pc is not None:
             seen = busy_from_trace(out["trace"], watch_pc)

@@ -8,4 +8,5 @@ __all__ = ["GatesEngine"]
 
 
 class GatesEngine(GateLevel, VerilatorEngine):
-    """The WNC's netlist under Verilator."""
+    """The WNC's netlist under Verilator (its flip-flops are cells: no RTL upsets)."""
+    upsets = False

@@ -2,40 +2,45 @@
 behind the engine API of ``engines/wnc/common.py``: the specification the RTL engines are compared
 with.
 
-Upsets (``upsets=[(clock, target, bit)]``): bit ``bit`` of ``target`` inverted at the first word
-boundary at or after ``clock``, after the interrupt and before that boundary's A/D writes (the
-golden model has a state only at word boundaries; D21 in docs/interpretations.md). ``target`` is a
-scratchpad address (0..30), ``"a"`` (the accumulator) or ``"mq"`` (the M-Q register).
+Upsets (``upsets=[(clock, target, word, bit)]``, ``engines/wnc/common.py``): the golden model has
+a state only at word boundaries, and only the architectural part of it, so it takes an upset
+only where the RTL's flip lands on that state: at the end of a word time (clock 16 k - 1, the
+flip right after the edge that ends the word time; -1: before the first) and in the accumulator,
+the M-Q register, the extension flip-flop, the program counter or a scratchpad word (the index
+register is scratchpad word 0). Any other upset is refused, naming the engines that take it
+(docs/interpretations.md R3).
 """
 
 from __future__ import annotations
 
 import time
 
+from alpha69.errors import UserError
 from alpha69.isa.wnc.golden import IOSchedule, Machine
-from alpha69.isa.wnc.tables import FRAME_CLOCKS, SCRATCH_WORDS, WORD_BITS
+from alpha69.isa.wnc.tables import BIT_TIMES, FRAME_CLOCKS
 from alpha69.sim.engines.base import Engine, RunResult
-from alpha69.sim.engines.wnc.common import busy_frames, busy_from_trace, stop_clock
+from alpha69.sim.engines.wnc.common import (busy_frames, busy_from_trace, check_upsets,
+                                            stop_clock, unreached)
 
-__all__ = ["GoldenEngine", "check_upsets", "REGISTERS"]
+__all__ = ["GoldenEngine", "STATE", "refusal"]
 
-REGISTERS = ("a", "mq")          # the registers an upset can reach (X is scratchpad word 31's)
+# the RTL's registers and memory the golden model keeps, and its name for each
+STATE = {"arith.acc.accumulator": "a", "arith.mq.mq": "mq", "arith.acc.extension": "e",
+         "pc.pc_r": "pc", "scratchpad.storage": "mem"}
+_RTL_ENGINES = "--engine verilator or amaranth"
 
 
-def check_upsets(upsets) -> list[tuple[int, object, int]]:
-    """The upsets sorted by clock, each checked: a clock >= 0, a register or scratchpad word, a
-    bit of a 16-bit word."""
-    out = []
-    for clock, target, bit in upsets:
-        if not (isinstance(clock, int) and clock >= 0):
-            raise ValueError(f"upset clock {clock!r}: give a clock >= 0")
-        if target not in REGISTERS and not (isinstance(target, int)
-                                            and 0 <= target < SCRATCH_WORDS):
-            raise ValueError(f"upset target {target!r}: a scratchpad word 0..30, 'a' or 'mq'")
-        if not 0 <= bit < WORD_BITS:
-            raise ValueError(f"upset bit {bit!r}: 0..{WORD_BITS - 1}")
-        out.append((clock, target, bit))
-    return sorted(out, key=lambda u: u[0])
+def refusal(upset) -> str | None:
+    """Why the golden model cannot take ``upset`` (an engine form), or None."""
+    clock, target, _, _ = upset
+    if target not in STATE:
+        return (f"the golden model has no {target} (it keeps the accumulator, M-Q register, "
+                f"extension, program counter and scratchpad): the RTL takes it, {_RTL_ENGINES}")
+    if (clock + 1) % BIT_TIMES:
+        return (f"clock {clock} is inside a word time, where the golden model has no state (it "
+                f"takes the ends of word times, clocks 16 k - 1): the RTL takes it, "
+                f"{_RTL_ENGINES}")
+    return None
 
 
 class GoldenEngine(Engine):
@@ -49,6 +54,10 @@ class GoldenEngine(Engine):
         """``progress``: called with the number of frames done at every frame boundary."""
         stop_clock(clocks, frames, instructions)
         pending = check_upsets(upsets)
+        for u in pending:
+            why = refusal(u)
+            if why:
+                raise UserError(f"upset of {u[1]} at clock {u[0]}: {why}")
         machine = Machine(rom, scratch)
         got: list[list[int]] = []
         seen: dict[int, int] = {}
@@ -64,12 +73,13 @@ class GoldenEngine(Engine):
                 seen.setdefault(r.clock // FRAME_CLOCKS, r.clock % FRAME_CLOCKS)
 
         def flip(mach):
-            while pending and pending[0][0] <= mach.clock:
-                _, target, bit = pending.pop(0)
-                if isinstance(target, int):
-                    mach.mem[target] ^= 1 << bit
+            # the flips after the edge ending clock mach.clock - 1 (the word time just done)
+            while pending and pending[0][0] < mach.clock:
+                _, target, word, bit = pending.pop(0)
+                if STATE[target] == "mem":
+                    mach.mem[word] ^= 1 << bit
                 else:
-                    setattr(mach, target, getattr(mach, target) ^ (1 << bit))
+                    setattr(mach, STATE[target], getattr(mach, STATE[target]) ^ (1 << bit))
 
         if watch_pc is not None and not trace:
             trace = watch
@@ -77,9 +87,7 @@ class GoldenEngine(Engine):
         tr = machine.run(clocks=clocks, instructions=instructions, frames=frames, io=io,
                          frame_hook=hook, trace=trace, word_hook=flip if pending else None)
         dt = time.perf_counter() - t0
-        if pending:
-            raise ValueError(f"upset at clock {pending[0][0]} is after the run's end "
-                             f"({machine.clock} clocks)")
+        unreached(pending, machine.clock)
         if watch_pc is not None and trace is not watch:
             seen = busy_from_trace(tr, watch_pc)
         n = -(-machine.clock // FRAME_CLOCKS)

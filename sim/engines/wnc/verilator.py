@@ -5,6 +5,15 @@ The exported Verilog and the C++ harness (``sim/engines/harness/wnc.cpp``) are b
 library by the project's one build-and-cache mechanism (``sim/engines/build.py``). The ``trace``
 variant (VCD of a clock window) is a separate build, made only when asked; its raw VCD is
 rewritten to real time (500 ns a clock) and readable names by ``engines/vcd.py``.
+
+Upsets (``upsets=``, ``engines/wnc/common.py``) run on a third build, made on the first run that
+has any (or by ``prepare`` with ``upset_build=True``): the design's registers and scratchpad
+writable (``rtl.state.verilator_config``, a ``.vlt`` file) and the harness's flip schedule
+(``WNC_UPSETS``). Verilator re-evaluates the logic that reads a writable variable in the
+input-combinational phase of every evaluation, so that build's harness runs the clock edges
+inside a word time without that phase (as ``dda.cpp`` does): no slower than the plain build
+(docs/interpretations.md R3). A run without upsets keeps the plain build, which the gate
+engine's harness shares.
 """
 
 from __future__ import annotations
@@ -23,13 +32,21 @@ import numpy as np
 from alpha69.files import check_writable
 from alpha69.isa.wnc.golden import IOSchedule, TraceRecord
 from alpha69.isa.wnc.tables import FRAME_CLOCKS, SCRATCH_WORDS, Phase
+from alpha69.rtl.export import verilog_text
+from alpha69.rtl.state import verilator_config, verilator_names
 from alpha69.rtl.wnc import MACHINE as RTL
 from alpha69.sim.engines.base import Engine, RunResult
 from alpha69.sim.engines.build import build as _build
 from alpha69.sim.engines.vcd import rewrite_vcd
-from alpha69.sim.engines.wnc.common import busy_frames, check_image, stop_clock
+from alpha69.sim.engines.wnc.common import (busy_frames, check_image, check_upsets, stop_clock,
+                                            unreached)
 
-__all__ = ["VerilatorEngine", "build"]
+__all__ = ["VerilatorEngine", "build", "UPSET_FAST_SYMBOLS"]
+
+# the generated internals the upset build's clock_edge uses besides build.FAST_SYMBOLS (those of
+# dda.cpp's): the active and NBA phases alone
+UPSET_FAST_SYMBOLS = (r"\bVtop___024root___eval_phase__act\b",
+                      r"\bVtop___024root___eval_phase__nba\b")
 
 
 def build(*, trace: bool = False, fault: str | None = None, verbose: bool = False,
@@ -71,6 +88,14 @@ def _load(path: str):
     lib.wnc_set_watch.argtypes = [P, I]
     lib.wnc_busy.restype = I
     lib.wnc_busy.argtypes = [P, ctypes.POINTER(ctypes.c_uint32), I]
+    if hasattr(lib, "wnc_set_upsets"):             # the upset build
+        ip = ctypes.POINTER(I)
+        lib.wnc_upset_target.restype = I
+        lib.wnc_upset_target.argtypes = [P, ctypes.c_char_p, ctypes.c_char_p, ip, ip]
+        lib.wnc_set_upsets.restype = I
+        lib.wnc_set_upsets.argtypes = [P, ctypes.POINTER(I64), ip, ip, ip, I]
+        lib.wnc_upsets_pending.restype = I
+        lib.wnc_upsets_pending.argtypes = [P]
     return lib
 
 
@@ -79,10 +104,28 @@ def _array(ctype, values):
     return (ctype * max(1, len(values)))(*values)
 
 
+def _set_upsets(lib, h, upsets, names: dict[str, tuple[str, str]]) -> None:
+    """The upsets' targets found in the build by their Verilator names, and the schedule."""
+    ids = {}
+    for target in dict.fromkeys(u[1] for u in upsets):
+        scope, var = names[target]
+        bits, words = ctypes.c_int(), ctypes.c_int()
+        ids[target] = lib.wnc_upset_target(h, scope.encode(), var.encode(), ctypes.byref(bits),
+                                           ctypes.byref(words))
+        if ids[target] < 0:
+            raise RuntimeError(f"the upset build has no writable {target} ({scope}.{var})")
+    cols = list(zip(*upsets)) if upsets else [(), (), (), ()]
+    if lib.wnc_set_upsets(h, _array(ctypes.c_int64, cols[0]),
+                          _array(ctypes.c_int, (ids[t] for t in cols[1])),
+                          _array(ctypes.c_int, cols[2]), _array(ctypes.c_int, cols[3]),
+                          len(upsets)) != 0:
+        raise RuntimeError("the harness refused the upset schedule")
+
+
 class VerilatorEngine(Engine):
     name = "verilator"
     machine = "wnc"
-    rtl = vcd = vcd_window = True
+    rtl = vcd = vcd_window = upsets = True
     RTL = RTL
     fast_symbols: tuple[str, ...] = ()        # none beyond build.FAST_SYMBOLS
     CHUNK = 1 << 16          # records per call into the harness
@@ -91,27 +134,45 @@ class VerilatorEngine(Engine):
     SLICE = 1 << 20
     VCD_SLICE = 1 << 17
 
-    def __init__(self, fault: str | None = None, trace_build: bool = False):
+    def __init__(self, fault: str | None = None, trace_build: bool = False,
+                 upset_build: bool = False):
+        """``upset_build``: ``prepare`` builds the upset variant too (else the first run with
+        upsets builds it)."""
         self.fault = fault
         self.trace_build = trace_build
+        self.upset_build = upset_build
 
     def library(self, trace: bool = False, progress=None) -> Path:
         """The shared library this engine runs (the gate-level engine builds another)."""
         return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
                       fast_symbols=self.fast_symbols)
 
+    def upset_library(self, trace: bool = False, progress=None) -> Path:
+        """The upset build: the RTL's registers and scratchpad writable, the flip schedule."""
+        config = verilator_config(self.RTL, verilog_text(self.RTL, self.fault))
+        return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
+                      fast_symbols=self.fast_symbols + UPSET_FAST_SYMBOLS,
+                      defines=("WNC_UPSETS",), config=config)
+
     def prepare(self, progress=None, trace: bool = False) -> None:
         self.library(trace=trace or self.trace_build, progress=progress)
+        if self.upset_build:
+            self.upset_library(trace=trace or self.trace_build, progress=progress)
 
     def loaded(self, lib, handle) -> None:
         """Called after the images are loaded, before the run (the fault campaign's hook)."""
 
     def run(self, rom, scratch=None, *, clocks=None, instructions=None, frames=None,
             io: IOSchedule | None = None, readout=None, trace=True, vcd=None,
-            vcd_window=None, watch_pc: int | None = None) -> RunResult:
+            vcd_window=None, watch_pc: int | None = None, upsets=()) -> RunResult:
         stop = stop_clock(clocks, frames, instructions)
         rom, scratch = check_image(rom, scratch)
-        lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
+        upsets = check_upsets(upsets)
+        if upsets and not self.upsets:
+            raise ValueError(f"the {self.name} engine takes no upsets")
+        tracing = bool(vcd) or self.trace_build
+        lib = _load(str(self.upset_library(trace=tracing) if upsets else
+                        self.library(trace=tracing)))
         window = vcd_window or (0, 2**63)
         raw = None
         if vcd:
@@ -129,6 +190,9 @@ class VerilatorEngine(Engine):
             readout = list(readout or [])
             lib.wnc_set_readout(h, _array(ctypes.c_uint8, readout), len(readout))
             lib.wnc_set_watch(h, -1 if watch_pc is None else int(watch_pc))
+            if upsets:
+                _set_upsets(lib, h, upsets,
+                            verilator_names(self.RTL, verilog_text(self.RTL, self.fault)))
             self.loaded(lib, h)
             recs = (Record * self.CHUNK)()
             fbuf_len = max(1, len(readout)) * 1024
@@ -166,6 +230,8 @@ class VerilatorEngine(Engine):
             bbuf = (ctypes.c_uint32 * nbusy)()
             nb = lib.wnc_busy(h, bbuf, nbusy)
             busy = [None if v == 0xFFFFFFFF else v for v in bbuf[:nb]]
+            if upsets:
+                unreached(upsets[len(upsets) - lib.wnc_upsets_pending(h):], clock.value)
         except BaseException:
             if raw:
                 shutil.rmtree(os.path.dirname(raw), ignore_errors=True)

@@ -1,40 +1,57 @@
 """Upsets of the whole-number computer (report Section V.4.1: "any error ... will be corrected the
-next cycle"), as ``--inject`` writes them and the campaigns draw them:
+next cycle"), as ``--inject`` writes them and the campaigns draw them. A flip inverts a bit right
+after the clock edge that ends a clock (clocks counted from reset, 0 the first), as on the DDA;
+the targets are the RTL's own registers and memories by their design names
+(``rtl.state.targets``, the table in docs/interpretations.md R3):
 
-- ``word:NAME:FRAME:BIT``: bit BIT of scratchpad word NAME of the alpha program (an input, a state
-  or a work word; INDEX is the index register) inverted at the start of FRAME, after the
-  interrupt and before that frame's A/D words are written;
-- ``reg:A|MQ:CLOCK:BIT``: a bit of the accumulator or the M-Q register inverted at the first word
-  boundary at or after CLOCK.
+- ``ff:NAME:CLOCK:BIT``: bit BIT of register NAME (``arith.acc.accumulator``,
+  ``sequencer.step_r``, ...);
+- ``mem:NAME:WORD:CLOCK:BIT``: bit BIT of word WORD of memory NAME (``scratchpad.storage``);
+  WORD a number or a scratchpad word of the alpha program (``ALPHA``, ``INDEX``);
+- ``word:NAME:FRAME:BIT``: bit BIT of scratchpad word NAME of the alpha program as FRAME begins:
+  ``mem:scratchpad.storage:NAME:<40,000 FRAME - 1>:BIT`` (the frame boundary's D/A readout sees
+  it; that frame's A/D words replace an input word);
+- ``reg:A|MQ:CLOCK:BIT``: a bit of the accumulator or the M-Q register at the first word boundary
+  at or after CLOCK (the end of the word time before it).
 
-On the golden engine (the only WNC engine with upset inputs so far).
+Every RTL engine takes every upset; the golden model only those on its state (the accumulator,
+M-Q register, extension, program counter, scratchpad) at the end of a word time
+(``sim.engines.wnc.golden.refusal``), which ``word:``, ``reg:`` and the campaigns' draw are.
 """
 
 from __future__ import annotations
 
-from alpha69.errors import UserError
-from alpha69.isa.wnc.tables import CLOCK_HZ, FRAME_CLOCKS, INDEX_ADDR, WORD_BITS
+import difflib
+
+from alpha69.errors import UserError, clip
+from alpha69.isa.wnc.tables import BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS, INDEX_ADDR, WORD_BITS
+from alpha69.rtl.wnc import MACHINE as RTL
+from alpha69.sim.engines.wnc.common import upset_targets
+from alpha69.sim.engines.wnc.golden import STATE as GOLDEN_STATE
 from alpha69.sim.machines.base import Upset
 
-__all__ = ["parse_upset", "random_upset", "upset_text", "STATE_WORDS", "REGISTERS", "HELP"]
+__all__ = ["parse_upset", "random_upset", "random_state_upset", "upset_text", "target_table",
+           "STATE_WORDS", "REGISTERS", "HELP"]
 
 # scratchpad words of alpha.s that carry state from frame to frame or are this frame's inputs
 STATE_WORDS = ("AZ", "AX", "VT", "HD", "MA", "QB", "DE", "ALPHA", "ALPHAI", "WT", "VP", "VD")
-REGISTERS = {"A": "a", "MQ": "mq"}      # the index register X is scratchpad word 31's
-HELP = ("WNC (golden engine): word:NAME:FRAME:BIT (a bit of scratchpad word NAME of alpha.s at "
-        "the start of FRAME) or reg:A|MQ:CLOCK:BIT (a register bit at the first word boundary "
-        "at or after CLOCK)")
+REGISTERS = {"A": "arith.acc.accumulator", "MQ": "arith.mq.mq"}   # reg: (X is scratchpad word 0)
+SCRATCHPAD = "scratchpad.storage"
+FORMS = "ff:NAME:CLOCK:BIT, mem:NAME:WORD:CLOCK:BIT, word:NAME:FRAME:BIT or reg:A|MQ:CLOCK:BIT"
+HELP = ("WNC: ff:NAME:CLOCK:BIT (a bit of RTL register NAME, e.g. arith.acc.accumulator, "
+        "inverted right after the clock edge that ends CLOCK), mem:NAME:WORD:CLOCK:BIT (a bit "
+        "of word WORD of memory NAME: scratchpad.storage, WORD a number or a word of alpha.s), "
+        "word:NAME:FRAME:BIT (scratchpad word NAME of alpha.s as FRAME begins) or "
+        "reg:A|MQ:CLOCK:BIT (at the first word boundary at or after CLOCK); the RTL engines "
+        "take all, the golden engine those at the ends of word times on A, MQ, the extension, "
+        "PC or the scratchpad")
 
 
-def _when_and_bit(text, parts, when: str, first: int) -> tuple[int, int]:
-    """The fault's time (a FRAME or a CLOCK, at least ``first``) and BIT 0..15."""
+def _ints(text, parts, names: str) -> list[int]:
     try:
-        t, bit = int(parts[2]), int(parts[3])
+        return [int(p) for p in parts]
     except ValueError:
-        raise UserError(f"--inject {text!r}: {when} and BIT are integers") from None
-    if not (0 <= bit < WORD_BITS and t >= first):
-        raise UserError(f"--inject {text!r}: BIT 0..{WORD_BITS - 1}, {when} >= {first}")
-    return t, bit
+        raise UserError(f"--inject {clip(text)!r}: {names} are integers") from None
 
 
 def word_address(prog, name: str) -> int | None:
@@ -49,37 +66,136 @@ def word_address(prog, name: str) -> int | None:
     return None
 
 
+def _target(text: str, name: str, kind: str):
+    """The RTL target ``name`` of ``kind`` ("ff" or "mem"), or one line naming close ones."""
+    table = upset_targets()
+    t = table.get(name)
+    what = "register" if kind == "ff" else "memory"
+    if t is None:
+        same = [n for n, x in table.items() if x.kind == kind]
+        near = difflib.get_close_matches(name, same, n=3, cutoff=0.5)
+        hint = (f"did you mean {' or '.join(repr(n) for n in near)}?" if near else
+                f"its {what}s are {', '.join(same[:4])}, ... (docs/interpretations.md R3)")
+        raise UserError(f"--inject {clip(text)!r}: the WNC RTL has no {what} {clip(name)!r} "
+                        f"({hint})")
+    if t.kind != kind:
+        form = f"ff:{name}:CLOCK:BIT" if t.kind == "ff" else f"mem:{name}:WORD:CLOCK:BIT"
+        raise UserError(f"--inject {clip(text)!r}: {name} is a "
+                        f"{'register' if t.kind == 'ff' else 'memory'}: {form}")
+    return t
+
+
+def _bit_checked(text: str, t, bit: int, clock: int, first: int = 0) -> None:
+    if not 0 <= bit < t.width:
+        raise UserError(f"--inject {clip(text)!r}: BIT 0..{t.width - 1} ({t.name} has "
+                        f"{t.width} bit{'s' if t.width > 1 else ''})")
+    if clock < first:
+        raise UserError(f"--inject {clip(text)!r}: CLOCK >= {first}")
+
+
+def _rtl_form(text: str, parts: list[str], prog) -> Upset:
+    if parts[0] == "ff":
+        if len(parts) != 4:
+            raise UserError(f"--inject {clip(text)!r}: expected ff:NAME:CLOCK:BIT")
+        t = _target(text, parts[1], "ff")
+        clock, bit = _ints(text, parts[2:], "CLOCK and BIT")
+        word = 0
+    else:
+        if len(parts) != 5:
+            raise UserError(f"--inject {clip(text)!r}: expected mem:NAME:WORD:CLOCK:BIT")
+        t = _target(text, parts[1], "mem")
+        clock, bit = _ints(text, parts[3:], "CLOCK and BIT")
+        word = _word(text, parts[2], t, prog)
+    _bit_checked(text, t, bit, clock)
+    return Upset(text, clock, (clock, t.name, word, bit),
+                 {"target": t.name, "word": word, "bit": bit, "clock": clock})
+
+
+def _word(text: str, given: str, t, prog) -> int:
+    """WORD of a ``mem:`` upset: a number below the memory's depth or a word of the program."""
+    try:
+        word = int(given)
+    except ValueError:
+        word = word_address(prog, given) if t.name == SCRATCHPAD else None
+        if word is None:
+            raise UserError(f"--inject {clip(text)!r}: WORD is a number 0..{t.words - 1} or a "
+                            f"scratchpad word of alpha.s, not {clip(given)!r}") from None
+    if not 0 <= word < t.words:
+        raise UserError(f"--inject {clip(text)!r}: WORD 0..{t.words - 1} ({t.name} has "
+                        f"{t.words} words)")
+    return word
+
+
 def parse_upset(text: str, prog) -> Upset:
     parts = text.split(":")
+    if parts[0] in ("ff", "mem"):
+        return _rtl_form(text, parts, prog)
     if len(parts) != 4 or parts[0] not in ("word", "reg"):
-        raise UserError(f"--inject {text!r}: on the WNC expected word:NAME:FRAME:BIT or "
-                        "reg:A|MQ:CLOCK:BIT")
+        raise UserError(f"--inject {clip(text)!r}: on the WNC expected {FORMS}")
+    table = upset_targets()
     if parts[0] == "reg":
         reg = parts[1].upper()
         if reg not in REGISTERS:
-            raise UserError(f"--inject {text!r}: register {parts[1]!r} is not one of "
-                            f"{', '.join(REGISTERS)} (the index register is scratchpad "
-                            "word INDEX: word:INDEX:FRAME:BIT)")
-        clock, bit = _when_and_bit(text, parts, "CLOCK", 0)
-        return Upset(text, clock, (clock, REGISTERS[reg], bit), {"word": reg, "bit": bit})
+            raise UserError(f"--inject {clip(text)!r}: register {clip(parts[1])!r} is not one "
+                            f"of {', '.join(REGISTERS)} (the index register is scratchpad "
+                            "word INDEX: word:INDEX:FRAME:BIT; any register: ff:NAME:CLOCK:BIT)")
+        clock, bit = _ints(text, parts[2:], "CLOCK and BIT")
+        _bit_checked(text, table[REGISTERS[reg]], bit, clock)
+        boundary = -(-clock // BIT_TIMES) * BIT_TIMES
+        return Upset(text, clock, (boundary - 1, REGISTERS[reg], 0, bit),
+                     {"word": reg, "bit": bit})
     addr = word_address(prog, parts[1])
     if addr is None:
-        raise UserError(f"--inject: alpha.s has no scratchpad word {parts[1]!r}")
-    frame, bit = _when_and_bit(text, parts, "FRAME", 1)
+        raise UserError(f"--inject: alpha.s has no scratchpad word {clip(parts[1])!r}")
+    frame, bit = _ints(text, parts[2:], "FRAME and BIT")
+    if not (0 <= bit < WORD_BITS and frame >= 1):
+        raise UserError(f"--inject {clip(text)!r}: BIT 0..{WORD_BITS - 1}, FRAME >= 1")
     clock = frame * FRAME_CLOCKS
-    return Upset(text, clock, (clock, addr, bit), {"word": parts[1], "bit": bit,
-                                                   "frame": frame})
+    return Upset(text, clock, (clock - 1, SCRATCHPAD, addr, bit),
+                 {"word": parts[1], "bit": bit, "frame": frame})
 
 
 def random_upset(rng, prog) -> dict:
-    """A bit of a random state or input word, or of a register (the campaigns' draw)."""
+    """A bit of a random state or input word, or of a register (the campaigns' draw: one the
+    golden model takes too)."""
     return {"word": rng.choice(STATE_WORDS + tuple(REGISTERS)), "bit": rng.randrange(WORD_BITS)}
 
 
+def random_state_upset(rng) -> dict:
+    """A bit of the RTL's state drawn uniformly: every flip-flop and scratchpad bit alike (a
+    register or memory drawn by its share of the bits), for the RTL engines."""
+    table = list(upset_targets().values())
+    t = rng.choices(table, weights=[x.bits for x in table])[0]
+    return {"target": t.name, "word": rng.randrange(t.words), "bit": rng.randrange(t.width)}
+
+
 def upset_text(spec: dict) -> str:
-    """The ``--inject`` text of a campaign's upset ``spec`` (``word``, ``bit``, ``t_fault`` in
-    seconds): a register at the clock of ``t_fault``, a word at the start of its frame."""
+    """The ``--inject`` text of a campaign's upset ``spec`` (``t_fault`` in seconds; ``word``
+    and ``bit`` of ``random_upset``, or ``target``, ``word`` and ``bit`` of
+    ``random_state_upset``): a register at the clock of ``t_fault``, a word of the program at
+    the start of its frame."""
     clock = int(round(spec["t_fault"] * CLOCK_HZ))
+    if "target" in spec:
+        if upset_targets()[spec["target"]].kind == "ff":
+            return f"ff:{spec['target']}:{clock}:{spec['bit']}"
+        return f"mem:{spec['target']}:{spec['word']}:{clock}:{spec['bit']}"
     if spec["word"] in REGISTERS:
         return f"reg:{spec['word']}:{clock}:{spec['bit']}"
     return f"word:{spec['word']}:{max(1, int(round(clock / FRAME_CLOCKS)))}:{spec['bit']}"
+
+
+def target_table() -> str:
+    """Markdown: every register and memory an upset can flip, its ``--inject`` form, its unit
+    of Figure 29 and whether the golden model takes it (docs/interpretations.md R3)."""
+    rows = ["| `--inject` | unit (Figure 29) | bits | golden model |", "|---|---|---:|---|"]
+    for t in upset_targets().values():
+        form = (f"ff:{t.name}:CLOCK:BIT" if t.kind == "ff" else
+                f"mem:{t.name}:WORD:CLOCK:BIT")
+        unit = RTL.label(RTL.unit_of(t.name.rpartition(".")[0]))
+        size = str(t.width) if t.words == 1 else f"{t.words} x {t.width}"
+        golden = "at clocks 16 k - 1" if t.name in GOLDEN_STATE else "no"
+        rows.append(f"| `{form}` | {unit} | {size} | {golden} |")
+    total = sum(t.bits for t in upset_targets().values())
+    flops = sum(t.bits for t in upset_targets().values() if t.kind == "ff")
+    rows.append(f"| all | {flops} flip-flops, {total - flops} memory bits | {total} | |")
+    return "\n".join(rows)
