@@ -22,6 +22,7 @@ check-long: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
+	$(BIN)/python bench/lanes.py
 
 docs: $(STAMP)
 	$(BIN)/alpha69 docs

@@ -29,6 +29,7 @@ _COMMAND_MODULES = [
     "alpha69.cli.accuracy",   # accuracy
     "alpha69.cli.compare",    # compare
     "alpha69.cli.gates",      # gates, faults
+    "alpha69.cli.upsets",     # upsets, fault-report
     "alpha69.cli.jsbsim",     # jsbsim-fly, jsbsim-aircraft, aircraft, jsbsim-run
 ]
 

@@ -13,15 +13,14 @@ def register(sub) -> None:
     p = sub.add_parser("compare", help="measure the DDA against the whole-number computer "
                                        "(writes docs/dda-vs-wnc.md)",
                        description="Fly both machines over the same flights and write the "
-                                   "report's Section V.4.1 comparison, measured.")
+                                   "report's Section V.4.1 comparison, measured; its fault "
+                                   "campaign section is read from the results files of the "
+                                   "default campaigns of alpha69 upsets and alpha69 faults "
+                                   "(run them first).")
     p.add_argument("--seconds", type=options.seconds, default=None,
                    help="seconds per accuracy flight, at most 3600 (default: each flight's own)")
     p.add_argument("--drift-seconds", type=options.seconds, default=600.0,
                    help="length of the oscillating flight for drift, at most 3600 (default: 600)")
-    p.add_argument("--campaign", type=options.count, default=8,
-                   help="random single-bit upsets per machine, at least 1 (default: 8)")
-    p.add_argument("--workers", type=options.count, default=1,
-                   help="campaign processes (default: 1)")
     p.add_argument("--work", default="build/compare", metavar="DIR",
                    help="folder of the measurements; a section already measured there (with "
                         "the same options) is reused, so an interrupted compare resumes "
@@ -37,7 +36,7 @@ def cmd_compare(args) -> int:
     out = check_writable(args.output)
     work = check_folder(args.work)
     work.mkdir(parents=True, exist_ok=True)
-    text = build_doc(args.seconds, args.drift_seconds, args.campaign, args.workers, work)
+    text = build_doc(args.seconds, args.drift_seconds, work)
     out.write_text(text)
     print(f"wrote {args.output}")
     return 0

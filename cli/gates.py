@@ -4,16 +4,17 @@
   (``rtl.synth``, cached) and write ``<machine>_netlist.v``, ``<machine>_gates.md`` (gates,
   flip-flops, packages and power per unit of Figure 29 / Figure 28, beside the report's figures)
   and ``<machine>_gates.json``;
-- ``alpha69 faults --machine wnc|dda``: the stuck-at campaign (``sim.studies.stuck_at``) through
-  the sweep runner (``sim.studies.sweep``), results appended to a JSON-lines file as they finish
-  (run again to resume), summary in Markdown (docs/faults.md is this command's output).
+- ``alpha69 faults --machine wnc|dda``: the stuck-at campaign (``sim.studies.stuck_at``) on the
+  lane-parallel gate engine, in passes of ``--lanes`` through the sweep runner
+  (``sim.studies.sweep``: local processes or a Dask cluster), one JSON line per pass as it
+  finishes (run again to resume); ``alpha69 fault-report`` (cli/upsets.py) writes docs/faults.md
+  from the results files. ``open_campaign``, ``add_flight``, ``add_lanes`` and ``run_passes``
+  are shared with ``alpha69 upsets``.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
-import random
 import time
 from collections import Counter
 from pathlib import Path
@@ -23,7 +24,7 @@ from alpha69.errors import UserError
 from alpha69.files import OutputSet, check_folder
 from alpha69.progress import progress
 
-__all__ = ["register"]
+__all__ = ["register", "add_flight", "add_lanes", "open_campaign", "run_passes"]
 
 
 def register(sub) -> None:
@@ -36,31 +37,50 @@ def register(sub) -> None:
                    help="folder for the netlist and the report (default: build/gates)")
     p.set_defaults(func=cmd_gates)
 
-    p = sub.add_parser("faults", help="stuck-at fault campaign on the gate netlist",
-                       description="Hold every gate output of the netlist at 0 and at 1 in turn "
-                                   "(or a random sample), fly the alpha program and classify "
-                                   "each fault: no effect, alpha wrong, stuck, overrun.")
+    p = sub.add_parser("faults", help="stuck-at fault campaign on the gate lanes",
+                       description="Hold every fault site of the netlist (each cell's output "
+                                   "and input pins) at 0 and at 1, equivalent faults collapsed, "
+                                   "on the lane-parallel gate engine; fly the alpha program and "
+                                   "classify each fault: no effect, alpha wrong, stuck, overrun, "
+                                   "and when alpha first went wrong. Results are appended to a "
+                                   "JSON-lines file as batches finish (run again to resume); "
+                                   "alpha69 fault-report writes docs/faults.md from them.")
     argtypes.add_machine(p)
-    p.add_argument("--frames", type=argtypes.count, default=10,
-                   help="20 ms frames flown per fault (default 10)")
+    add_flight(p)
+    p.add_argument("--site", action="append", metavar="out:K|pin:K[/V]",
+                   help="run only this fault site (output K or input pin K, both stuck values "
+                        "or /V); repeat for more (e.g. to reproduce one fault)")
+    p.add_argument("--sample", type=argtypes.count,
+                   help="a random sample of this many faults, each run through its class "
+                        "(default: all)")
+    p.add_argument("--seed", type=argtypes.seed, default=1, help="seed of --sample (default 1)")
+    add_lanes(p)
+    p.set_defaults(func=cmd_faults)
+
+
+def add_flight(p, what: str = "seconds flown from trim") -> None:
+    """The campaigns' flight: the FC-3 pull-up from trim through its peak by default."""
     p.add_argument("--fc", type=int, choices=argtypes.FLIGHT_CONDITIONS, default=3,
                    help="flight condition (Table IV; default 3)")
     p.add_argument("--maneuver", choices=argtypes.MANEUVER_NAMES, default="pullup",
                    help="maneuver flown (default pullup)")
-    p.add_argument("--sample", type=argtypes.count,
-                   help="a random sample of this many fault sites (default: all)")
-    p.add_argument("--seed", type=int, default=1, help="seed of --sample (default 1)")
+    p.add_argument("--seconds", type=argtypes.seconds, default=2.0,
+                   help=f"{what} (default 2.0: the pull-up starts at 1.0 s and peaks at "
+                        "1.9 s; 101 frames)")
+
+
+def add_lanes(p) -> None:
+    """How a campaign runs: lanes per pass, processes or a Dask cluster, its results file."""
+    p.add_argument("--lanes", type=int, default=256,
+                   help="machine copies per pass, 2 to 512: lane 0 fault-free, one fault each "
+                        "other lane (default 256)")
     p.add_argument("--workers", type=argtypes.count, default=2,
                    help="local worker processes (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a Dask distributed cluster (tcp://host:8786)")
     p.add_argument("--results", metavar="FILE.jsonl",
-                   help="results file, appended as faults finish (default: under build/faults)")
-    p.add_argument("--markdown", metavar="FILE.md", default="build/faults/faults.md",
-                   help="summary to write (default build/faults/faults.md)")
-    p.add_argument("--summary-only", action="store_true",
-                   help="run nothing: summarise the faults already in the results file")
-    p.set_defaults(func=cmd_faults)
+                   help="results file, appended as passes finish (default: under "
+                        "build/campaigns, named by the campaign)")
 
 
 def cmd_gates(args) -> int:
@@ -95,13 +115,22 @@ def cmd_gates(args) -> int:
     return 0
 
 
-def cmd_faults(args) -> int:
+def open_campaign(args):
+    """What both campaigns check before any work: the machine (it has a lane engine), the lane
+    count, the results file, the scheduler (one line each); (client, whether this call opened
+    it)."""
     # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.studies.lane_flights import check_lanes, check_machine
     from alpha69.sim.studies.sweep import check_results_file, connect
+    check_machine(args.machine)
+    check_lanes(args.lanes)
     if args.results:
         check_results_file(args.results)          # before the synthesis and the campaign
-    client, own = (connect(args.scheduler) if args.scheduler and not args.summary_only
-                   else (None, False))
+    return connect(args.scheduler) if args.scheduler else (None, False)
+
+
+def cmd_faults(args) -> int:
+    client, own = open_campaign(args)
     try:
         return _faults(args, client)
     finally:
@@ -111,64 +140,54 @@ def cmd_faults(args) -> int:
 
 def _faults(args, client) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
-    from alpha69.rtl.synth import synthesise
-    from alpha69.sim.machines import machine
-    from alpha69.sim.studies import stuck_at
-    from alpha69.sim.studies.stuck_at_report import summary_markdown
-    from alpha69.sim.studies.sweep import check_results_file, load_results
-    m = machine(args.machine)
-    outs = OutputSet()
-    md = outs.add(args.markdown, ".md", folder=Path(args.markdown).parent)
-    try:
-        syn = synthesise(m.rtl)
-    except RuntimeError as exc:
-        raise UserError(str(exc)) from None
-    sites = stuck_at.site_table(args.machine)
-    every = list(range(1, len(sites.sites) + 1))
-    chosen = every if not args.sample or args.sample >= len(every) else \
-        sorted(random.Random(args.seed).sample(every, args.sample))
-    # named by the netlist's text: results stay valid while synthesis gives the same netlist
-    net = hashlib.sha256(syn.netlist_text.encode()).hexdigest()[:16]
-    results = Path(args.results or f"build/faults/{args.machine}-{net}-fc{args.fc}-"
-                   f"{args.maneuver}-{args.frames}.jsonl")
-    check_results_file(results)
-    tasks = stuck_at.tasks(chosen, args.fc, args.maneuver, args.frames, args.machine)
-    if args.summary_only:
-        done = load_results(results)
-        got = {k: done[k] for k, _ in tasks if k in done}
-        if not got:
-            raise UserError(f"{results}: no results of these faults yet")
-        with outs:
-            md.stage().write_text(summary_markdown(m, sites, got, args, len(every), 0.0))
-        print(f"wrote {args.markdown} ({len(got)} of {len(tasks)} faults done)")
-        return 0
-    return _campaign(args, m, sites, every, tasks, results, outs, md, client)
-
-
-def _campaign(args, m, sites, every, tasks, results, outs, md, scheduler) -> int:
-    """The campaign proper: the faults not yet in ``results`` run, then the summary."""
-    # deferred: the simulation is imported when a command runs, not when the parser is built
-    from alpha69.sim.studies import stuck_at
-    from alpha69.sim.studies.stuck_at_report import summary_markdown
-    from alpha69.sim.studies.sweep import run_sweep
-    stuck_at.run_fault({**tasks[0][1], "site": 0})      # build once before the workers start
-    t0, n0 = time.perf_counter(), [0]
-
-    def tick(key):
-        n0[0] += 1
-        if n0[0] % 50 == 0:
-            rate = n0[0] / (time.perf_counter() - t0)
-            print(f"{n0[0]} faults run ({rate:.2f} faults/s)", flush=True)
-
-    got = run_sweep(tasks, stuck_at.run_fault, results, scheduler=scheduler,
-                    workers=args.workers, progress=tick)
-    dt = time.perf_counter() - t0
-    rate = n0[0] / dt if n0[0] else 0.0
-    text = summary_markdown(m, sites, got, args, len(every), rate)
-    with outs:
-        md.stage().write_text(text)
-    c = Counter(r["class"] for r in got.values())
-    print(", ".join(f"{k}: {c[k]}" for k in stuck_at.CLASSES) + f" ({len(got)} faults; "
-          f"{rate:.2f} faults/s this run)")
-    print(f"wrote {args.markdown}; results in {results}")
+    from alpha69.sim.studies import lane_flights as lf, stuck_at
+    m = args.machine
+    chosen = stuck_at.parse_sites(args.site, m) if args.site else None
+    meta = stuck_at.meta(m, args.fc, args.maneuver, args.seconds)
+    faults = stuck_at.choose(m, chosen, args.sample, args.seed)
+    results = Path(args.results or lf.results_file(stuck_at.KIND, meta))
+    lf.check_meta(results, meta)
+    done = lf.load_campaign(results)[1]
+    tasks = stuck_at.batches(meta, faults, set(done), args.lanes)
+    rep, members = stuck_at.classes(m)
+    print(f"{m}: {meta['faults']} faults in {meta['classes']} classes; {len(faults)} chosen, "
+          f"{len({rep[f] for f in faults})} classes, {len(tasks)} passes of up to "
+          f"{args.lanes} lanes to run; results in {results}", flush=True)
+    got = run_passes(tasks, stuck_at.run_batch, results, args, client, "faults")
+    done.update(got)
+    out = {stuck_at.fault_key(f): done.get(stuck_at.fault_key(rep[f])) for f in faults}
+    c = Counter(r["class"] for r in out.values() if r)
+    print(", ".join(f"{k}: {c[k]}" for k in stuck_at.CLASSES) + f" ({len(out)} faults)")
+    if chosen:
+        for f in faults:
+            r = out[stuck_at.fault_key(f)]
+            first = ("" if r["first_wrong_s"] is None else
+                     f", first off at step {r['first_wrong_step']} ({r['first_wrong_s']:.4f} s)")
+            print(f"{stuck_at.fault_key(f)} ({stuck_at.describe(m, f)}): {r['class']}, worst "
+                  f"{_deg(r['alpha_error_deg'])}{first}")
+    print(f"results in {results}; alpha69 fault-report writes docs/faults.md from them")
     return 0
+
+
+def _deg(v) -> str:
+    return "no output" if v is None else f"{v:.3f} deg"
+
+
+def run_passes(tasks, fn, results, args, client, what: str) -> dict:
+    """The passes through the sweep runner, one JSON line each as it finishes, with progress;
+    the results of the passes run now (key -> result)."""
+    # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.sim.studies.sweep import run_sweep
+    t0, n = time.perf_counter(), [0]
+    got: dict = {}
+    with progress(f"alpha69 {what}", total=len(tasks)) as bar:
+        def tick(key):
+            n[0] += 1
+            bar.advance()
+            print(f"{n[0]}/{len(tasks)} passes done ({time.perf_counter() - t0:.0f} s)",
+                  flush=True)
+        res = run_sweep(tasks, fn, results, scheduler=client, workers=args.workers,
+                        progress=tick)
+    for r in res.values():
+        got.update(r.get("faults") or r.get("upsets") or {})
+    return got

@@ -41,19 +41,10 @@ def add_run_options(p) -> None:
     p.add_argument("--check-points", action="store_true",
                    help="DDA: the check-point correction (3.3, D18): a unit's Y is set to its "
                         "initial value whenever its input passes its reset value")
-    p.add_argument("--inject", metavar="KIND:WHERE:WHEN[:BIT]",
-                   help="an upset. DDA (any engine): inc:UNIT:CYCLE (a wrong increment out of "
-                        "UNIT at the end of its word), y:UNIT:CYCLE:BIT or r:UNIT:CYCLE:BIT (the "
-                        "Y/R bit written back at clock 960 CYCLE + 20 slot + BIT flipped), UNIT "
-                        "a unit name of alpha.dda; WNC: ff:NAME:CLOCK:BIT (a bit of RTL "
-                        "register NAME, e.g. arith.acc.accumulator, inverted right after the "
-                        "clock edge that ends CLOCK), mem:NAME:WORD:CLOCK:BIT (a bit of word "
-                        "WORD of scratchpad.storage, WORD a number or a word of alpha.s), "
-                        "word:NAME:FRAME:BIT (scratchpad word NAME of alpha.s as FRAME begins) "
-                        "or reg:A|MQ:CLOCK:BIT (at the first word boundary at or after CLOCK); "
-                        "the RTL engines take all, the golden engine those at the ends of word "
-                        "times on A, MQ, the extension, PC or the scratchpad "
-                        "(docs/interpretations.md R3 lists the names)")
+    inject = p.add_argument("--inject", metavar="KIND:WHERE:WHEN[:BIT]",
+                            help="an upset, in the machine's forms: %(forms)s "
+                                 "(docs/interpretations.md R3 lists the names)")
+    inject.forms = _InjectForms()
     p.add_argument("--fc", type=options.flight_condition,
                    help="one flight condition (1, 3, 7, 8, 10, 11)")
     p.add_argument("--maneuver", choices=options.MANEUVER_NAMES, metavar="NAME",
@@ -92,6 +83,15 @@ def add_run_options(p) -> None:
                    help="output folder for frames.csv and alpha.png (default: build/run for "
                         "the full run (build/run-dda on the DDA), build/run/fc<N>-<maneuver> for "
                         "--fc, build/run/<trace name> for --input)")
+
+
+class _InjectForms:
+    """``--inject``'s forms as each machine's descriptor states them (``Machine.upset_help``),
+    read when the help is printed (``%(forms)s``): the descriptors' imports would slow every
+    command's start-up."""
+
+    def __str__(self) -> str:
+        return "; ".join(descriptor(n).upset_help for n in NAMES)
 
 
 def default_output(args, machine) -> str:

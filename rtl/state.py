@@ -6,9 +6,12 @@ design, by the names the design gives them, read from the design itself.
 ``Target`` named by its module path (the ``m.submodules`` names) and its signal's name
 (``arith.acc.accumulator``), each memory by its module path (``scratchpad.storage``). A register
 is a signal some statement of a clocked domain assigns; a memory is a ``Memory`` with a write
-port, less the machine's read-only memories (``machine.extra["read_only"]``: the WNC's program
-ROM, mask-programmed in operation). Every name must be a real one: a register the RTL leaves
-unnamed (``$signal``) or two of one name in one module are refused here, not numbered.
+port, less the machine's read-only memories and registers (``machine.extra["read_only"]``: the
+WNC's program ROM, the DDA's program, constant and D/A-map memories, mask-programmed in
+operation: their load port writes only while the machine is held before start). Every name
+must be a real one: a register the RTL leaves unnamed (``$signal``) or two of one name in one
+module are refused here, not numbered. The DDA's MOS shift registers are registers here
+(``y_memory.bits``: 960 flip-flops); ``rtl.upset_names`` names their bits as words.
 
 ``objects(fragment, machine)`` gives the same names' Amaranth objects in an elaborated design
 (the simulator's testbench flips them); ``verilator_config(machine, text)`` the Verilator
@@ -90,7 +93,8 @@ def objects(fragment: Fragment, machine: Machine) -> dict[str, tuple[Target, obj
             if "$" in sig.name or name in out:
                 raise ValueError(f"the {machine.name.upper()} RTL has a register without a "
                                  f"name of its own ({name}): name it in the RTL")
-            out[name] = (Target(name, "ff", len(sig)), sig)
+            if name not in read_only:
+                out[name] = (Target(name, "ff", len(sig)), sig)
     return out
 
 
@@ -103,8 +107,9 @@ def targets(machine: Machine) -> tuple[Target, ...]:
 # --- the exported Verilog (rtl.export.verilog_text) and Verilator ---------------------------
 
 _MODULE = re.compile(r"^module \\?([^\s(]+) ?\((.*?)^endmodule", re.M | re.S)
-_REG = re.compile(r"^\s*reg (?:\[\d+:\d+\] )?\\?(\S+?) ?(=|\[|;)", re.M)
-_ASSIGN = re.compile(r"^\s*assign \\?(\S+?) ?= \\?([\w$]+) ?;", re.M)
+# an escaped name (``\bit``) ends at a space: ``reg [4:0] \bit  = 5'h00;``
+_REG = re.compile(r"^\s*reg (?:\[\d+:\d+\] )?\\?(\S+?)\s*(=|\[|;)", re.M)
+_ASSIGN = re.compile(r"^\s*assign \\?(\S+?)\s*= \\?([\w$]+)\s*;", re.M)
 _SUFFIX = re.compile(r"\$\d+$")
 
 
@@ -127,7 +132,7 @@ def clocked_variables(text: str) -> set[tuple[str, str]]:
     for verilog_name, body in (v for v in _modules(text).values()):
         regs = {m.group(1) for m in _REG.finditer(body)}
         for name in regs:
-            if re.search(rf"^\s*\\?{re.escape(name)} ?(\[[^\]]*\] )?<=", body, re.M):
+            if re.search(rf"^\s*\\?{re.escape(name)}\s*(\[.*\])?\s*<=", body, re.M):
                 out.add((verilog_name, name))
     return out
 

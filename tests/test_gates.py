@@ -22,7 +22,7 @@ from alpha69.sim.machines import machine
 from alpha69.rtl.synth import synthesise
 from alpha69.rtl.synth.netlist import cells
 from alpha69.rtl.synth.report import analyse, markdown
-from alpha69.sim.studies.stuck_at import site_table
+from alpha69.rtl.synth.faults import fault_netlist
 from lockstep import agree as lockstep_agree, engine_of, run_case
 
 from dda_strategies import ad_schedules, programs
@@ -117,7 +117,7 @@ def test_report_adds_up(name):
 
 
 def test_fault_sites_inject_what_they_are_told(wnc_gates):
-    sites = site_table("wnc")
+    sites = fault_netlist(synthesise(machine("wnc").rtl).netlist_text)
     case = PINNED[0]
     first_difference = machine("wnc").first_difference
     plain = run_case(wnc_gates, case)
@@ -137,21 +137,3 @@ def test_gates_command_writes_netlist_and_report(tmp_path, capsys):
     md = (tmp_path / "wnc_gates.md").read_text()
     assert "SN7474" in md and "Accumulator" in md and "20 W" in md
     assert "flip-flops" in capsys.readouterr().out
-
-
-def test_faults_command_appends_and_resumes(tmp_path, capsys):
-    res, md = tmp_path / "r.jsonl", tmp_path / "f.md"
-    args = ["faults", "--sample", "2", "--frames", "2", "--workers", "1", "--results", str(res),
-            "--markdown", str(md)]
-    assert main(args) == 0
-    assert len(res.read_text().splitlines()) == 4                 # 2 sites x stuck-at 0 and 1
-    assert main(args) == 0                                         # resumed: nothing rerun
-    assert len(res.read_text().splitlines()) == 4
-    assert "| **All** | **4** |" in md.read_text()
-    # the window flown is named with what the aircraft did in it (level flight here)
-    assert "first 2 frames (0.04 s) of FC-3 pullup: true alpha 2.10 to 2.10 deg" in md.read_text()
-    assert "the manoeuvre has not begun" in md.read_text()
-    assert main(args + ["--summary-only"]) == 0
-    assert main(["faults", "--summary-only", "--results", str(tmp_path / "none.jsonl"),
-                 "--markdown", str(md)]) == 1                      # nothing to summarise
-    assert "no results" in capsys.readouterr().err

@@ -2,10 +2,12 @@
 machine: a flight through a manoeuvre is the same, word for word, on the golden model and on
 the Verilated RTL; an upset reads back from its text and changes the flight the same way on
 every engine that takes upsets, and an engine that takes none refuses with the ones that do;
-the capabilities an engine declares are what ``require`` enforces."""
+the capabilities an engine declares are what ``require`` enforces; the campaigns find their lane
+engine and lane flights in every descriptor."""
 
 from __future__ import annotations
 
+import importlib
 import random
 
 import numpy as np
@@ -114,3 +116,16 @@ def test_require_is_what_each_engine_declares(name):
                 assert able or "has none" in msg
     with pytest.raises(UserError, match="has no 'abacus' engine"):
         m.engine_class("abacus")
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_the_campaigns_find_what_they_need_in_the_descriptor(name):
+    """``alpha69 faults`` and ``upsets`` run on the descriptor's lane engine (``lane_engine``,
+    "module:Class" of this machine's) and its flight module's ``fly_lanes`` and ``end_clock``
+    (docs/machines.md, "The fault campaigns")."""
+    m = machine(name)
+    module, cls = m.lane_engine.split(":")
+    engine = getattr(importlib.import_module(module), cls)
+    assert engine.machine == name
+    assert callable(m.flight.fly_lanes) and callable(m.flight.end_clock)
+    assert m.upset_help.startswith(f"{m.short}: ")       # alpha69 run --inject's help joins them

@@ -21,6 +21,15 @@ Upsets (the fault experiments of 3.3; the RTL's upset inputs): ``(clock, kind)``
 comparator, the D/A latch, the check port); kind "inc" replaces the output increment the unit
 writes at the end of its word (the clock must be a word's last, bit 19): +1 where it sent 0 or
 -1, 0 where it sent +1, a one-count error every later reader sees.
+
+Flips (``run(flips=...)``; the RTL's flips of its state, ``rtl.upset_names``): ``(clock, part,
+index, bit)`` inverts bit ``bit`` of ``part`` ``index`` right after the word time that ends at
+``clock`` (a word's last clock, 20 n - 1; -1: before the first word), before the next word's A/D
+writes and anything else reads it: part "y", "r" (unit ``index``'s Y, R), "w" (channel
+``index``'s whole word), "ad" (its A/D word), "da" (D/A channel ``index``), "inc" (increment
+entry ``index``: bits 0-1 its code, bit 2 its check-point flag) or "alarm". The record of the
+word just ended shows its unit's Y, R and whole word as the shift registers' tails do: flipped
+if the flip is of that word.
 """
 
 from __future__ import annotations
@@ -30,14 +39,37 @@ from dataclasses import dataclass
 from typing import Iterable, NamedTuple
 
 from alpha69.isa.dda.tables import (BIT_TIMES, CHANNEL_BASE, CHANNELS, CYCLE_CLOCKS, DA_CHANNELS,
-                                    DA_NONE, DT_ADDR, INC_ADDRS, INPUTS, UNITS, DDAProgram,
-                                    at_check_point, channel_at_check_point, decode_input,
-                                    decode_program_word, generator_step, integrator_step, is_servo,
-                                    servo_step, wrap, TRAP_BIT)
+                                    DA_NONE, DT_ADDR, INC_ADDRS, INPUTS, UNITS, WORD_BITS,
+                                    DDAProgram, at_check_point, channel_at_check_point,
+                                    decode_increment, decode_input, decode_program_word,
+                                    encode_increment, generator_step, integrator_step, is_servo,
+                                    servo_step, signed, unsigned, wrap, TRAP_BIT)
 
-__all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program", "UPSET_KINDS", "check_upsets"]
+__all__ = ["UnitRecord", "DDA", "ADSchedule", "decode_program", "UPSET_KINDS", "check_upsets",
+           "FLIP_PARTS", "check_flips"]
 
 UPSET_KINDS = ("y", "r", "inc")
+# flip part -> (entries, bits of each)
+FLIP_PARTS = {"y": (UNITS, WORD_BITS), "r": (UNITS, WORD_BITS), "w": (CHANNELS, WORD_BITS),
+              "ad": (CHANNELS, WORD_BITS), "da": (DA_CHANNELS, WORD_BITS), "inc": (INC_ADDRS, 3),
+              "alarm": (1, 1)}
+
+
+def check_flips(flips) -> list[tuple[int, str, int, int]]:
+    """``flips`` (see the module docstring) checked and sorted by clock (stable)."""
+    out = []
+    for clock, part, index, bit in flips:
+        clock, index, bit = int(clock), int(index), int(bit)
+        if part not in FLIP_PARTS:
+            raise ValueError(f"flip of {part!r}: expected one of {', '.join(FLIP_PARTS)}")
+        if clock != -1 and clock % BIT_TIMES != BIT_TIMES - 1:
+            raise ValueError(f"a flip lands at the end of a word time (clock 20 n - 1), not at "
+                             f"clock {clock}")
+        n, width = FLIP_PARTS[part]
+        if not (0 <= index < n and 0 <= bit < width):
+            raise ValueError(f"flip of {part} {index} bit {bit}: {n} entries of {width} bits")
+        out.append((clock, part, index, bit))
+    return sorted(out, key=lambda f: f[0])
 
 
 def check_upsets(upsets) -> list[tuple[int, str]]:
@@ -136,6 +168,8 @@ class DDA:
         self.alarm = False
         self.cycle = 0              # the next cycle to run
         self._last_io = -1
+        self._raw = {}              # increment entries a flip left as a code the RTL never
+                                    # writes (0b10): their raw code, until next written
         self._da_of = {}
         for j, u in enumerate(program.da_map):
             if u != DA_NONE:
@@ -151,14 +185,18 @@ class DDA:
                 "da": list(self.da), "alarm": self.alarm}
 
     def run(self, cycles: int, ad: ADSchedule | None = None, reload: Iterable[int] = (),
-            records: bool = True, on_cycle=None, upsets=()) -> list[UnitRecord]:
+            records: bool = True, on_cycle=None, upsets=(), flips=()) -> list[UnitRecord]:
         """Run ``cycles`` more cycles (the first call's first cycle is the power-up load cycle,
         so ``DDA(p).run(n + 1)`` is power-up plus ``n`` computing cycles). ``on_cycle(dda)`` is
-        called at every cycle end (D/A readout). ``upsets``: ``(clock, kind)``, see above."""
+        called at every cycle end (D/A readout). ``upsets``: ``(clock, kind)``; ``flips``:
+        ``(clock, part, index, bit)``; see above. Returns the records; the flips the run ended
+        before are left in ``pending_flips``."""
         reload = set(reload)
         self._upsets = {}
         for clock, kind in check_upsets(upsets):
             self._upsets.setdefault(clock // BIT_TIMES, []).append((clock % BIT_TIMES, kind))
+        pending = self.pending_flips = check_flips(flips)
+        self._flip(self.clock - 1, None)
         out: list[UnitRecord] = []
         for _ in range(cycles):
             k = self.cycle
@@ -170,17 +208,39 @@ class DDA:
                         self.ad[ch] = v
                     self._last_io = now
                 rec = self._load_word(k, u) if load else self._word(k, u, records)
+                if pending and pending[0][0] < (k * CYCLE_CLOCKS + (u + 1) * BIT_TIMES):
+                    rec = self._flip(k * CYCLE_CLOCKS + u * BIT_TIMES + BIT_TIMES - 1, rec)
                 if records:
                     out.append(rec)
-            if load:
-                for a in range(INC_ADDRS):
-                    self.inc[a] = 0
-                self.inc[DT_ADDR] = 1
-                self.cp[DT_ADDR] = False
             self.cycle += 1
             if on_cycle is not None:
                 on_cycle(self)
         return out
+
+    def _flip(self, clock: int, rec: UnitRecord | None) -> UnitRecord | None:
+        """The flips at ``clock`` (the end of the word of ``rec``, whose Y, R and whole word
+        are the shift registers' tails and show a flip of that word)."""
+        pending = self.pending_flips
+        while pending and pending[0][0] <= clock:
+            _, part, i, bit = pending.pop(0)
+            if part == "inc":
+                if i == DT_ADDR:            # the constant's entry is never read (its +1 is)
+                    continue
+                if bit == 2:
+                    self.cp[i] = not self.cp[i]
+                else:
+                    code = self._raw.get(i, encode_increment(self.inc[i])) ^ (1 << bit)
+                    self._raw[i] = code
+                    self.inc[i] = decode_increment(code)
+            elif part == "alarm":
+                self.alarm = not self.alarm
+            else:
+                words = getattr(self, part)
+                words[i] = signed(unsigned(words[i]) ^ (1 << bit))
+                if rec is not None and part in ("y", "r", "w") and i == rec.unit and (
+                        part != "w" or i < CHANNELS):
+                    rec = rec._replace(**{part: words[i]})
+        return rec
 
     def _upset(self, k: int, u: int, y: int, r: int, dz: int) -> tuple[int, int, int]:
         for bit, kind in self._upsets.get((k * CYCLE_CLOCKS + u * BIT_TIMES) // BIT_TIMES, ()):
@@ -204,7 +264,12 @@ class DDA:
         self.cp[u] = at_check_point(self.y[u], p.y0[u])
         if u < CHANNELS:
             self.cp[CHANNEL_BASE + u] = True
-        self.inc[u] = dz          # (cleared at the cycle's end but for an upset, D16)
+        self.inc[u] = 0           # a load cycle writes zeros at each word's end (D16)
+        if u < CHANNELS:
+            self.inc[CHANNEL_BASE + u] = 0
+        if self._raw:
+            self._raw.pop(u, None)
+            self._raw.pop(CHANNEL_BASE + u, None)
         return UnitRecord(k, u, self.y[u], self.r[u], dz, False, False, w, 0, True, False,
                           self.cp[u], u < CHANNELS)
 
@@ -231,6 +296,9 @@ class DDA:
             cp[CHANNEL_BASE + u] = ch_cp = channel_at_check_point(w, ch, p.w0[u])
         self.y[u], self.r[u] = y, r
         inc[u] = dz
+        if self._raw:
+            self._raw.pop(u, None)
+            self._raw.pop(CHANNEL_BASE + u, None)
         cp[u] = unit_cp = at_check_point(y, p.y0[u])
         self.alarm = self.alarm or res.y_overflow or res.lost
         for j in self._da_of.get(u, ()):

@@ -16,12 +16,27 @@ The specification is ``isa.dda.golden`` (via ``isa.dda.tables``), checked by
 ``tests/test_dda_crosscheck.py``.
 """
 
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS
+from alpha69.isa.dda.tables import UNITS as UNIT_COUNT
 from alpha69.rtl import Machine
+from alpha69.rtl.dda.memory import ROMS
+from alpha69.rtl.dda.shiftmem import ShiftView
 from alpha69.rtl.dda.top import DDA
 from alpha69.rtl.dda.units import MOS_SHIFT_REGISTERS, REPORT, UNITS
 
 __all__ = ["DDA", "MACHINE"]
 
+# the read-only memories (mask-programmed: written only through the load port, machine held);
+# the D/A map is eight registers in the RTL (memory.py)
+READ_ONLY = tuple(f"roms.{name}" for name in ROMS if name != "da_map") + tuple(
+    f"roms.da_map_r{j}" for j in range(DA_CHANNELS))
+# the MOS shift registers as memories of words (upsets name their bits by word, rtl.upset_names)
+SHIFT_MEMORIES = (ShiftView("y_memory", "y_memory.bits", UNIT_COUNT, UNIT_COUNT),
+                  ShiftView("r_memory", "r_memory.bits", UNIT_COUNT, UNIT_COUNT),
+                  ShiftView("generator.whole_words", "generator.whole_words.bits", CHANNELS,
+                            CHANNELS))
+
 MACHINE = Machine("dda", "the DDA", "DDA (Figure 28)", DDA, UNITS, REPORT, MOS_SHIFT_REGISTERS,
                   memories="program and constant ROMs, increment and A/D memories, the data and "
-                           "whole-word shift registers")
+                           "whole-word shift registers",
+                  extra={"read_only": READ_ONLY, "shift_memories": SHIFT_MEMORIES})

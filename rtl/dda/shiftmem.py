@@ -19,6 +19,11 @@ Parallel taps exist only where the checking ports need them: ``tail`` (the word 
 last) and ``peek`` (word ``peek_addr`` of the register, read by the engines at a cycle boundary
 for the final state: word ``k`` is then unit ``k``'s, or channel ``k``'s).
 
+``ShiftView``: the same register seen as the memory of words it holds, for upsets
+(``rtl.upset_names``): after ``s`` shifts, bit ``b`` of word ``w`` is at position
+``(20 w + b - s) mod length`` of ``bits`` (position 0 the head), since at reset word ``w``'s
+bit ``b`` is at ``20 w + b``.
+
 Members
 -------
 din : In(1); dout : Out(1)   bit entering at the tail / bit leaving at the head
@@ -28,13 +33,44 @@ peek_en : In(1); peek_addr : In(6); peek : Out(20)
                              word ``peek_addr`` while ``peek_en`` (check port only), else 0
 """
 
+from dataclasses import dataclass
+
 from amaranth import Array, Cat, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import WORD_BITS
+from alpha69.isa.dda.tables import CYCLE_CLOCKS, WORD_BITS
 
-__all__ = ["ShiftMemory"]
+__all__ = ["ShiftMemory", "ShiftView"]
+
+
+@dataclass(frozen=True)
+class ShiftView:
+    """A shift register (module ``name``, its register ``register``) as ``words`` words: it
+    shifts in the first ``shift_words`` word times of every cycle (all 48 for the Y and R
+    memories, the 15 channel word times for the whole-word memory), only while running."""
+    name: str
+    register: str
+    words: int
+    shift_words: int
+
+    @property
+    def length(self) -> int:
+        return self.words * WORD_BITS
+
+    def shifts(self, clock: int) -> int:
+        """Shifts made by the end of run clock ``clock`` (clocks from reset, 0 the first; -1:
+        none yet)."""
+        full, rest = divmod(clock + 1, CYCLE_CLOCKS)
+        return full * self.shift_words * WORD_BITS + min(rest, self.shift_words * WORD_BITS)
+
+    def position(self, word: int, bit: int, clock: int) -> int:
+        """Where bit ``bit`` of word ``word`` is right after the edge that ends ``clock``."""
+        return (WORD_BITS * word + bit - self.shifts(clock)) % self.length
+
+    def word_bit(self, position: int, clock: int) -> tuple[int, int]:
+        """The (word, bit) at ``position`` right after the edge that ends ``clock``."""
+        return divmod((position + self.shifts(clock)) % self.length, WORD_BITS)
 
 
 class ShiftMemory(wiring.Component):

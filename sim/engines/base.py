@@ -9,9 +9,10 @@ attribute, never the engine's name: ``if not engine.vcd: refuse``.
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass, field
 
-__all__ = ["Engine", "RunResult", "CAPABILITIES"]
+__all__ = ["Engine", "RunResult", "CAPABILITIES", "check_flips", "unreached"]
 
 # capability -> what a user is told it means (the command line's refusals quote it)
 CAPABILITIES = {
@@ -66,3 +67,35 @@ class RunResult:
     clocks_per_second: float = 0.0
     engine: str = ""
     busy: list = field(default_factory=list)
+
+
+def check_flips(table, upsets) -> list[tuple[int, str, int, int]]:
+    """Flips of a machine's RTL state ``(clock, target, word, bit)`` (``rtl.upset_names``'
+    engine form: bit ``bit`` of word ``word`` of ``target`` inverted right after the clock edge
+    that ends clock ``clock``, -1 before the first) checked against ``table`` (target name ->
+    ``rtl.state.Target``) and sorted by clock (stable)."""
+    out = []
+    for u in upsets:
+        if len(u) != 4:
+            raise ValueError(f"upset {u!r}: give (clock, target, word, bit)")
+        clock, target, word, bit = u
+        t = table.get(target)
+        if t is None:
+            raise ValueError(f"upset target {target!r}: not a register or memory of the RTL")
+        try:                                  # whole numbers (numpy's too), not floats
+            clock, word, bit = operator.index(clock), operator.index(word), operator.index(bit)
+        except TypeError:
+            raise ValueError(f"upset {u!r}: clock, word and bit are whole numbers") from None
+        if clock < -1:
+            raise ValueError(f"upset clock {clock!r}: give a clock >= -1")
+        if not (0 <= word < t.words and 0 <= bit < t.width):
+            raise ValueError(f"upset {u!r}: {target} has {t.words} word(s) of {t.width} bits")
+        out.append((clock, target, word, bit))
+    return sorted(out, key=lambda u: u[0])
+
+
+def unreached(pending, clock: int) -> None:
+    """Refuse the upsets a run ended before (``clock``: the clocks it ran)."""
+    if pending:
+        raise ValueError(f"upset at clock {pending[0][0]} is after the run's end "
+                         f"({clock} clocks)")

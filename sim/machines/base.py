@@ -7,10 +7,11 @@ its descriptor and in its own folder of each layer below (``isa/``, ``rtl/``, ``
 A descriptor says what the machine is (clock, word, the step it computes in and whether it has a
 deadline, the D/A words at its rails, its upset targets, the MOS parts of its gate netlist), which
 engines run it (``engines``: name -> "module:Class"; each engine declares its capabilities,
-``sim.engines.base``), and does the few things only it knows how to do: build its program for an
-aircraft (``program``), fly one flight (``fly``), read a fault specification (``parse_upset``),
-measure its timing (``timing``), load and show a program image (``exec``). docs/machines.md says
-how to add a third.
+``sim.engines.base``; ``lane_engine``: the lane-parallel gate engine of the fault campaigns), and
+does the few things only it knows how to do: build its program for an aircraft (``program``),
+fly one flight (``fly``), read a fault specification (``parse_upset``), measure its timing
+(``timing``), load and show a program image (``exec``). docs/machines.md says how to add a
+third.
 """
 
 from __future__ import annotations
@@ -66,6 +67,10 @@ class Machine:
     plot_rows: tuple[str, ...] = ("alpha", "error", "az", "weight")
     default_flights: tuple[FlightSpec, ...] = DEFAULT_FLIGHTS
     engines: dict[str, str] = {}        # engine name -> "module:Class"
+    # "module:Class" of its lane-parallel gate engine (``sim.engines.lanes``), which the fault
+    # campaigns (``alpha69 faults``, ``alpha69 upsets``) run on with ``flight.fly_lanes``;
+    # "" for none (the campaigns refuse the machine)
+    lane_engine = ""
     rtl = None                  # its alpha69.rtl.Machine
     run_options: dict[str, str] = {}    # ``run``'s options that are this machine's: dest -> flag
     vcd_option = "--vcd-frames"         # the option of a waveform's window, in steps
@@ -109,7 +114,9 @@ class Machine:
                             f"(not {cls.name})")
 
     # --- the machine's own work: each in a module of the machine's folder -------------------
-    # ``flight``: fly(program, record, engine, **options) -> FlightRun; ``upsets``:
+    # ``flight``: fly(program, record, engine, **options) -> FlightRun and, for the campaigns,
+    # fly_lanes(program, record, lane_engine, faults, fc=, maneuver=, ...) -> [FlightRun per
+    # lane], end_clock(program, record) -> the flight's last clock + 1; ``upsets``:
     # parse_upset(text, program), random_upset(rng, program), upset_text(spec), HELP;
     # ``exec_image``: OPTIONS, load_image(path), run_arguments(args, image),
     # format_records(records, image), format_state(state, image, records)

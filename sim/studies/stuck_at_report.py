@@ -1,85 +1,151 @@
-"""The Markdown summary of a stuck-at campaign (``alpha69 faults``, docs/faults.md): the classes
-of ``sim.studies.stuck_at`` per unit of the machine's block diagram (Figure 29, Figure 28), the
-worst silent fault of each unit and the campaign's speed, with the command that produced it."""
+"""The stuck-at campaigns written up (``alpha69 fault-report``, docs/faults.md "Stuck-at faults"):
+the classes of ``sim.studies.stuck_at`` per unit of each machine's block diagram (Figure 29,
+Figure 28), the fault counts before and after collapsing, when alpha first went wrong (its
+percentiles and a PNG of its CDF per machine), the worst silent fault of each unit, the speed,
+and the command and flight that produced each table."""
 
 from __future__ import annotations
 
 from collections import Counter, defaultdict
 
-from alpha69.sim.studies.stuck_at import ALPHA_TOLERANCE_DEG, CLASSES, window
+import numpy as np
 
-__all__ = ["summary_markdown"]
+from alpha69.plots import pyplot, save_figure
+from alpha69.sim.engines.lanes import sites as lane_sites
+from alpha69.sim.machines import machine as descriptor
+from alpha69.sim.studies import lane_flights as lf, stuck_at
+from alpha69.sim.studies.stuck_at import ALPHA_TOLERANCE_DEG, CLASSES
+from alpha69.sim.studies.upset_report import percentiles
 
-STEADY_DEG = 0.1          # a window whose true alpha moves less than this is steady flight
+__all__ = ["summary", "command", "markdown", "plot", "RULES", "intro"]
+
+# the lane engine's collapsing rules (sim/engines/lanes/sites.py collapse), in the report's words
+RULES = ("a pin on a net with one reader is that net's driver's output (same value); an "
+         "inverter's input stuck at v is its output stuck at not-v; an AND input stuck at 0 is "
+         "its output stuck at 0, a NAND input stuck at 0 its output stuck at 1, a NOR input "
+         "stuck at 1 its output stuck at 0; an AND-OR-INVERT's A and B stuck at 0 are one "
+         "fault, C and D likewise; a flip-flop's clock pin stuck at 0 or at 1 is one fault (it "
+         "never clocks again). Not merged: a flip-flop's D pin with its Q (they differ until the "
+         "first clock), exclusive-OR and multiplexer pins, and an output that is also a port or "
+         "memory input with its readers' pins")
 
 
-def summary_markdown(machine, sites, got: dict, args, n_sites: int, rate: float) -> str:
-    """The campaign's Markdown summary (docs/faults.md): classes per unit of the machine's block
-    diagram, the worst silent fault of each unit, the campaign's speed; ``args``: the options it
-    ran with (machine, frames, fc, maneuver, sample, seed, markdown)."""
-    m = machine.name
-    rtl = machine.rtl
-    by_unit: dict[str, Counter] = defaultdict(Counter)
-    rows = []
+def command(meta: dict) -> str:
+    return (f"alpha69 faults --machine {meta['machine']} --fc {meta['fc']} --maneuver "
+            f"{meta['maneuver']} --seconds {meta['seconds']:g}")
+
+
+def summary(meta: dict, reps: dict, passes: list) -> dict:
+    """One stuck-at campaign's figures: ``reps``, the representatives' results of its file."""
+    m = meta["machine"]
+    got = stuck_at.expand(m, reps)
+    by_unit: dict = defaultdict(Counter)
+    first: dict = defaultdict(list)
+    worst: dict = {}
+    d = lf.design(m)
     for key, r in got.items():
-        site, value = (int(x) for x in key.split("/"))
-        unit = rtl.unit_of(sites.unit(site))
+        f = stuck_at.parse_key(key)
+        unit = stuck_at.unit_of(m, f)
         by_unit[unit][r["class"]] += 1
-        rows.append((site, value, unit, r))
-    total = Counter(r["class"] for r in got.values())
-    sampled = len({s for s, _, _, _ in rows})
-    title, program, mems = machine.title, machine.program_name, rtl.memories
-    w = window(m, args.fc, args.maneuver, args.frames)
+        if r["first_wrong_s"] is not None:
+            first[unit].append(r["first_wrong_s"])
+        if r["class"] == "alpha wrong":
+            e = r["alpha_error_deg"] if r["alpha_error_deg"] is not None else 1e9
+            if unit not in worst or e > worst[unit][0]:
+                worst[unit] = (e, lane_sites.describe(d, f))
+    w = lf.window(meta)
+    speed = [p["lane_clocks_per_second"] for p in passes if p.get("lane_clocks_per_second")]
+    return {"machine": m, "meta": meta, "faults": len(got), "classes_run": len(reps),
+            "total": Counter(r["class"] for r in got.values()), "by_unit": by_unit,
+            "first": first, "worst": worst, "window": w,
+            "all_first": sorted(x for v in first.values() for x in v),
+            "lane_clocks_per_second": float(np.median(speed)) if speed else 0.0,
+            "wall_s": float(sum(p.get("wall_s") or 0 for p in passes)),
+            "passes": len(passes)}
+
+
+def intro() -> list[str]:
+    return ["## Stuck-at faults", "",
+            "Every fault site of the TTL netlist (`alpha69 gates`), stuck at 0 and at 1: each "
+            "cell's output and each of its input pins (a pin on a net that fans out is a fault "
+            "of that branch alone). Equivalent faults are collapsed first; one lane runs each "
+            "class's representative, and its result is every member's (counts below are of "
+            f"faults, every member counted in its own unit). Collapsing rules: {RULES}. Each "
+            "faulty lane is compared with the fault-free lane 0 of its pass at every step "
+            "(WNC: each frame's alpha word; DDA: the D/A word at every 192 us cycle end): "
+            "**overrun** (some frame did not reach the idle loop before the next interrupt: "
+            "the 20 ms deadline missed, or a hang; the DDA has no deadline), **stuck** (the "
+            "alpha word frozen, at zero or a full scale, or where the fault-free one moved), "
+            f"**alpha wrong** (more than {ALPHA_TOLERANCE_DEG} deg off at some step, and "
+            "nothing tells: silent), **no effect** (within "
+            f"{ALPHA_TOLERANCE_DEG} deg at every step). *First off*: the time at which alpha "
+            f"first left the fault-free value by more than {ALPHA_TOLERANCE_DEG} deg. The "
+            "memories (the MOS parts) have no stuck-at sites.", ""]
+
+
+def _s(v) -> str:
+    return "-" if v is None else f"{v:.3f}"
+
+
+def markdown(s: dict) -> str:
+    """One machine's stuck-at section."""
+    m = descriptor(s["machine"])
+    meta, rtl, w = s["meta"], m.rtl, s["window"]
     (a0, a1), (z0, z1) = w["alpha_deg"], w["az_g"]
-    steady = a1 - a0 < STEADY_DEG
-    flown = (f"the first {args.frames} frames ({w['seconds']:g} s) of FC-{args.fc} "
-             f"{args.maneuver}: true alpha {a0:.2f} to {a1:.2f} deg, Az {z0:.2f} to {z1:.2f} g"
-             + (" (steady flight: the manoeuvre has not begun in this window)" if steady
-                else ""))
-    out = [f"# Stuck-at faults of {title}", "",
-           f"Generated by `alpha69 faults --machine {m} --frames "
-           f"{args.frames} --fc {args.fc} --maneuver {args.maneuver}"
-           + (f" --sample {args.sample} --seed {args.seed}" if args.sample else "")
-           + f" --markdown {args.markdown}`; do not edit. Method: docs/gates.md.", "",
-           f"Every output of the {n_sites} gates and flip-flops of the TTL netlist "
-           f"(`alpha69 gates`) is a fault site; {sampled} sites were run, each stuck at 0 and "
-           f"at 1 ({len(got)} faults), while {program} flew {flown}. The memories ({mems}: the "
-           "MOS parts) are excluded. Each run is compared with the fault-free run of the same "
-           "model: **overrun** (some frame did not reach the idle loop before the next "
-           "interrupt: the 20 ms deadline missed, or a hang; the DDA has no such deadline), "
-           "**stuck** (the alpha D/A word "
-           "frozen, at zero or a full scale, or where the fault-free one moved), **alpha wrong** "
-           f"(alpha off by more than {ALPHA_TOLERANCE_DEG} deg in some frame, and nothing "
-           "tells: silent), **no effect** (within "
-           f"{ALPHA_TOLERANCE_DEG} deg in every frame).", "",
-           "| Unit | Faults | " + " | ".join(CLASSES) + " |",
-           "|---|---:|" + "---:|" * len(CLASSES)]
+    n_all, n_cls = meta["faults"], meta["classes"]
+    L = [f"### {m.title[0].upper() + m.title[1:]}", "",
+         f"`{command(meta)}`: {m.program_name} flew FC-{meta['fc']} {meta['maneuver']} for "
+         f"{w['seconds']:g} s ({w['frames']} frames of 20 ms): true alpha {a0:.2f} to "
+         f"{a1:.2f} deg (furthest from trim at {w['peak_s']:.2f} s), Az {z0:.2f} to "
+         f"{z1:.2f} g. {n_all} faults ({len(lf.design(s['machine']).cells)} cell outputs and "
+         f"{len(lane_sites.pin_sites(lf.design(s['machine'])))} input pins, each stuck at 0 "
+         f"and at 1) collapse into {n_cls} classes; {s['classes_run']} classes run, covering "
+         f"{s['faults']} faults.", "",
+         "| Unit | Faults | " + " | ".join(CLASSES) + " | first off, median (s) |",
+         "|---|---:|" + "---:|" * len(CLASSES) + "---:|"]
     order = list(rtl.units)
-    for unit in sorted(by_unit, key=lambda u: order.index(u) if u in order else 99):
-        c = by_unit[unit]
-        label = rtl.label(unit)
-        out.append(f"| {label} | {sum(c.values())} | " + " | ".join(str(c[k]) for k in CLASSES)
-                   + " |")
-    out.append(f"| **All** | **{len(got)}** | " + " | ".join(f"**{total[k]}**" for k in CLASSES)
-               + " |")
-    silent = [r for r in rows if r[3]["class"] == "alpha wrong"]
-    worst: dict[str, tuple] = {}
-    for r in sorted(silent, key=lambda r: (-(r[3]["alpha_error_deg"] or 1e9), r[0], r[1])):
-        worst.setdefault(r[2], r)
-    big = sum(1 for r in silent if (r[3]["alpha_error_deg"] or 1e9) >= 10)
-    out += ["", f"Worst silent fault of each unit (alpha wrong, largest error; {big} of the "
-            f"{len(silent)} silent faults put alpha off by 10 deg or more):", "",
-            "| Unit | Fault | Worst alpha error (deg) |", "|---|---|---:|"]
-    for unit in sorted(worst, key=lambda u: order.index(u) if u in order else 99):
-        site, value, _, r = worst[unit]
-        err = r["alpha_error_deg"]
-        label = rtl.label(unit)
-        out.append(f"| {label} | {sites.describe(site)} stuck at {value} | "
-                   f"{'no output' if err is None else f'{err:.2f}'} |")
-    quiet = [r for r in rows if r[3]["class"] == "no effect"]
-    why = machine.quiet_faults_note
-    out += ["", f"{len(quiet)} faults had no effect on alpha over the flight (logic not "
-            f"exercised in these frames, {why}, or masked).",
-            "", f"Campaign speed: {rate:.2f} faults per second in the run that wrote this file "
-            "(local processes)." if rate else "", ""]
-    return "\n".join(out)
+    key = lambda u: order.index(u) if u in order else 99
+    for unit in sorted(s["by_unit"], key=key):
+        c = s["by_unit"][unit]
+        q = percentiles(s["first"].get(unit, []))
+        L.append(f"| {rtl.label(unit)} | {sum(c.values())} | "
+                 + " | ".join(str(c[k]) for k in CLASSES) + f" | {_s(q and q[50])} |")
+    t = s["total"]
+    q = percentiles(s["all_first"])
+    L.append(f"| **All** | **{s['faults']}** | " + " | ".join(f"**{t[k]}**" for k in CLASSES)
+             + f" | **{_s(q and q[50])}** |")
+    if q:
+        L += ["", f"Alpha first off (the {len(s['all_first'])} faults that put it off): median "
+              f"{q[50]:.3f} s, 90 % by {q[90]:.3f} s, 99 % by {q[99]:.3f} s into the flight."]
+    L += ["", "Worst silent fault of each unit (alpha wrong, largest error):", "",
+          "| Unit | Fault | Worst alpha error (deg) |", "|---|---|---:|"]
+    for unit in sorted(s["worst"], key=key):
+        e, what = s["worst"][unit]
+        L.append(f"| {rtl.label(unit)} | {what} | {'no output' if e >= 1e9 else f'{e:.2f}'} |")
+    L += ["", f"{t['no effect']} faults had no effect on alpha over the flight (logic not "
+          f"exercised, {m.quiet_faults_note}, or masked)."]
+    if s["lane_clocks_per_second"]:
+        L += ["", f"Speed: {s['passes']} passes, {s['wall_s'] / 60:.1f} CPU-minutes in all "
+              f"(with the batch libraries' compiles), median "
+              f"{s['lane_clocks_per_second'] / 1e6:.0f} M lane-clocks per second."]
+    return "\n".join(L) + "\n"
+
+
+def plot(summaries: list[dict], path) -> None:
+    """The CDF of the time alpha first went wrong, per machine, as a fraction of all faults."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for s in summaries:
+        t = np.asarray(s["all_first"], float)
+        if len(t):
+            ax.step(np.sort(t), np.arange(1, len(t) + 1) / s["faults"], where="post",
+                    label=f"{descriptor(s['machine']).short} ({len(t)} of {s['faults']})")
+        ax.axvline(s["window"]["peak_s"], color="0.6", lw=0.8, ls="--")
+    ax.set_xlabel("time into the flight (s); dashed: alpha furthest from trim")
+    ax.set_ylabel("fraction of all stuck-at faults")
+    ax.set_title(f"Alpha first more than {ALPHA_TOLERANCE_DEG} deg off the fault-free alpha")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    save_figure(fig, path)
+    plt.close(fig)

@@ -158,17 +158,32 @@ def run_sweep(tasks: Iterable[tuple[str, Any]] | Mapping[str, Any], fn: Callable
             for k, a in todo:
                 _record(k, lambda: fn(a), log, done, progress)
         else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futs = {pool.submit(fn, a): k for k, a in todo}
-                try:
-                    _collect(as_completed(futs), futs, log, done, progress)
-                except BaseException:
-                    for f in futs:
-                        f.cancel()
-                    raise
+            pool = ProcessPoolExecutor(max_workers=workers)
+            futs = {pool.submit(fn, a): k for k, a in todo}
+            try:
+                _collect(as_completed(futs), futs, log, done, progress)
+            except BaseException:
+                _stop(pool, futs)
+                raise
+            pool.shutdown()
     finally:
         log.close()
     return {k: done[k] for k, _ in items}
+
+
+def _stop(pool, futs) -> None:
+    """An interrupted or failed sweep stops at once: the tasks not started are cancelled and
+    the worker processes (this sweep's own) ended, so Ctrl-C does not wait for the tasks in
+    progress and those already queued (minutes for a long task); what finished is written."""
+    for f in futs:
+        f.cancel()
+    # the executor has no public way to stop a task that runs: end its processes
+    procs = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(5)
 
 
 def _collect(finished, futs, log, done, progress) -> None:

@@ -6,8 +6,9 @@ A fault run flies one flight twice on one machine, without and with one upset (t
 departs from its own fault-free alpha; the machine adds what only it can say
 (``Machine.recovery``: the DDA's registers restored, its check points; the WNC's frames).
 
-``fault_run(spec)`` is the campaign's per-run function: plain, module-level and picklable, for
-``sim.studies.sweep.run_sweep`` (results written as they come). A spec: ``machine``, ``fc``,
+``fault_run(spec)`` runs one chosen fault (``alpha69 compare``'s "Faults and recovery"; the
+random campaigns run on the gate lanes, ``sim.studies.upset_campaign``): plain, module-level and
+picklable. A spec: ``machine``, ``fc``,
 ``maneuver``, ``seconds``, ``t_fault`` (s), the machine's upset fields (WNC: ``word``, ``bit``;
 DDA: ``kind``, ``unit``, ``bit``), and optionally ``engine``, ``check_points``,
 ``reload_every_s``.
@@ -16,7 +17,6 @@ DDA: ``kind``, ``unit``, ``bit``), and optionally ``engine``, ``check_points``,
 from __future__ import annotations
 
 import math
-import random
 
 import numpy as np
 
@@ -24,7 +24,7 @@ from alpha69.sim.loop.flights import SAMPLE_S, FlightSpec, fly
 from alpha69.sim.loop.metrics import FAULT_THRESHOLD_DEG
 from alpha69.sim.machines import machine as descriptor
 
-__all__ = ["fault_run", "campaign_specs", "summarize", "departure", "THRESHOLD_DEG"]
+__all__ = ["fault_run", "departure", "THRESHOLD_DEG"]
 
 THRESHOLD_DEG = FAULT_THRESHOLD_DEG
 RECOVERED_MARGIN_S = 0.2     # "recovered": within the threshold for at least the flight's last
@@ -81,32 +81,3 @@ def fault_run(spec: dict) -> dict:
     out = departure(clean.record["t"], clean.outputs["ALPHA"], bad.outputs["ALPHA"], t_fault)
     out.update(m.recovery(clean, bad, upset, spec, fly_again))
     return {**spec, **out}
-
-
-def campaign_specs(machine: str, n: int, seed: int = 1, fc: int = 3, maneuver: str = "doublet",
-                   seconds: float = 6.0, reload_every_s=None, check_points: bool = False
-                   ) -> list[dict]:
-    """``n`` random single-bit upsets of ``machine`` at random times of a flight (at least 1 s
-    into it and 2 s before its end)."""
-    m = descriptor(machine)
-    prog = m.program(**({"check_points": True} if check_points else {}))
-    rng = random.Random(seed)
-    out = []
-    for _ in range(n):
-        tf = round(rng.uniform(1.0, seconds - 2.0), 3)
-        spec = {"machine": machine, "fc": fc, "maneuver": maneuver, "seconds": seconds,
-                "t_fault": tf, **m.random_upset(rng, prog)}
-        if reload_every_s is not None or check_points:
-            spec.update(reload_every_s=reload_every_s, check_points=check_points)
-        out.append(spec)
-    return out
-
-
-def summarize(results) -> dict:
-    rs = list(results)
-    wrong = [r for r in rs if r["wrong_s"] > 0]
-    return {"runs": len(rs), "went_wrong": len(wrong),
-            "went_wrong_pct": 100.0 * len(wrong) / max(1, len(rs)),
-            "recovered": sum(r["recovered"] for r in wrong),
-            "mean_wrong_s": float(np.mean([r["wrong_s"] for r in wrong])) if wrong else 0.0,
-            "max_wrong_s": float(max((r["wrong_s"] for r in wrong), default=0.0))}

@@ -9,21 +9,29 @@ one clock per word), set ``reload`` for the next cycle, run one word time (20 cl
 cycle end read the 8 D/A words. The simulated clock period is 200 ns (5 MHz), so a VCD shows real
 time; ``vcd=`` adds the check port and counters to the traces, and renames Amaranth's ``$n``
 names (pyvcd and some viewers reject them).
+
+Flips of the RTL's state (``upsets=`` of the form ``(clock, target, word, bit)``,
+``engines/dda/common.py``): the design is elaborated once and the bench inverts the named
+register's or memory word's bit (``rtl.state.objects``; a shift register's bit by its position)
+between two clock edges, right after the edge that ends the flip's clock; a word time with a
+flip is run a clock at a time.
 """
 
 from __future__ import annotations
 
 import time
 
+from amaranth.hdl import Fragment
 from amaranth.sim import Simulator
 
-from alpha69.isa.dda.golden import check_upsets
 from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, DA_CHANNELS,
                                     INC_ADDRS, UNITS, decode_increment, signed)
-from alpha69.rtl.dda import DDA
-from alpha69.sim.engines.base import Engine, RunResult
+from alpha69.rtl.dda import DDA, MACHINE as RTL
+from alpha69.rtl.state import objects
+from alpha69.sim.engines.base import Engine, RunResult, unreached
 from alpha69.sim.engines.dda.common import (CYCLE_LOADS, check_cycles, load_image,
-                                            record_from_fields, rename_dollar_vars, schedule)
+                                            record_from_fields, rename_dollar_vars, schedule,
+                                            split_upsets)
 
 __all__ = ["DDAAmaranthEngine"]
 
@@ -40,14 +48,26 @@ class DDAAmaranthEngine(Engine):
             vcd=None, upsets=(), progress=None) -> RunResult:
         """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
+        inputs, pending = split_upsets(upsets)
         upset_at: dict[int, set] = {}
-        for c, kind in check_upsets(upsets):
+        for c, kind in inputs:
             upset_at.setdefault(c, set()).add(kind)
         image = load_image(program)
         events = schedule(ad)
         reload = set(reload)
         dut = DDA(fault=self.fault)
+        top = dut
+        if pending:                 # elaborated here, so that the bench holds its very signals
+            top = Fragment.get(dut, None)
+            state = objects(top, RTL)
         out = {"records": [], "da": [], "state": None}
+
+        def flips_at(ctx, c):       # the flips right after the edge ending clock c
+            while pending and pending[0][0] == c:
+                _, target, word, bit = pending.pop(0)
+                t, obj = state[target]
+                cell = obj[word] if t.kind == "mem" else obj
+                ctx.set(cell, ctx.get(cell) ^ (1 << bit))
 
         def record(ctx, cycle):
             ck = dut.check
@@ -65,6 +85,7 @@ class DDAAmaranthEngine(Engine):
                 await ctx.tick()
             ctx.set(dut.load_en, 0)
             ctx.set(dut.run, 1)
+            flips_at(ctx, -1)
             clock, last_io = 0, -1
             for k in range(n):
                 ctx.set(dut.reload, (k + 1) in reload)
@@ -82,12 +103,14 @@ class DDAAmaranthEngine(Engine):
                         ctx.set(dut.ad_write_en, 0)
                         ctx.set(dut.run, 1)
                     last_io = clock
-                    if any(clock + i in upset_at for i in range(BIT_TIMES)):
+                    if any(clock + i in upset_at for i in range(BIT_TIMES)) or (
+                            pending and pending[0][0] < clock + BIT_TIMES):
                         for i in range(BIT_TIMES):
                             kinds = upset_at.get(clock + i, ())
                             for kind in ("y", "r", "inc"):
                                 ctx.set(getattr(dut, f"upset_{kind}"), kind in kinds)
                             await ctx.tick()
+                            flips_at(ctx, clock + i)
                         for kind in ("y", "r", "inc"):
                             ctx.set(getattr(dut, f"upset_{kind}"), 0)
                     else:
@@ -118,7 +141,7 @@ class DDAAmaranthEngine(Engine):
                 words.append(signed(ctx.get(dut.da_data)))
             return words
 
-        sim = Simulator(dut)
+        sim = Simulator(top)
         sim.add_clock(1 / CLOCK_HZ)
         sim.add_testbench(bench)
         t0 = time.perf_counter()
@@ -134,5 +157,6 @@ class DDAAmaranthEngine(Engine):
             sim.run()
         dt = time.perf_counter() - t0
         clocks = n * CYCLE_CLOCKS
+        unreached(pending, clocks)
         return RunResult(out["records"], out["state"], out["da"],
                          clocks / dt if dt > 0 else 0.0, self.name)

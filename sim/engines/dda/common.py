@@ -17,6 +17,15 @@ everywhere:
 A/D words are written at the first word boundary at or after their clock (``golden.ADSchedule``;
 a negative clock is never due), the machine held one clock per word. ``reload``: cycles (numbered
 from 0, the power-up cycle) that are load cycles too.
+
+``upsets`` (the engines that declare ``upsets``) mixes two kinds: ``(clock, kind)``, the RTL's
+upset inputs (``isa.dda.golden`` "Upsets": kind "y", "r" or "inc"), and ``(clock, target, word,
+bit)``, flips of the RTL's state (``rtl.upset_names``' engine form: bit ``bit`` of word ``word``
+of ``target``, a ``rtl.state`` target, inverted right after the clock edge that ends clock
+``clock``, -1 before the first; a shift register's bit by its position in the register).
+Everything that reads the machine after that edge sees the flip: the check port's record of
+the word that edge ends (its Y, R and whole word are the shift registers' tails), the D/A words
+read at a cycle end; the A/D words written at that boundary replace it.
 """
 
 from __future__ import annotations
@@ -25,17 +34,36 @@ import os
 import re
 import shutil
 
-from alpha69.isa.dda.golden import ADSchedule, UnitRecord
+import functools
+
+from alpha69.isa.dda.golden import ADSchedule, UnitRecord, check_upsets
 from alpha69.isa.dda.tables import (DA_NONE, INC_ADDR_BITS, DDAProgram, decode_increment,
                                     signed, unsigned)
-from alpha69.sim.engines.base import RunResult
+from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.rtl.state import targets
+from alpha69.sim.engines.base import RunResult, check_flips
 
 __all__ = ["load_image", "schedule", "first_difference", "check_cycles", "ROM_SELECT",
-           "record_from_fields", "CYCLE_LOADS", "rename_dollar_vars"]
+           "record_from_fields", "CYCLE_LOADS", "rename_dollar_vars", "split_upsets",
+           "upset_targets"]
 
 # load_sel values of the RTL's load port (rtl/dda/memory.py ROMS)
 ROM_SELECT = {"program": 0, "scale": 1, "y0": 2, "r0": 3, "w0": 4, "da_map": 5}
 CYCLE_LOADS = 1           # the power-up load cycle before the ``cycles`` computing ones
+
+
+@functools.lru_cache(maxsize=None)
+def upset_targets() -> dict:
+    """The registers and memories of the DDA's RTL a flip can invert, by name."""
+    return {t.name: t for t in targets(RTL)}
+
+
+def split_upsets(upsets) -> tuple[list[tuple[int, str]], list[tuple[int, str, int, int]]]:
+    """``upsets`` (see the module docstring) as (the upset inputs, sorted and checked; the
+    flips, checked and sorted by clock)."""
+    upsets = list(upsets)
+    return (check_upsets(u for u in upsets if len(u) == 2),
+            check_flips(upset_targets(), [u for u in upsets if len(u) != 2]))
 
 
 def check_cycles(cycles) -> int:

@@ -1,7 +1,10 @@
 """The DDA's gate netlist (report Section V.3, Figure 28, in 1969 TTL parts with its MOS
 shift-register memories) under Verilator: its Verilator engine with the netlist as the library
-(``engines/gates.py``)."""
+(``engines/gates.py``). It takes the RTL's upset inputs (ports of the netlist too), not flips of
+the RTL's named state: its flip-flops are cells (the gate lanes flip those,
+``sim/engines/lanes/targets.py``)."""
 
+from alpha69.errors import UserError
 from alpha69.sim.engines.dda.verilator import DDAVerilatorEngine
 from alpha69.sim.engines.gates import GateLevel
 
@@ -10,3 +13,8 @@ __all__ = ["DDAGatesEngine"]
 
 class DDAGatesEngine(GateLevel, DDAVerilatorEngine):
     """The DDA's netlist under Verilator."""
+
+    def upset_library(self, trace: bool = False, progress=None):
+        raise UserError("the gates engine takes the upset inputs (inc:, y:, r:), not flips of "
+                        "the RTL's registers and memories (ff:, mem:): --engine verilator or "
+                        "amaranth")

@@ -1,17 +1,60 @@
 """The DDA's golden model (``isa.dda.golden.DDA``, report Section V.3) behind the engine API of
-``engines/dda/common.py``: the specification the RTL engines are compared with."""
+``engines/dda/common.py``: the specification the RTL engines are compared with.
+
+Flips of the RTL's state (``upsets=[(clock, target, word, bit)]``, ``engines/dda/common.py``):
+the golden model has a state at word boundaries only, and only the words of the machine (no
+counters, carries or check-port registers), so it takes a flip only where the RTL's lands on
+that state: at the end of a word time (clock 20 n - 1, the flip right after the edge that ends
+the word time; -1: before the first) and in the Y, R or whole-word shift registers, the
+increment memory, the A/D words, the D/A registers or the alarm. Any other flip is refused,
+naming the engines that take it (docs/interpretations.md R3). The upset inputs (``(clock,
+kind)``) it takes at any clock.
+"""
 
 from __future__ import annotations
 
 import time
 
+from alpha69.errors import UserError
 from alpha69.isa.dda.golden import DDA
-from alpha69.isa.dda.tables import CYCLE_CLOCKS
+from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, DA_CHANNELS
+from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.rtl.upset_names import shift_of
+from alpha69.sim.engines.base import Engine, RunResult, unreached
+from alpha69.sim.engines.dda.common import CYCLE_LOADS, check_cycles, schedule, split_upsets
 
-from alpha69.sim.engines.base import Engine, RunResult
-from alpha69.sim.engines.dda.common import CYCLE_LOADS, check_cycles, schedule
+__all__ = ["DDAGoldenEngine", "STATE", "refusal"]
 
-__all__ = ["DDAGoldenEngine"]
+# the RTL's registers and memories the golden model keeps: target -> (its part, its index)
+STATE = {"y_memory.bits": ("y", None), "r_memory.bits": ("r", None),
+         "generator.whole_words.bits": ("w", None), "increments.storage": ("inc", None),
+         "io.ad": ("ad", None), "check_port.alarm": ("alarm", 0),
+         **{f"io.da{j}": ("da", j) for j in range(DA_CHANNELS)}}
+_RTL_ENGINES = "--engine verilator or amaranth"
+
+
+def refusal(upset) -> str | None:
+    """Why the golden model cannot take the flip ``upset`` (an engine form), or None."""
+    clock, target, _, _ = upset
+    if target not in STATE:
+        return (f"the golden model has no {target} (it keeps the Y, R and whole-word memories, "
+                f"the increments, the A/D and D/A words and the alarm): the RTL takes it, "
+                f"{_RTL_ENGINES}")
+    if (clock + 1) % BIT_TIMES:
+        return (f"clock {clock} is inside a word time, where the golden model has no state (it "
+                f"takes the ends of word times, clocks 20 k - 1): the RTL takes it, "
+                f"{_RTL_ENGINES}")
+    return None
+
+
+def golden_flip(upset) -> tuple[int, str, int, int]:
+    """A flip of the RTL's state as the golden model's ``(clock, part, index, bit)``."""
+    clock, target, word, bit = upset
+    part, index = STATE[target]
+    view = shift_of(RTL, target)
+    if view is not None:                    # a shift register's position: its word and bit
+        word, bit = view.word_bit(bit, clock)
+    return clock, part, word if index is None else index, bit
 
 
 class DDAGoldenEngine(Engine):
@@ -23,6 +66,11 @@ class DDAGoldenEngine(Engine):
             upsets=(), progress=None) -> RunResult:
         """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
+        inputs, flips = split_upsets(upsets)
+        for u in flips:
+            why = refusal(u)
+            if why:
+                raise UserError(f"upset of {u[1]} at clock {u[0]}: {why}")
         dda = DDA(program)
         da: list[list[int]] = []
 
@@ -32,7 +80,8 @@ class DDAGoldenEngine(Engine):
                 progress(len(da))
         t0 = time.perf_counter()
         recs = dda.run(n, ad=schedule(ad), reload=set(reload), records=records, on_cycle=cycle,
-                       upsets=upsets)
+                       upsets=inputs, flips=[golden_flip(u) for u in flips])
         dt = time.perf_counter() - t0
+        unreached(dda.pending_flips, n * CYCLE_CLOCKS)
         return RunResult(recs, dda.state(), da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0,
                          self.name)

@@ -5,6 +5,13 @@ The exported Verilog and the C++ harness (``harness/dda.cpp``) are built into a 
 the project's one build-and-cache mechanism (``build.py``). The C++ loop runs whole cycles and
 fills record and D/A buffers; Python calls it once per chunk of cycles. The ``trace`` variant
 (VCD, 200 ns per clock) is a separate build, made only when asked.
+
+Flips of the RTL's state (``upsets=`` of the form ``(clock, target, word, bit)``,
+``engines/dda/common.py``) run on a third build, made on the first run that has any (or by
+``prepare`` with ``upset_build=True``): the design's registers, memories and shift registers
+writable (``rtl.state.verilator_config``, a ``.vlt`` file) and the harness's flip schedule
+(``DDA_UPSETS``), a word time with a flip run a clock at a time (docs/interpretations.md R3).
+A run without flips keeps the plain build (the upset inputs are ports of every build).
 """
 
 from __future__ import annotations
@@ -17,14 +24,16 @@ from pathlib import Path
 
 import numpy as np
 
-from alpha69.isa.dda.golden import UnitRecord, check_upsets
+from alpha69.isa.dda.golden import UnitRecord
 from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, INC_ADDRS, UNITS,
                                     decode_increment, signed)
 from alpha69.rtl.dda import MACHINE as RTL
-from alpha69.sim.engines.base import Engine, RunResult
+from alpha69.rtl.export import verilog_text
+from alpha69.rtl.state import verilator_config, verilator_names
+from alpha69.sim.engines.base import Engine, RunResult, unreached
 from alpha69.sim.engines.build import build as _build
 from alpha69.sim.engines.dda.common import (CYCLE_LOADS, check_cycles, load_image,
-                                            rename_dollar_vars, schedule)
+                                            rename_dollar_vars, schedule, split_upsets)
 
 __all__ = ["DDAVerilatorEngine", "build", "FAST_SYMBOLS"]
 
@@ -61,12 +70,38 @@ def _load(path: str):
     lib.dda_run.argtypes = [P, I, I, ctypes.POINTER(Record), ctypes.POINTER(ctypes.c_int32)]
     lib.dda_state.argtypes = [P, ctypes.POINTER(U64), u32p, u32p, u32p, u8p, u32p,
                               ctypes.POINTER(I)]
+    if hasattr(lib, "dda_set_flips"):              # the upset build
+        ip = ctypes.POINTER(I)
+        lib.dda_upset_target.restype = I
+        lib.dda_upset_target.argtypes = [P, ctypes.c_char_p, ctypes.c_char_p, ip, ip]
+        lib.dda_set_flips.restype = I
+        lib.dda_set_flips.argtypes = [P, ctypes.POINTER(ctypes.c_int64), ip, ip, ip, I]
+        lib.dda_flips_pending.restype = I
+        lib.dda_flips_pending.argtypes = [P]
     return lib
 
 
 def _array(ctype, values):
     values = list(values)
     return (ctype * max(1, len(values)))(*values)
+
+
+def _set_flips(lib, h, flips, names: dict[str, tuple[str, str]]) -> None:
+    """The flips' targets found in the build by their Verilator names, and the schedule."""
+    ids = {}
+    for target in dict.fromkeys(u[1] for u in flips):
+        scope, var = names[target]
+        bits, words = ctypes.c_int(), ctypes.c_int()
+        ids[target] = lib.dda_upset_target(h, scope.encode(), var.encode(), ctypes.byref(bits),
+                                           ctypes.byref(words))
+        if ids[target] < 0:
+            raise RuntimeError(f"the upset build has no writable {target} ({scope}.{var})")
+    cols = list(zip(*flips)) if flips else [(), (), (), ()]
+    if lib.dda_set_flips(h, _array(ctypes.c_int64, cols[0]),
+                         _array(ctypes.c_int, (ids[t] for t in cols[1])),
+                         _array(ctypes.c_int, cols[2]), _array(ctypes.c_int, cols[3]),
+                         len(flips)) != 0:
+        raise RuntimeError("the harness refused the flip schedule")
 
 
 _CODES = [decode_increment(c) for c in range(4)]
@@ -102,17 +137,29 @@ class DDAVerilatorEngine(Engine):
     CHUNK = 2048
     VCD_CHUNK = 8
 
-    def __init__(self, fault: str | None = None, trace_build: bool = False):
+    def __init__(self, fault: str | None = None, trace_build: bool = False,
+                 upset_build: bool = False):
+        """``upset_build``: ``prepare`` builds the upset variant too (else the first run with
+        flips builds it)."""
         self.fault = fault
         self.trace_build = trace_build
+        self.upset_build = upset_build
 
     def library(self, trace: bool = False, progress=None):
         """The shared library this engine runs (the gate-level engine builds another)."""
         return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
                       fast_symbols=self.fast_symbols)
 
+    def upset_library(self, trace: bool = False, progress=None) -> Path:
+        """The upset build: the RTL's registers and memories writable, the flip schedule."""
+        config = verilator_config(self.RTL, verilog_text(self.RTL, self.fault))
+        return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
+                      fast_symbols=self.fast_symbols, defines=("DDA_UPSETS",), config=config)
+
     def prepare(self, progress=None, trace: bool = False) -> None:
         self.library(trace=trace or self.trace_build, progress=progress)
+        if self.upset_build:
+            self.upset_library(trace=trace or self.trace_build, progress=progress)
 
     def loaded(self, lib, handle) -> None:
         """Called after the images are loaded, before the run (the fault campaign's hook)."""
@@ -120,10 +167,12 @@ class DDAVerilatorEngine(Engine):
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
             vcd_window=None, upsets=()) -> RunResult:
         n = check_cycles(cycles) + CYCLE_LOADS
-        upsets = check_upsets(upsets)
+        upsets, flips = split_upsets(upsets)
         image = load_image(program)
         events = schedule(ad).events
-        lib = _load(str(self.library(trace=bool(vcd) or self.trace_build)))
+        tracing = bool(vcd) or self.trace_build
+        lib = _load(str(self.upset_library(trace=tracing) if flips else
+                        self.library(trace=tracing)))
         window = vcd_window or (0, 2**63)
         h = lib.dda_create(vcd.encode() if vcd else None, window[0], window[1])
         try:
@@ -143,6 +192,9 @@ class DDAVerilatorEngine(Engine):
             lib.dda_set_upsets(h, _array(ctypes.c_uint64, (c for c, _ in upsets)),
                                _array(ctypes.c_uint8, (_UPSET_CODE[k] for _, k in upsets)),
                                len(upsets))
+            if flips:
+                _set_flips(lib, h, flips,
+                           verilator_names(self.RTL, verilog_text(self.RTL, self.fault)))
             chunk = min(self.VCD_CHUNK if vcd else self.CHUNK, n) or 1
             recs = (Record * (chunk * UNITS))()
             da_buf = (ctypes.c_int32 * (chunk * DA_CHANNELS))()
@@ -169,6 +221,8 @@ class DDAVerilatorEngine(Engine):
             w, inc = (ctypes.c_uint32 * CHANNELS)(), (ctypes.c_uint8 * INC_ADDRS)()
             da_now, alarm = (ctypes.c_uint32 * DA_CHANNELS)(), ctypes.c_int()
             lib.dda_state(h, ctypes.byref(clock), y, r, w, inc, da_now, ctypes.byref(alarm))
+            if flips:
+                unreached(flips[len(flips) - lib.dda_flips_pending(h):], clock.value)
         finally:
             lib.dda_destroy(h)
         if vcd:

@@ -4,7 +4,13 @@
 // the schedule of words written at word boundaries with the machine held (the A/D words).
 //
 // Macros (build.py): HARNESS_TRACE for the build that can write VCD; HARNESS_ONE_EVAL where
-// Verilator's generated internals for the fast path exist.
+// Verilator's generated internals for the fast path exist. Set by a harness before including
+// this file: HARNESS_CLOCK_EDGE, it runs the clock edges inside a word time without the
+// input-combinational phase (clock_edge); HARNESS_UPSETS, the upset build: the design's
+// registers and memories are public_flat_rw (rtl/state.py's .vlt), found by their Verilator
+// scope and name, and a schedule of bit flips inverts each right after the clock edge that ends
+// its clock (flips_at; clocks counted as ``clock`` counts them: run clocks only, 0 the first
+// after reset, -1 before it).
 #pragma once
 #include <stdint.h>
 #include <vector>
@@ -13,10 +19,19 @@
 #include "Vtop___024root.h"
 // the model's evaluation proper, without Vtop::eval_step's per-call bookkeeping (two mutexes)
 void Vtop___024root___eval(Vtop___024root *vlSelf);
+#ifdef HARNESS_CLOCK_EDGE
+// the two phases of the model's evaluation after the input-combinational one (clock_edge)
+bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
+bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
+#endif
 #endif
 #include "verilated.h"
 #ifdef HARNESS_TRACE
 #include "verilated_vcd_c.h"
+#endif
+#ifdef HARNESS_UPSETS
+#include <string>
+#include "verilated_syms.h"
 #endif
 
 // what a harness says of its build (its <machine>_has_trace, <machine>_fast_path)
@@ -95,6 +110,75 @@ struct Model {
         half(0); half(1);
 #endif
     }
+#ifdef HARNESS_CLOCK_EDGE
+    // A clock edge with the inputs (and, in the upset build, the writable registers) unchanged
+    // since the last evaluation: Verilator's input-combinational phase would recompute what is
+    // already there, so only the active and NBA phases run (Vtop___024root___eval without its
+    // first loop).
+    inline void clock_edge() {
+#if defined(HARNESS_ONE_EVAL) && !defined(HARNESS_TRACE)
+        top->clk = 1;
+        Vtop___024root *root = top->rootp;
+        root->__Vtrigprevexpr___TOP__clk__0 = 0;
+        do {
+            while (Vtop___024root___eval_phase__act(root)) {}
+        } while (Vtop___024root___eval_phase__nba(root));
+#else
+        tick();
+#endif
+    }
+#endif
+#ifdef HARNESS_UPSETS
+    struct Target { const VerilatedVar *var; int bits, words; };
+    struct Flip { int64_t clock; int target, word, bit; };
+    std::vector<Target> targets;
+    std::vector<Flip> flips;              // sorted by clock
+    size_t flip_next = 0;
+    // a register or memory by its Verilator scope ("top.arith.acc") and variable: its id, bits
+    // per word and words; -1 if the build has no such writable variable
+    int upset_target(const char *scope, const char *var, int *bits, int *words) {
+        // Verilator's scopes are named under the model's own name ("TOP.top.arith.acc")
+        std::string name = std::string(top->name()) + "." + scope;
+        const VerilatedScope *s = ctx.scopeFind(name.c_str());
+        VerilatedVar *v = s ? s->varFind(var) : nullptr;
+        if (!v || !v->isPublicRW() || v->udims() > 1) return -1;
+        *bits = (int)v->entBits();
+        *words = v->udims() ? v->elements(1) : 1;
+        targets.push_back({v, *bits, *words});
+        return (int)targets.size() - 1;
+    }
+    // the schedule (sorted by clock); -1 if a flip is out of range
+    int set_flips(const int64_t *clock, const int *target, const int *word, const int *bit,
+                  int n) {
+        flips.clear();
+        flip_next = 0;
+        for (int i = 0; i < n; i++) {
+            if (target[i] < 0 || target[i] >= (int)targets.size()) return -1;
+            const Target &t = targets[target[i]];
+            if (word[i] < 0 || word[i] >= t.words || bit[i] < 0 || bit[i] >= t.bits) return -1;
+            if (i && clock[i] < clock[i - 1]) return -1;
+            flips.push_back({clock[i], target[i], word[i], bit[i]});
+        }
+        return 0;
+    }
+    int flips_pending() const { return (int)(flips.size() - flip_next); }
+    // whether a flip comes before the edge that ends clock ``to`` - 1
+    inline bool flip_before(int64_t to) const {
+        return flip_next < flips.size() && flips[flip_next].clock < to;
+    }
+    // the flips after the edge ending clock ``c``, then the logic that reads them settled
+    inline void flips_at(int64_t c) {
+        if (flip_next >= flips.size() || flips[flip_next].clock != c) return;
+        while (flip_next < flips.size() && flips[flip_next].clock == c) {
+            const Flip &f = flips[flip_next++];
+            const Target &t = targets[f.target];
+            uint8_t *p = (uint8_t *)t.var->datap();
+            if (t.var->udims()) p = (uint8_t *)t.var->datapAdjustIndex(p, 1, f.word);
+            p[f.bit >> 3] ^= (uint8_t)(1u << (f.bit & 7));     // little-endian words, wide too
+        }
+        top->eval();
+    }
+#endif
 };
 
 // Words to write at word boundaries: (clock, address, value) sorted by clock; an event is due at

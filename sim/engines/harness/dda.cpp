@@ -3,13 +3,17 @@
 // waveform and A/D schedule: common.h). At every word boundary: write the A/D
 // words that are due (machine held one clock per word, between word times), run one word time
 // of 20 clocks, read the check port's record; at every cycle end read the 8 D/A words.
+//
+// DDA_UPSETS (the upset build, sim/engines/dda/verilator.py): the design's registers, memories
+// and shift registers are public_flat_rw (rtl/state.py's .vlt) and a schedule of bit flips
+// inverts each right after the clock edge that ends its clock (common.h's HARNESS_UPSETS);
+// a word time with a flip is run a clock at a time.
 #include "dda.h"
-#include "common.h"
-#ifdef HARNESS_ONE_EVAL
-// the two phases of the model's evaluation after the input-combinational one (clock_edge)
-bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
-bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
+#define HARNESS_CLOCK_EDGE
+#ifdef DDA_UPSETS
+#define HARNESS_UPSETS
 #endif
+#include "common.h"
 
 // Verilator spells the flattened port "check__y" (Amaranth) as "check___05Fy"
 #define CHECK(field) check___05F##field
@@ -26,19 +30,19 @@ struct Harness : Model {
     std::vector<uint8_t> upset_kind;
     size_t upset_next = 0;
     Harness() : Model(HALF_NS) {}
-    // A clock edge with the inputs unchanged since the last evaluation (the clocks inside a word
-    // time): Verilator's input-combinational phase would recompute what is already there, so
-    // only the active and NBA phases run (Vtop___024root___eval without its first loop).
-    inline void clock_edge() {
-#if defined(HARNESS_ONE_EVAL) && !defined(HARNESS_TRACE)
-        top->clk = 1;
-        Vtop___024root *root = top->rootp;
-        root->__Vtrigprevexpr___TOP__clk__0 = 0;
-        do {
-            while (Vtop___024root___eval_phase__act(root)) {}
-        } while (Vtop___024root___eval_phase__nba(root));
+    // the flips after the edge ending clock ``c`` (none but in the upset build)
+    inline void flips_after(int64_t c) {
+#ifdef DDA_UPSETS
+        flips_at(c);
 #else
-        tick();
+        (void)c;
+#endif
+    }
+    inline bool flip_in_word() const {
+#ifdef DDA_UPSETS
+        return flip_before((int64_t)clock + BIT_TIMES);
+#else
+        return false;
 #endif
     }
     void write_ad(int channel, uint32_t value) {     // machine held by the caller
@@ -123,6 +127,7 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
     Vtop *t = h->top;
     int nr = 0, nd = 0;
     t->run = 1;
+    if (h->clock == 0) h->flips_after(-1);     // before the first clock: the loaded images
     for (int k = 0; k < cycles; k++) {
         uint64_t next = h->cycle + 1;
         t->reload = next < h->reload.size() ? h->reload[next] != 0 : 0;
@@ -151,8 +156,18 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
                         else t->upset_inc = 1;
                     }
                     h->tick();
+                    h->flips_after((int64_t)h->clock + i);
                 }
                 t->upset_y = t->upset_r = t->upset_inc = 0;
+            } else if (h->flip_in_word()) {
+                // a word with flips: the first clock a full evaluation (the inputs may have
+                // changed), the others only the edge; a flip re-evaluates (flips_at)
+                h->tick();
+                h->flips_after((int64_t)h->clock);
+                for (int i = 1; i < BIT_TIMES; i++) {
+                    h->clock_edge();
+                    h->flips_after((int64_t)h->clock + i);
+                }
             } else {
                 h->tick();                     // the inputs may have changed: a full evaluation
                 for (int i = 1; i < BIT_TIMES; i++) h->clock_edge();
@@ -164,6 +179,19 @@ void dda_run(void *p, int cycles, int keep, dda_record *rec, int32_t *da) {
         h->cycle++;
     }
 }
+
+#ifdef DDA_UPSETS
+int dda_upset_target(void *p, const char *scope, const char *var, int *bits, int *words) {
+    return ((Harness *)p)->upset_target(scope, var, bits, words);
+}
+
+int dda_set_flips(void *p, const int64_t *clock, const int *target, const int *word,
+                  const int *bit, int n) {
+    return ((Harness *)p)->set_flips(clock, target, word, bit, n);
+}
+
+int dda_flips_pending(void *p) { return ((Harness *)p)->flips_pending(); }
+#endif
 
 void dda_state(void *p, uint64_t *clock, uint32_t *y, uint32_t *r, uint32_t *w, uint8_t *inc,
                uint32_t *da, int *alarm) {

@@ -1,5 +1,5 @@
 // C interface of the Verilator harness of the DDA (report Section V.3, Figure 28). Driven from
-// Python by ctypes (sim/engines/dda_verilator.py); the C++ loop runs whole computer cycles,
+// Python by ctypes (sim/engines/dda/verilator.py); the C++ loop runs whole computer cycles,
 // applies the A/D schedule and the reload cycles, and collects the check port's records and the
 // D/A words in the caller's buffers: no per-clock calls from Python.
 #pragma once
@@ -38,5 +38,16 @@ void dda_state(void *h, uint64_t *clock, uint32_t *y, uint32_t *r, uint32_t *w, 
                uint32_t *da, int *alarm);
 int dda_has_trace(void);
 int dda_fast_path(void);
+
+// The upset build (DDA_UPSETS) only. A register or memory of the design by its Verilator scope
+// and variable (rtl/state.py): its id, bits per word and words; -1 if the build has no such
+// writable variable.
+int dda_upset_target(void *h, const char *scope, const char *var, int *bits, int *words);
+// bit ``bit`` of word ``word`` of target ``target`` inverted right after the clock edge that ends
+// clock ``clock`` (-1: before the first clock), sorted by clock; -1 if one is out of range
+int dda_set_flips(void *h, const int64_t *clock, const int *target, const int *word,
+                  const int *bit, int n);
+// the flips not yet made (their clocks not reached)
+int dda_flips_pending(void *h);
 
 }

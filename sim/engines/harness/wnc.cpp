@@ -5,20 +5,14 @@
 // held one clock per word, between word times), then run one word time of 16 clocks.
 //
 // WNC_UPSETS (the upset build, sim/engines/wnc/verilator.py): the design's registers and
-// scratchpad are public_flat_rw (rtl/state.py's .vlt), found by their Verilator scope and name,
-// and a schedule of bit flips inverts each right after the clock edge that ends its clock (the
-// clocks counted as ``clock`` counts them: run clocks only, 0 the first after reset).
+// scratchpad are public_flat_rw (rtl/state.py's .vlt) and a schedule of bit flips inverts each
+// right after the clock edge that ends its clock (common.h's HARNESS_UPSETS).
 #include "wnc.h"
-#include "common.h"
 #ifdef WNC_UPSETS
-#include <string>
-#include "verilated_syms.h"
-#ifdef HARNESS_ONE_EVAL
-// the two phases of the model's evaluation after the input-combinational one (clock_edge)
-bool Vtop___024root___eval_phase__act(Vtop___024root *vlSelf);
-bool Vtop___024root___eval_phase__nba(Vtop___024root *vlSelf);
+#define HARNESS_CLOCK_EDGE
+#define HARNESS_UPSETS
 #endif
-#endif
+#include "common.h"
 
 // Verilator spells the flattened port "retire__x" (Amaranth) as "retire___05Fx"
 #define RETIRE(field) retire___05F##field
@@ -33,43 +27,6 @@ struct Harness : Model {
     std::vector<uint8_t> readout;
     int watch_pc = -1;                    // first retirement at this PC in each frame -> busy
     std::vector<uint32_t> busy;
-#ifdef WNC_UPSETS
-    struct Target { const VerilatedVar *var; int bits, words; };
-    struct Flip { int64_t clock; int target, word, bit; };
-    std::vector<Target> targets;
-    std::vector<Flip> flips;              // sorted by clock
-    size_t flip_next = 0;
-    // A clock edge with the inputs and the writable registers unchanged since the last
-    // evaluation: the input-combinational phase, which in this build also re-evaluates all the
-    // logic that reads a writable register (where a flip would change it), has nothing to do,
-    // so only the active and NBA phases run (as dda.cpp's clock_edge).
-    inline void clock_edge() {
-#if defined(HARNESS_ONE_EVAL) && !defined(HARNESS_TRACE)
-        top->clk = 1;
-        Vtop___024root *root = top->rootp;
-        root->__Vtrigprevexpr___TOP__clk__0 = 0;
-        do {
-            while (Vtop___024root___eval_phase__act(root)) {}
-        } while (Vtop___024root___eval_phase__nba(root));
-#else
-        tick();
-#endif
-    }
-    // the flips after the edge ending clock ``c``, then the logic that reads them settled
-    inline void flips_at(int64_t c) {
-        if (flip_next >= flips.size() || flips[flip_next].clock != c) return;
-        bool any = false;
-        while (flip_next < flips.size() && flips[flip_next].clock == c) {
-            const Flip &f = flips[flip_next++];
-            const Target &t = targets[f.target];
-            uint8_t *p = (uint8_t *)t.var->datap();
-            if (t.var->udims()) p = (uint8_t *)t.var->datapAdjustIndex(p, 1, f.word);
-            p[f.bit >> 3] ^= (uint8_t)(1u << (f.bit & 7));     // little-endian words
-            any = true;
-        }
-        if (any) top->eval();
-    }
-#endif
     Harness() : Model(HALF_NS) {}
     uint16_t read_word(int addr) { top->da_addr = addr; top->eval(); return top->da_data; }
     void write_word(int addr, uint16_t value) {     // machine held by the caller
@@ -210,37 +167,15 @@ void wnc_set_fault(void *p, int site, int value) {
 
 #ifdef WNC_UPSETS
 int wnc_upset_target(void *p, const char *scope, const char *var, int *bits, int *words) {
-    Harness *h = (Harness *)p;
-    // Verilator's scopes are named under the model's own name ("TOP.top.arith.acc")
-    std::string name = std::string(h->top->name()) + "." + scope;
-    const VerilatedScope *s = h->ctx.scopeFind(name.c_str());
-    VerilatedVar *v = s ? s->varFind(var) : nullptr;
-    if (!v || !v->isPublicRW() || v->udims() > 1 || v->entBits() > 64) return -1;
-    *bits = (int)v->entBits();
-    *words = v->udims() ? v->elements(1) : 1;
-    h->targets.push_back({v, *bits, *words});
-    return (int)h->targets.size() - 1;
+    return ((Harness *)p)->upset_target(scope, var, bits, words);
 }
 
 int wnc_set_upsets(void *p, const int64_t *clock, const int *target, const int *word,
                    const int *bit, int n) {
-    Harness *h = (Harness *)p;
-    h->flips.clear();
-    h->flip_next = 0;
-    for (int i = 0; i < n; i++) {
-        if (target[i] < 0 || target[i] >= (int)h->targets.size()) return -1;
-        const Harness::Target &t = h->targets[target[i]];
-        if (word[i] < 0 || word[i] >= t.words || bit[i] < 0 || bit[i] >= t.bits) return -1;
-        if (i && clock[i] < clock[i - 1]) return -1;
-        h->flips.push_back({clock[i], target[i], word[i], bit[i]});
-    }
-    return 0;
+    return ((Harness *)p)->set_flips(clock, target, word, bit, n);
 }
 
-int wnc_upsets_pending(void *p) {
-    Harness *h = (Harness *)p;
-    return (int)(h->flips.size() - h->flip_next);
-}
+int wnc_upsets_pending(void *p) { return ((Harness *)p)->flips_pending(); }
 #endif
 
 void wnc_set_watch(void *p, int pc) { ((Harness *)p)->watch_pc = pc; }

@@ -21,13 +21,12 @@ replace it.
 from __future__ import annotations
 
 import math
-import operator
 from typing import Sequence
 
 from alpha69.isa.wnc.tables import FRAME_CLOCKS, ROM_WORDS, SCRATCH_WORDS, decode, is_extended
 from alpha69.rtl.state import Target, targets
 from alpha69.rtl.wnc import MACHINE as RTL
-from alpha69.sim.engines.base import RunResult
+from alpha69.sim.engines.base import RunResult, check_flips, unreached
 
 __all__ = ["stop_clock", "check_image", "format_program", "first_difference", "busy_frames",
            "busy_from_trace", "check_upsets", "upset_targets", "unreached"]
@@ -40,32 +39,7 @@ def upset_targets() -> dict[str, Target]:
 
 def check_upsets(upsets) -> list[tuple[int, str, int, int]]:
     """The upsets (see the module docstring) checked and sorted by clock (stable)."""
-    table = upset_targets()
-    out = []
-    for u in upsets:
-        if len(u) != 4:
-            raise ValueError(f"upset {u!r}: give (clock, target, word, bit)")
-        clock, target, word, bit = u
-        t = table.get(target)
-        if t is None:
-            raise ValueError(f"upset target {target!r}: not a register or memory of the RTL")
-        try:                                  # whole numbers (numpy's too), not floats
-            clock, word, bit = operator.index(clock), operator.index(word), operator.index(bit)
-        except TypeError:
-            raise ValueError(f"upset {u!r}: clock, word and bit are whole numbers") from None
-        if clock < -1:
-            raise ValueError(f"upset clock {clock!r}: give a clock >= -1")
-        if not (0 <= word < t.words and 0 <= bit < t.width):
-            raise ValueError(f"upset {u!r}: {target} has {t.words} word(s) of {t.width} bits")
-        out.append((clock, target, word, bit))
-    return sorted(out, key=lambda u: u[0])
-
-
-def unreached(pending, clock: int) -> None:
-    """Refuse the upsets a run ended before (``clock``: the clocks it ran)."""
-    if pending:
-        raise ValueError(f"upset at clock {pending[0][0]} is after the run's end "
-                         f"({clock} clocks)")
+    return check_flips(upset_targets(), upsets)
 
 
 def busy_frames(values, watch_pc, end_clock: int) -> list:

@@ -4,7 +4,8 @@ running the alpha patch of Figure 23 (``firmware/dda``) without frames or a dead
 
 Its pieces in this layer: ``fly.py`` (one flight: the A/D channels per word time, the patch built
 at the flight's reset point), ``twin.py`` (the patch's double-precision twin), ``upsets.py``
-(``--inject inc:``, ``y:``, ``r:``), ``timing.py`` (``alpha69 timing --machine dda``: the slew),
+(``--inject ff:`` and ``mem:``, as on the WNC; ``inc:``, ``y:``, ``r:``, the upset inputs),
+``timing.py`` (``alpha69 timing --machine dda``: the slew),
 ``exec_image.py`` (``alpha69 exec --machine dda``).
 """
 
@@ -59,6 +60,8 @@ class DDA(Machine):
                "amaranth": "alpha69.sim.engines.dda.amaranth:DDAAmaranthEngine",
                "golden": "alpha69.sim.engines.dda.golden:DDAGoldenEngine",
                "gates": "alpha69.sim.engines.dda.gates:DDAGatesEngine"}
+    # the lane-parallel gate engine the fault campaigns run on (docs/gates.md)
+    lane_engine = "alpha69.sim.engines.lanes.dda:DDALaneEngine"
     # why a stuck-at fault may have no effect over a flight
     quiet_faults_note = "such as the units and D/A channels the alpha patch does not use"
     doc_sections = {"dda.md": {**SECTIONS, "dda_measured": measured_markdown}}

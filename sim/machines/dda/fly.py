@@ -11,6 +11,10 @@ sample, at the same instant as the truth it is compared with.
 The patch is built for each flight: every register is set at the flight's first sample (the
 reset point of 3.3), so :class:`AlphaProgram` holds the fit and the patch's options and builds
 the patch of a reset point on demand.
+
+:func:`fly_lanes` flies the same flight (the same A/D events and reload cycles) on every lane of
+the lane-parallel gate engine, each lane with its own fault: the campaigns of
+``sim.studies.stuck_at`` and ``sim.studies.upset_campaign``.
 """
 
 from __future__ import annotations
@@ -29,8 +33,8 @@ from alpha69.sim.loop.result import FlightRun
 from alpha69.sim.machines.dda.twin import float_alpha
 from alpha69.sim.world.channels import G
 
-__all__ = ["AlphaProgram", "RECORD_CHANNELS", "reset_point", "ad_events", "fly", "cycles_of",
-           "fault_clock"]
+__all__ = ["AlphaProgram", "RECORD_CHANNELS", "reset_point", "ad_events", "fly", "fly_lanes",
+           "end_clock", "cycles_of", "fault_clock"]
 
 # patch input -> (flight record channel, factor to the patch's unit)
 RECORD_CHANNELS = {"az": ("az", 1 / G), "qbar": ("qbar", 1.0), "mach": ("mach", 1.0),
@@ -111,45 +115,46 @@ def fault_clock(kind: str, slot: int, cycle: int, bit: int) -> int:
     return cycle * CYCLE_CLOCKS + slot * BIT_TIMES + (BIT_TIMES - 1 if kind == "inc" else bit)
 
 
-def fly(program: AlphaProgram, record, engine, *, fc=None, maneuver="", upsets=(), vcd=None,
-        progress=None, reload_every_s: float | None = None, max_cycles: int | None = None,
-        frames: int | None = None) -> FlightRun:
-    """The alpha patch over ``record`` (at the flight model's rate) on ``engine``.
-    ``reload_every_s``: the periodic reset-and-slew (3.3); ``max_cycles``: stop there (the
-    outputs after it repeat the last); ``frames``: only the first so many samples; ``upsets``:
-    ``sim.machines.base.Upset`` objects of ``parse_upset`` (a unit, a cycle, a bit)."""
+@dataclass
+class _Schedule:
+    """What a flight of the patch is built from, single-lane or lane-parallel: the record at
+    its samples, the patch at the flight's reset point and its compiled image, the cycles run,
+    the A/D events and the reload cycles."""
+    rec: object
+    patch: object
+    cp: object
+    cycles: int
+    ad: list
+    reload: set
+    slots: dict
+
+
+def _schedule(program: AlphaProgram, record, frames, max_cycles, reload_every_s) -> _Schedule:
     rec = frame_samples(record)
     if frames is not None:
         rec = type(rec)({k: v[:frames] for k, v in rec.data.items()}, dict(rec.meta))
-    run = FlightRun(fc, maneuver, rec)
     patch, cp = program.patch(reset_point(record))
-    n = len(rec)
-    cycles = cycles_of(n)
+    cycles = cycles_of(len(rec))
     if max_cycles is not None:
         cycles = min(cycles, int(max_cycles))
-    ad = ad_events(patch, record, cycles)
-    reload = ()
+    reload = set()
     if reload_every_s:
         step = max(1, int(round(reload_every_s / CYCLE_SECONDS)))
         reload = set(range(step, cycles + 1, step))
-    slots = {u.name: u.slot for u in cp.units}
-    engine_upsets = []
-    for u in upsets:
-        d = u.detail                     # its unit checked by parse_upset
-        if d["cycle"] >= cycles + 1:
-            raise UserError(f"--inject: cycle {d['cycle']} is after the flight's end ({cycles} "
-                            f"cycles after the power-up cycle)")
-        engine_upsets.append((fault_clock(d["kind"], slots[d["unit"]], d["cycle"], d["bit"]),
-                              d["kind"]))
-    extra = {}
-    if vcd:
-        extra = {"vcd": vcd["path"], "vcd_window": vcd["window"]}
-    if engine_upsets:
-        extra["upsets"] = engine_upsets
-    if progress is not None and engine.frame_progress:    # cycles done -> samples done
-        extra["progress"] = lambda c: progress(min(n, int(c / FRAME_CYCLES)))
-    res = engine.run(cp.program, cycles=cycles, ad=ad, reload=reload, records=False, **extra)
-    da = np.asarray([d[0] for d in res.da], dtype=float) * (ALPHA_FS / (1 << 19))
+    return _Schedule(rec, patch, cp, cycles, ad_events(patch, record, cycles), reload,
+                     {u.name: u.slot for u in cp.units})
+
+
+def _outputs(run: FlightRun, program: AlphaProgram, s: _Schedule, res, engine_upsets,
+             twin: bool = True) -> FlightRun:
+    """The run's outputs from the engine's result: alpha (and Method II's outputs) at the
+    samples, the D/A word per cycle; ``detail["steps"]``: (clock at which each cycle's alpha
+    is read, alpha), the series the campaigns compare lanes by. ``twin``: the float model
+    too (a lane-parallel flight leaves it out)."""
+    rec, patch, cp, slots = s.rec, s.patch, s.cp, s.slots
+    n = len(rec)
+    cols = np.asarray(res.da, dtype=np.int64).reshape(len(res.da), -1)   # cycle ends x 8
+    da = cols[:, 0] * (ALPHA_FS / (1 << 19))
     # sample k (time k x 20 ms) is cycle k x 20 ms / 192 us + 1 (cycle 0 is the load cycle):
     # alpha at the same instant as the truth it is compared with
     idx = np.clip(np.rint(np.arange(n) * FRAME_CYCLES).astype(int) + 1, 0, len(da) - 1)
@@ -157,18 +162,79 @@ def fly(program: AlphaProgram, record, engine, *, fc=None, maneuver="", upsets=(
                    "WT": np.full(n, program.fit.weight)}
     m2 = patch.method2
     if m2 is not None:           # D/A 1: alpha_i (Method II), D/A 2: the weight estimate
-        run.outputs["ALPHAI"] = np.asarray([d[1] for d in res.da], float)[idx] * m2.alpha_i_lsb
-        run.outputs["WT"] = np.asarray([d[2] for d in res.da], float)[idx] * m2.weight_lsb
-        fa, fai, fw = float_alpha(program.fit, rec, m2)
-        run.float_outputs = {"ALPHA": fa, "ALPHAI": fai, "WT": fw}
-    else:
+        run.outputs["ALPHAI"] = cols[idx, 1] * m2.alpha_i_lsb
+        run.outputs["WT"] = cols[idx, 2] * m2.weight_lsb
+        if twin:
+            fa, fai, fw = float_alpha(program.fit, rec, m2)
+            run.float_outputs = {"ALPHA": fa, "ALPHAI": fai, "WT": fw}
+    elif twin:
         run.float_outputs = {"ALPHA": float_alpha(program.fit, rec)}
     run.busy = [None] * n
     run.clocks_per_second = res.clocks_per_second
-    words = [int(d[0]) & 0xFFFFF for d in res.da]
-    run.detail = {"patch": patch, "compiled": cp, "da": da, "cycles": cycles,
-                  "reload": sorted(reload), "alarm": bool(res.state.get("alarm")),
-                  "upsets": engine_upsets, "alpha_words": [words[i] for i in idx],
+    words = cols[:, 0] & 0xFFFFF
+    run.detail = {"patch": patch, "compiled": cp, "da": da, "cycles": s.cycles,
+                  "reload": sorted(s.reload), "alarm": bool(res.state.get("alarm")),
+                  "upsets": engine_upsets, "alpha_words": words[idx].tolist(),
                   "final_y": dict(zip(slots, (res.state["y"][v] for v in slots.values()))),
-                  "alpha_y0": cp.program.y0[slots["alpha"]]}
+                  "alpha_y0": cp.program.y0[slots["alpha"]],
+                  "steps": (CYCLE_CLOCKS * np.arange(1, len(da) + 1), da), "state": res.state}
     return run
+
+
+def fly(program: AlphaProgram, record, engine, *, fc=None, maneuver="", upsets=(), vcd=None,
+        progress=None, reload_every_s: float | None = None, max_cycles: int | None = None,
+        frames: int | None = None) -> FlightRun:
+    """The alpha patch over ``record`` (at the flight model's rate) on ``engine``.
+    ``reload_every_s``: the periodic reset-and-slew (3.3); ``max_cycles``: stop there (the
+    outputs after it repeat the last); ``frames``: only the first so many samples; ``upsets``:
+    ``sim.machines.base.Upset`` objects of ``parse_upset`` (``ff:``/``mem:``: the RTL engines'
+    form; ``inc:``/``y:``/``r:``: a unit, a cycle, a bit)."""
+    s = _schedule(program, record, frames, max_cycles, reload_every_s)
+    run = FlightRun(fc, maneuver, s.rec)
+    n, cycles = len(s.rec), s.cycles
+    engine_upsets = []
+    for u in upsets:
+        d = u.detail                     # its unit checked by parse_upset
+        if d["cycle"] >= cycles + 1:
+            raise UserError(f"--inject: cycle {d['cycle']} is after the flight's end ({cycles} "
+                            f"cycles after the power-up cycle)")
+        # ff:/mem: come as the RTL engines' form already; inc:/y:/r: name a unit's word time
+        engine_upsets.append(u.engine_form or (fault_clock(d["kind"], s.slots[d["unit"]],
+                                                           d["cycle"], d["bit"]), d["kind"]))
+    extra = {}
+    if vcd:
+        extra = {"vcd": vcd["path"], "vcd_window": vcd["window"]}
+    if engine_upsets:
+        extra["upsets"] = engine_upsets
+    if progress is not None and engine.frame_progress:    # cycles done -> samples done
+        extra["progress"] = lambda c: progress(min(n, int(c / FRAME_CYCLES)))
+    res = engine.run(s.cp.program, cycles=cycles, ad=s.ad, reload=s.reload, records=False,
+                     **extra)
+    return _outputs(run, program, s, res, engine_upsets)
+
+
+def fly_lanes(program: AlphaProgram, record, engine, faults, *, fc=None, maneuver="",
+              reload_every_s: float | None = None, frames: int | None = None
+              ) -> list[FlightRun]:
+    """The same flight on every lane of a lane-parallel gate engine (``sim.engines.lanes``),
+    each lane with its entry of ``faults`` (lane 0: None, the fault-free machine), from the
+    same A/D events and reload cycles as :func:`fly`: one FlightRun per entry, without the
+    float model; ``detail["end_clock"]``: the clock the flight ends at."""
+    s = _schedule(program, record, frames, None, reload_every_s)
+    results = engine.run(s.cp.program, cycles=s.cycles, ad=s.ad, reload=s.reload,
+                         records=False, faults=faults, da_array=True)
+    runs = [_outputs(FlightRun(fc, maneuver, s.rec), program, s, res, [], twin=False)
+            for res in results]
+    for run in runs:
+        run.detail["end_clock"] = _end_clock(s.cycles)
+    return runs
+
+
+def _end_clock(cycles: int) -> int:
+    return (cycles + 1) * CYCLE_CLOCKS          # the power-up cycle and the computing ones
+
+
+def end_clock(program: AlphaProgram, record, frames: int | None = None) -> int:
+    """The clock a flight of ``record`` ends at (an upset must land before it)."""
+    rec = frame_samples(record)
+    return _end_clock(cycles_of(len(rec) if frames is None else min(frames, len(rec))))

@@ -3,7 +3,9 @@ machine of 16-bit words at 2 MHz that runs the alpha program of Figure 23 (``fir
 once every 20 ms frame, restarted by its real-time interrupt.
 
 Its pieces in this layer: ``fly.py`` (one flight: the world's channels to A/D words per frame),
-``upsets.py`` (``--inject word:`` and ``reg:``), ``timing.py`` (``alpha69 timing``),
+``upsets.py`` (``--inject ff:`` and ``mem:``, any bit of the RTL's registers and scratchpad at any
+clock, the language both machines share; ``word:`` and ``reg:``, the program's words and
+registers at word boundaries), ``timing.py`` (``alpha69 timing``),
 ``exec_image.py`` (``alpha69 exec``).
 """
 
@@ -67,6 +69,8 @@ class WNC(Machine):
                "amaranth": "alpha69.sim.engines.wnc.amaranth:AmaranthEngine",
                "golden": "alpha69.sim.engines.wnc.golden:GoldenEngine",
                "gates": "alpha69.sim.engines.wnc.gates:GatesEngine"}
+    # the lane-parallel gate engine the fault campaigns run on (docs/gates.md)
+    lane_engine = "alpha69.sim.engines.lanes.wnc:WNCLaneEngine"
     # why a stuck-at fault may have no effect over a flight
     quiet_faults_note = "such as the divide's rare cases"
     state_words = upsets.STATE_WORDS

@@ -21,10 +21,9 @@ M-Q register, extension, program counter, scratchpad) at the end of a word time
 
 from __future__ import annotations
 
-import difflib
-
 from alpha69.errors import UserError, clip
 from alpha69.isa.wnc.tables import BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS, INDEX_ADDR, WORD_BITS
+from alpha69.rtl import upset_names
 from alpha69.rtl.wnc import MACHINE as RTL
 from alpha69.sim.engines.wnc.common import upset_targets
 from alpha69.sim.engines.wnc.golden import STATE as GOLDEN_STATE
@@ -66,73 +65,18 @@ def word_address(prog, name: str) -> int | None:
     return None
 
 
-def _target(text: str, name: str, kind: str):
-    """The RTL target ``name`` of ``kind`` ("ff" or "mem"), or one line naming close ones."""
-    table = upset_targets()
-    t = table.get(name)
-    what = "register" if kind == "ff" else "memory"
-    if t is None:
-        same = [n for n, x in table.items() if x.kind == kind]
-        near = difflib.get_close_matches(name, same, n=3, cutoff=0.5)
-        hint = (f"did you mean {' or '.join(repr(n) for n in near)}?" if near else
-                f"its {what}s are {', '.join(same[:4])}, ... (docs/interpretations.md R3)")
-        raise UserError(f"--inject {clip(text)!r}: the WNC RTL has no {what} {clip(name)!r} "
-                        f"({hint})")
-    if t.kind != kind:
-        form = f"ff:{name}:CLOCK:BIT" if t.kind == "ff" else f"mem:{name}:WORD:CLOCK:BIT"
-        raise UserError(f"--inject {clip(text)!r}: {name} is a "
-                        f"{'register' if t.kind == 'ff' else 'memory'}: {form}")
-    return t
-
-
-def _bit_checked(text: str, t, bit: int, clock: int, first: int = 0) -> None:
-    if not 0 <= bit < t.width:
-        raise UserError(f"--inject {clip(text)!r}: BIT 0..{t.width - 1} ({t.name} has "
-                        f"{t.width} bit{'s' if t.width > 1 else ''})")
-    if clock < first:
-        raise UserError(f"--inject {clip(text)!r}: CLOCK >= {first}")
-
-
-def _rtl_form(text: str, parts: list[str], prog) -> Upset:
-    if parts[0] == "ff":
-        if len(parts) != 4:
-            raise UserError(f"--inject {clip(text)!r}: expected ff:NAME:CLOCK:BIT")
-        t = _target(text, parts[1], "ff")
-        clock, bit = _ints(text, parts[2:], "CLOCK and BIT")
-        word = 0
-    else:
-        if len(parts) != 5:
-            raise UserError(f"--inject {clip(text)!r}: expected mem:NAME:WORD:CLOCK:BIT")
-        t = _target(text, parts[1], "mem")
-        clock, bit = _ints(text, parts[3:], "CLOCK and BIT")
-        word = _word(text, parts[2], t, prog)
-    _bit_checked(text, t, bit, clock)
-    return Upset(text, clock, (clock, t.name, word, bit),
-                 {"target": t.name, "word": word, "bit": bit, "clock": clock})
-
-
-def _word(text: str, given: str, t, prog) -> int:
-    """WORD of a ``mem:`` upset: a number below the memory's depth or a word of the program."""
-    try:
-        word = int(given)
-    except ValueError:
-        word = word_address(prog, given) if t.name == SCRATCHPAD else None
-        if word is None:
-            raise UserError(f"--inject {clip(text)!r}: WORD is a number 0..{t.words - 1} or a "
-                            f"scratchpad word of alpha.s, not {clip(given)!r}") from None
-    if not 0 <= word < t.words:
-        raise UserError(f"--inject {clip(text)!r}: WORD 0..{t.words - 1} ({t.name} has "
-                        f"{t.words} words)")
-    return word
+def _rtl_form(text: str, prog) -> Upset:
+    words = {SCRATCHPAD: (lambda name: word_address(prog, name), "a scratchpad word of alpha.s")}
+    clock, target, word, bit = form = upset_names.parse(RTL, text, words)
+    return Upset(text, clock, form, {"target": target, "word": word, "bit": bit, "clock": clock})
 
 
 def parse_upset(text: str, prog) -> Upset:
     parts = text.split(":")
     if parts[0] in ("ff", "mem"):
-        return _rtl_form(text, parts, prog)
+        return _rtl_form(text, prog)
     if len(parts) != 4 or parts[0] not in ("word", "reg"):
         raise UserError(f"--inject {clip(text)!r}: on the WNC expected {FORMS}")
-    table = upset_targets()
     if parts[0] == "reg":
         reg = parts[1].upper()
         if reg not in REGISTERS:
@@ -140,7 +84,7 @@ def parse_upset(text: str, prog) -> Upset:
                             f"of {', '.join(REGISTERS)} (the index register is scratchpad "
                             "word INDEX: word:INDEX:FRAME:BIT; any register: ff:NAME:CLOCK:BIT)")
         clock, bit = _ints(text, parts[2:], "CLOCK and BIT")
-        _bit_checked(text, table[REGISTERS[reg]], bit, clock)
+        upset_names.check_bit(text, upset_names.names(RTL)[REGISTERS[reg]], bit, clock)
         boundary = -(-clock // BIT_TIMES) * BIT_TIMES
         return Upset(text, clock, (boundary - 1, REGISTERS[reg], 0, bit),
                      {"word": reg, "bit": bit})
@@ -187,15 +131,5 @@ def upset_text(spec: dict) -> str:
 def target_table() -> str:
     """Markdown: every register and memory an upset can flip, its ``--inject`` form, its unit
     of Figure 29 and whether the golden model takes it (docs/interpretations.md R3)."""
-    rows = ["| `--inject` | unit (Figure 29) | bits | golden model |", "|---|---|---:|---|"]
-    for t in upset_targets().values():
-        form = (f"ff:{t.name}:CLOCK:BIT" if t.kind == "ff" else
-                f"mem:{t.name}:WORD:CLOCK:BIT")
-        unit = RTL.label(RTL.unit_of(t.name.rpartition(".")[0]))
-        size = str(t.width) if t.words == 1 else f"{t.words} x {t.width}"
-        golden = "at clocks 16 k - 1" if t.name in GOLDEN_STATE else "no"
-        rows.append(f"| `{form}` | {unit} | {size} | {golden} |")
-    total = sum(t.bits for t in upset_targets().values())
-    flops = sum(t.bits for t in upset_targets().values() if t.kind == "ff")
-    rows.append(f"| all | {flops} flip-flops, {total - flops} memory bits | {total} | |")
-    return "\n".join(rows)
+    return upset_names.table(RTL, lambda n: "at clocks 16 k - 1" if n.target in GOLDEN_STATE
+                             else "no")

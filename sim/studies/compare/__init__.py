@@ -4,8 +4,9 @@ measured instead of repeated, written to docs/dda-vs-wnc.md from runs of both ma
 Each claim of V.4.1 is stated, then confirmed or refuted by a number: accuracy over the same
 flights, the DDA's output slew (measured on the RTL) against the report's 130 deg/s, step
 response and lag, drift over a long oscillating flight with rectangular and trapezoidal
-integration, recovery after injected faults (with and without the DDA's reset-and-slew), and
-the hardware used beside the report's estimates (``measure.py``; the page: ``page.py``).
+integration, recovery after injected faults (with and without the DDA's reset-and-slew), the
+upset and stuck-at campaigns of both machines (their results files, docs/faults.md's), and the
+hardware used beside the report's estimates (``measure.py``; the page: ``page.py``).
 
 Every section is cached in the work folder under a key of its options and of everything it was
 measured from (the programs, the patch generator, both machines' RTL, the fault experiments), so
@@ -60,14 +61,15 @@ def _cached(work: Path, name: str, tag: str, fn):
     return value
 
 
-def build_doc(seconds, drift_seconds, n_campaign, workers, work: Path) -> str:
-    """Measure every section (or read it from the cache in ``work``) and return the page."""
+def build_doc(seconds, drift_seconds, work: Path) -> str:
+    """Measure every section (or read it from the cache in ``work``) and return the page; the
+    campaigns' results files are read first (a missing one: one line, before any work)."""
     t0 = time.time()
+    camp = measure.campaign()
     wnc, dda = machine("wnc"), machine("dda")
     machines = ((wnc, wnc.program(), wnc.engine("verilator")),
                 (dda, dda.program(), dda.engine("verilator")))
-    tag = (f"{seconds}-{drift_seconds}-{n_campaign}-"
-           f"{programs_hash(machines[0][1], machines[1][1])}")
+    tag = f"{seconds}-{drift_seconds}-{programs_hash(machines[0][1], machines[1][1])}"
     with progress("alpha69 compare") as bar:
         log = bar.describe
         cached = lambda name, fn: _cached(work, name, tag, fn)
@@ -77,12 +79,11 @@ def build_doc(seconds, drift_seconds, n_campaign, workers, work: Path) -> str:
         step = cached("step", lambda: measure.step_response(machines, log))
         dr = cached("drift", lambda: measure.drift(drift_seconds, machines, log))
         flt = cached("faults", lambda: measure.faults(log))
-        camp = cached("campaign", lambda: measure.campaign(n_campaign, workers, work, log, tag))
         hw = measure.hardware(machines)
     write_text_atomic(work / "compare.json", json.dumps(
         {"accuracy": acc, "slew": slew, "step": step, "drift": dr,
          "faults": [dict(r, label=label) for label, r in flt],
-         "campaign": {k: v["summary"] for k, v in camp.items()}, "hardware": hw},
+         "campaign": camp, "hardware": hw},
         indent=1, default=float))
     return page(acc, slew, step, dr, flt, camp, hw, predicted_slew_dps(), time.time() - t0,
-                seconds, drift_seconds, n_campaign)
+                seconds, drift_seconds)

@@ -1,8 +1,9 @@
 """The measurements of ``alpha69 compare`` (report Section V.4.1, Table II): both machines over
 the same flights, the DDA's step response and lag, drift over a long oscillating flight with
-rectangular and trapezoidal integration, recovery after chosen faults and a random upset
-campaign, and the hardware each uses. Each function returns JSON-able figures (cached by
-``sim.studies.compare``); ``page.py`` writes them up.
+rectangular and trapezoidal integration, recovery after chosen faults, the lane campaigns'
+figures (read from the results files of ``alpha69 upsets`` and ``alpha69 faults``), and the
+hardware each uses. Each function returns JSON-able figures (cached by ``sim.studies.compare``);
+``page.py`` writes them up.
 """
 
 from __future__ import annotations
@@ -14,11 +15,11 @@ from alpha69.isa.wnc.tables import INSTR_BITS, ROM_WORDS, SCRATCH_WORDS, WORD_BI
 from alpha69.sim.loop.flights import SAMPLE_S, FlightSpec, fly
 from alpha69.sim.loop.metrics import lag_s, settle_index, target_deg
 from alpha69.sim.machines.dda.timing import predicted_slew_dps
-from alpha69.sim.studies.sweep import run_sweep
-from alpha69.sim.studies.upsets import campaign_specs, fault_run, summarize
+from alpha69.sim.studies import fault_page, lane_flights as lf, stuck_at_report
+from alpha69.sim.studies.upsets import fault_run
 
 __all__ = ["accuracy", "step_response", "drift", "FAULTS", "FAULT_FLIGHT", "faults", "campaign",
-           "hardware", "CAMPAIGNS"]
+           "hardware", "campaign"]
 
 STEP_AT_S = 1.5          # the step response's Az step
 STEP_SETTLE_DEG = 0.1    # "settled": within this of the final alpha
@@ -169,23 +170,16 @@ def faults(log):
     return rows
 
 
-# (key, machine, reload every (s), check points): the campaign's four variants
-CAMPAIGNS = (("wnc", "wnc", None, False), ("dda", "dda", None, False),
-             ("dda-reload", "dda", 1.0, False), ("dda-check", "dda", None, True))
-
-
-def campaign(n, workers, work, log, tag=""):
-    """``n`` random single-bit upsets per variant of ``CAMPAIGNS`` at random times of an FC-3
-    doublet, through the sweep runner (results in ``work``, written as they come)."""
-    out = {}
-    for key, machine, reload, check in CAMPAIGNS:
-        log(f"campaign: {key}")
-        specs = campaign_specs(machine, n, seed=7, seconds=5.0, reload_every_s=reload,
-                               check_points=check)
-        tasks = [(f"{key}-{i}", s) for i, s in enumerate(specs)]
-        res = run_sweep(tasks, fault_run, work / f"campaign-{key}-{tag}.jsonl", workers=workers)
-        out[key] = {"summary": summarize(res.values()), "runs": list(res.values())}
-    return out
+def campaign():
+    """The lane campaigns' figures (docs/faults.md's files, ``fault_page.default_campaigns``):
+    the upset campaigns' summaries (``upset_report.summary``) and the stuck-at campaigns' class
+    counts, each with the command that produced it; a missing results file is one line
+    naming that command (``fault_page.read``)."""
+    stuck, ups = fault_page.read()
+    return {"upsets": ups,
+            "stuck_at": [{"machine": s["machine"], "faults": s["faults"],
+                          "classes": dict(s["total"]), "flight": lf.flight_label(s["meta"]),
+                          "command": stuck_at_report.command(s["meta"])} for s in stuck]}
 
 
 def hardware(machines):

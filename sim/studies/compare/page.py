@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from alpha69.sim.loop.metrics import FAULT_THRESHOLD_DEG as THRESHOLD
 from alpha69.sim.studies.compare.measure import FAULT_FLIGHT
+from alpha69.sim.studies.upset_campaign import CLASSES as UPSET_CLASSES
+from alpha69.sim.studies.upset_report import claims, pct
 
 __all__ = ["HEADINGS", "page"]
 
@@ -14,7 +16,7 @@ HEADINGS = ["## Claims of Section V.4.1", "## Accuracy over the same flights",
             "## How this page was made"]
 
 
-def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) -> str:
+def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s) -> str:
     L = []
     a = L.append
     a("# The DDA against the whole-number computer, measured")
@@ -32,6 +34,10 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
     inc_r = pick(unit="cz0_1", reload_every_s=1.0)
     wnc_a = pick(machine="wnc", word="ALPHA")
     wnc_w = pick(machine="wnc", word="WT")
+    verdicts = {}
+    for claim, measured, v in claims(camp["upsets"]):
+        who = claim.split(":")[0]
+        verdicts[who], verdicts[f"{who} verdict"] = f"; upset campaign: {measured}", v
     a(HEADINGS[0])
     a("")
     a("| claim (V.4.1, V.3.3-3.5) | measured | verdict |")
@@ -41,8 +47,9 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
     a(f"| DDA: \"when an error goes in, it remains in\" (V.3.3) | one wrong increment: "
       f"{inc['final_deg']:.3f} deg still there "
       f"{FAULT_FLIGHT['seconds'] - FAULT_FLIGHT['t_fault']:.1f} s "
-      f"later | confirmed for open-loop paths; an increment inside the implicit loop "
-      f"(the alpha servo) is corrected by the loop (next section) |")
+      f"later{verdicts.get('DDA', '')} | confirmed for open-loop paths; an increment inside "
+      f"the implicit loop (the alpha servo) is corrected by the loop (next section); the "
+      f"campaign: {verdicts.get('DDA verdict', '-')} |")
     a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
       f"reload every 1 s the error is gone "
       f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
@@ -62,8 +69,9 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
           f"the last time {wnc_w['frames_to_recover']} frames after the fault)")
     a(f"| WNC: \"any error ... will be corrected the next cycle\" | ALPHA bit flipped: back "
       f"within 0.1 deg after {wnc_a['frames_to_recover']} frames (the frame's own result); "
-      f"WT bit flipped: {wt} | confirmed for words recomputed each frame; not for filtered "
-      "or held states (the weight: a long filter, held at low lift) |")
+      f"WT bit flipped: {wt}{verdicts.get('WNC', '')} | confirmed for words recomputed each "
+      "frame; not for filtered or held states (the weight: a long filter, held at low lift); "
+      f"the campaign: {verdicts.get('WNC verdict', '-')} |")
     a(f"| WNC: no rate limiting | a {abs(step['wnc']['to_deg'] - step['wnc']['from_deg']):.1f}"
       f" deg step settles in {step['wnc']['settle_s'] * 1000:.0f} ms on the WNC (its frames, "
       f"whatever the size), {step['dda']['settle_s'] * 1000:.0f} ms on the DDA (rate-limited "
@@ -222,20 +230,7 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
     a("")
     a(HEADINGS[6])
     a("")
-    a(f"{n} random single-bit upsets per machine (a Y or R bit of a random unit of alpha.dda, "
-      "at a random clock, on the Verilator RTL; a bit of a random state or input word, the "
-      "accumulator or the M-Q register of alpha.s on the golden model), at random times of an "
-      "FC-3 doublet, one run each (sim/studies/upsets.py, through sim/studies/sweep.py; results "
-      "in build/compare/campaign-*.jsonl, written as they come).")
-    a("")
-    a("| machine | runs | went wrong (> 0.1 deg) | recovered | mean / max time wrong (s) |")
-    a("|---|---|---|---|---|")
-    for key, lab in (("wnc", "WNC"), ("dda", "DDA"), ("dda-reload", "DDA, reset every 1 s"),
-                     ("dda-check", "DDA, check points")):
-        s = camp[key]["summary"]
-        a(f"| {lab} | {s['runs']} | {s['went_wrong']} ({s['went_wrong_pct']:.0f} %) | "
-          f"{s['recovered']} of {s['went_wrong']} | {s['mean_wrong_s']:.2f} / "
-          f"{s['max_wrong_s']:.2f} |")
+    a(_campaign(camp))
     a("")
     a(HEADINGS[7])
     a("")
@@ -254,8 +249,9 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s, n) ->
     a(HEADINGS[8])
     a("")
     a(f"`alpha69 compare` (seconds per flight: {seconds or 'each flight own'}, drift "
-      f"{drift_s:.0f} s, campaign {n} per machine); {wall / 60:.1f} minutes of wall time. "
-      "The raw figures are in build/compare/compare.json.")
+      f"{drift_s:.0f} s; the campaign section from the campaigns' results files, the commands "
+      f"it names); {wall / 60:.1f} minutes of wall time. The raw figures are in "
+      "build/compare/compare.json.")
     return "\n".join(L) + "\n"
 
 
@@ -272,3 +268,33 @@ def _state(r):
 
 def _fmt(v):
     return "-" if v is None else f"{v:.2f}"
+
+
+def _campaign(camp) -> str:
+    """The "Fault campaign" section: the upset campaigns' classes with their 95 % intervals,
+    the time until recovered, the claims judged on them, and the stuck-at campaigns' classes
+    (docs/faults.md has the rest)."""
+    ups, stuck = camp["upsets"], camp["stuck_at"]
+    L = ["Single-bit upsets on the gate lanes (sim/studies/upset_campaign.py; docs/faults.md for "
+         "the method, the parts of the state and the figures): each a bit of the machine's "
+         "writable state drawn by its share (flip-flops, scratchpad; the DDA's Y and R shift "
+         "registers, whole words and increment memory), inverted at a random clock of the "
+         "FC-3 pull-up from trim through its peak, then watched for the rest of the flight. "
+         "Fractions with their 95 % Wilson intervals.", "",
+         "| campaign | upsets | " + " | ".join(UPSET_CLASSES) + " | time until recovered "
+         "(ms): median / 90 % / 99 % |", "|---|---:|" + "---|" * len(UPSET_CLASSES) + "---|"]
+    for s in ups:
+        q = s["recovery_s"]
+        rec = " / ".join(f"{1000 * q[k]:.0f}" for k in (50, 90, 99)) if q else "-"
+        L.append(f"| {s['label']} | {s['upsets']} | "
+                 + " | ".join(pct(s["classes"][c]) for c in UPSET_CLASSES) + f" | {rec} |")
+    L += ["", "| claim | measured | verdict |", "|---|---|---|"]
+    L += [f"| {c} | {m} | {v} |" for c, m, v in claims(ups)]
+    L += ["", "Commands: " + "; ".join(f"`{s['command']}`" for s in ups) + "."]
+    if stuck:
+        L += ["", "Stuck-at faults over the same flight (every cell output and input pin, "
+              "collapsed; docs/faults.md per unit): "
+              + "; ".join(f"{s['machine'].upper()} {s['faults']} faults: "
+                          + ", ".join(f"{k} {v}" for k, v in s["classes"].items())
+                          + f" (`{s['command']}`)" for s in stuck) + "."]
+    return "\n".join(L)
