@@ -167,7 +167,8 @@ def main(argv=None) -> int:
     for cls in classes:
         for lanes in widths:
             print("  " + flight(cls, lanes, frames, args.repeat, rng), flush=True)
-    print(f"({os.cpu_count()} cores on this machine; g++ {cls.opt}; "
+    print(f"({os.cpu_count()} cores on this machine; g++ "
+          + ", ".join(f"{c.opt} ({c.machine.upper()})" for c in classes) + "; "
           f"load average {os.getloadavg()[0]:.1f})")
     return 0
 

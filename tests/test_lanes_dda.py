@@ -112,6 +112,11 @@ def test_output_stuck_at_sample(lanes):
         _same(want, got[lane], f"lane {lane} fault {f}")
         differ += lane > 0 and first_difference(got[0], got[lane]) is not None
     assert differ > 10
+    # the whole-word ring with room for two lag groups: lanes past them are realigned
+    tight = DDALaneEngine(lanes=64)
+    tight.defines, tight.CHUNK = ("RING_GROUPS=2",), 7
+    for lane, other in enumerate(tight.run(program, faults=faults, **args)):
+        _same(got[lane], other, f"lane {lane} fault {faults[lane]}, two lag groups")
 
 
 def _pin_sample(d, per_kind, rng):

@@ -220,15 +220,17 @@ def _cxx_version(cxx: str) -> str:
 
 
 def build_lanes(machine: str, model_text: str, harness: Path, includes: list[Path], *,
-                lanes: int, opt: str = "-O3", progress=None) -> Path:
+                lanes: int, opt: str = "-O3", defines: tuple[str, ...] = (),
+                progress=None) -> Path:
     """The lane engine's shared library (``sim/engines/lanes``): the generated ``model.h``
     (``model_text``) with the machine's lane harness ``harness`` (a ``.cpp`` including the
     headers of ``includes``), compiled by g++ at ``opt`` for ``lanes`` lanes. Cached
     (``alpha69.buildcache``) under ``build/lanes/<machine>-<lanes>-<hash>/``, the hash covering
     the model text, the harness and headers, the flags, the compiler's version and the CPU's
-    features, like the Verilator builds; built in a private folder renamed into place."""
+    features, like the Verilator builds; built in a private folder renamed into place.
+    ``defines``: extra macros (tests: ``RING_GROUPS=2``)."""
     cxx = LANES_CXX
-    flags = f"{opt} {LANES_CXXFLAGS} -DLANES={lanes}"
+    flags = f"{opt} {LANES_CXXFLAGS} -DLANES={lanes}" + "".join(f" -D{d}" for d in defines)
     headers = sorted(p for d in includes for p in d.iterdir() if p.suffix in (".h", ".cpp"))
     final = buildcache.entry("lanes", f"{machine}-{lanes}", [
         machine, model_text, flags, _cxx_version(cxx), _cpu(), harness.read_text()]

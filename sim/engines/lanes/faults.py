@@ -1,4 +1,4 @@
-"""Per-lane fault specifications of the lane engine and what they compile to (NOTES.md).
+"""Per-lane fault specifications of the lane engine and what they compile to (docs/gates.md).
 
 A lane's entry is ``None`` (fault-free), one spec or a list of specs:
 

@@ -1,6 +1,8 @@
-"""What both machines' lane engines share at run time: the parsed netlist (cached), the library
-for a set of injection points (specialised per run, or the generic build), ctypes loading, and
-the fault masks and flip schedule handed to the harness.
+"""What both machines' lane engines (the WNC, report Section V.4; the DDA, V.3) share at run time:
+the parsed netlist (cached), the library for a set of injection points (specialised per run, or
+the generic build; ``sim/engines/build.py``'s ``build_lanes``), ctypes loading, the fault masks
+and flip schedule handed to the harness, and :class:`Bound`, a lane engine shaped as a
+one-copy engine.
 
 Netlists: ``netlist_text=None`` takes the project's cached synthesis
 (``alpha69.rtl.synth.synthesise(machine)``, the netlist ``alpha69 gates`` writes) and its MOS
@@ -69,6 +71,7 @@ class LaneBase(Engine):
     machine = ""
     prefix = ""
     opt = "-O3"               # g++ optimisation of the batch libraries (docs/gates.md)
+    defines: tuple = ()       # extra macros of the C++ (tests: a ring's group limit)
 
     def __init__(self, netlist_text: str | None = None, mos_text: str | None = None,
                  lanes: int = 64, inject: str = "batch", progress=None):
@@ -100,7 +103,8 @@ class LaneBase(Engine):
     def library(self, points: list):
         text = codegen.generate(self.design, points)
         path = build_lanes(self.machine, text, CPP / f"{self.machine}_lanes.cpp", [CPP],
-                           lanes=self.lanes, opt=self.opt, progress=self.progress)
+                           lanes=self.lanes, opt=self.opt, defines=self.defines,
+                           progress=self.progress)
         self.last_build = path
         lib = _cdll(str(path))
         P, I = ctypes.c_void_p, ctypes.c_int

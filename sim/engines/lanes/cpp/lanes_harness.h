@@ -1,4 +1,4 @@
-// What both machines' lane harnesses share (NOTES.md): the model with its settle/tick
+// What both machines' lane harnesses share (docs/gates.md): the model with its settle/tick
 // discipline, lane-parallel port access, and the bit-flip schedule.
 //
 // Discipline: comb() runs only when a port is read or a clock edge comes and the inputs or the

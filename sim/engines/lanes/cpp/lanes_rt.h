@@ -141,32 +141,33 @@ static inline void mem_write(W (*m)[B], MemVer &mv, const W &en, const W *a, con
 template <int A, int B>
 struct ReadCache { W a[A]; W o[B]; uint64_t ver; };
 
-// An asynchronous read (out of range reads 0, Verilator's rule). Only the lanes whose address
+// An asynchronous read (out of range reads 0, Verilator's rule), its words left in the port's
+// cache (the pointer returned). Only the lanes whose address
 // changed since the port's last read, or whose memory words a write changed, are read again:
 // the machines' addresses change at word boundaries, their clocks are bit times, and a
 // faulty lane's address or writes need not disturb the others'.
 template <int A, int B, int D>
-static inline void mem_read_cached(const W (*m)[B], const MemVer &mv, ReadCache<A, B> &c,
-                                   const W *a, W *o) {
+static inline const W *mem_read_cached(const W (*m)[B], const MemVer &mv, ReadCache<A, B> &c,
+                                       const W *a) {
     W sel = wones();
     if (c.ver != 0 && mv.ver - c.ver <= 3) {
         W x = wzero();
         for (int i = 0; i < A; i++) x |= a[i] ^ c.a[i];
         for (uint64_t v = c.ver + 1; v <= mv.ver; v++) x |= mv.chg[v & 3];
-        if (wiszero(x)) { for (int b = 0; b < B; b++) o[b] = c.o[b]; return; }
+        if (wiszero(x)) return c.o;
         sel = x;
     }
     int u = uniform_addr<A>(a, sel);
     if (u >= 0) {
-        for (int b = 0; b < B; b++) o[b] = (c.o[b] & ~sel) | ((u < D ? m[u][b] : wzero()) & sel);
+        for (int b = 0; b < B; b++) c.o[b] = (c.o[b] & ~sel) | ((u < D ? m[u][b] : wzero()) & sel);
     } else {
         W t[B];
         spread_read<A, B, D>([m](int w, int b) { return m[w][b]; }, a, sel, t);
-        for (int b = 0; b < B; b++) o[b] = (c.o[b] & ~sel) | t[b];
+        for (int b = 0; b < B; b++) c.o[b] = (c.o[b] & ~sel) | t[b];
     }
     for (int i = 0; i < A; i++) c.a[i] = a[i];
-    for (int b = 0; b < B; b++) c.o[b] = o[b];
     c.ver = mv.ver;
+    return c.o;
 }
 
 #ifndef RING_GROUPS
