@@ -82,6 +82,7 @@ class DDALaneEngine(LaneBase):
     opt = "-O1"               # as fast as -O3 here, a quarter of the compile (docs/gates.md)
     upsets = True             # the RTL's upset inputs (the same in every lane)
     prefix = "dl"
+    setup_library = staticmethod(_setup)
     CHUNK = 128                # cycles per call (Python gets control back: Ctrl-C)
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, upsets=(),
@@ -164,18 +165,6 @@ class DDALaneEngine(LaneBase):
             da = da_all[l] if da_array else da_all[l].tolist()
             res.append(DDALaneResult(out[l], state, da, cps, self.name, error=errors[l]))
         return res
-
-    def bench(self, clocks: int, faults=None) -> float:
-        p = self.plan(faults)
-        lib = self.library(p.points)
-        _setup(lib)
-        h = self.start(lib, p, "power_on", lambda h: None)
-        try:
-            t0 = time.perf_counter()
-            lib.dl_bench(h, clocks)
-            return clocks / (time.perf_counter() - t0)
-        finally:
-            lib.dl_destroy(h)
 
 
 def _records(arr, UnitRecord, codes) -> list:

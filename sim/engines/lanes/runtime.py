@@ -14,6 +14,7 @@ from __future__ import annotations
 import ctypes
 import functools
 import hashlib
+import time
 from pathlib import Path
 
 from alpha69.rtl.dda import MACHINE as DDA_RTL
@@ -155,6 +156,25 @@ class LaneBase(Engine):
                        arr([x[2] for x in fl]), arr([x[3] for x in fl]),
                        _u64(w for x in fl for w in _lane_words(x[4], nw)))
         return h
+
+
+    def setup_library(self, lib) -> None:
+        """Declare the ctypes signatures of a library of this machine (its module's)."""
+        raise NotImplementedError
+
+    def bench(self, clocks: int, faults=None) -> float:
+        """Raw clocks per second of one pass (all lanes) with run high and nothing else."""
+        p = self.plan(faults)
+        lib = self.library(p.points)
+        self.setup_library(lib)
+        h = self.start(lib, p, "power_on", lambda h: None)
+        f = lambda name: getattr(lib, f"{self.prefix}_{name}")
+        try:
+            t0 = time.perf_counter()
+            f("bench")(h, clocks)
+            return clocks / (time.perf_counter() - t0)
+        finally:
+            f("destroy")(h)
 
 
 class Bound(Engine):

@@ -79,6 +79,7 @@ class WNCLaneEngine(LaneBase):
     name = "lanes"
     machine = "wnc"
     prefix = "wl"
+    setup_library = staticmethod(_setup)
     REC_CAP = 1 << 14          # records per lane per call
     SLICE = 1 << 18            # clocks per call at most: Ctrl-C acts within about a second
 
@@ -153,19 +154,6 @@ class WNCLaneEngine(LaneBase):
                                  busy_frames(busy[l], watch_pc, clock.value)))
         self.lane_clocks_per_second = cps * L
         return out
-
-    def bench(self, clocks: int, faults=None) -> float:
-        """Raw clocks per second of one pass (all lanes) with run high and nothing else."""
-        p = self.plan(faults)
-        lib = self.library(p.points)
-        _setup(lib)
-        h = self.start(lib, p, "power_on", lambda h: None)
-        try:
-            t0 = time.perf_counter()
-            lib.wl_bench(h, clocks)
-            return clocks / (time.perf_counter() - t0)
-        finally:
-            lib.wl_destroy(h)
 
 
 def _dtype():
