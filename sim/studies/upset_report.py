@@ -77,6 +77,7 @@ def summary(meta: dict, results: dict) -> dict:
             "removed": _share(sum(r["state_restored"] for r in effect), len(effect)),
             "next_step": _share(sum(r["class"] == "recovered" and r["recovered_steps"] <= 1
                                     for r in departed), len(departed)),
+            "alpha_recovered": _share(len(recovered), len(departed)),
             "restored_after_recovery": _share(sum(r["state_restored"] for r in recovered),
                                               len(recovered)),
             "overran": _share(sum(bool(r.get("overran")) for r in rs), n),
@@ -140,8 +141,15 @@ def claims(summaries: list[dict]) -> list[tuple[str, str, str]]:
                         'longer than a fixed amount of time" (V.3.3)',
                         f"reset every {opts['reload_every']:g} s: of the {r['n']} upsets that "
                         f"changed anything, {pct(r)} were gone from the state by the end"
-                        + (f"; alpha recovered within {1000 * q[99]:.0f} ms in 99 % of the "
-                           "recovered" if q else ""), verdict(r)))
+                        + (f"; of the {s['alpha_recovered']['n']} that put alpha off, "
+                           f"{pct(s['alpha_recovered'])} had it back by the end"
+                           if "alpha_recovered" in s else "")
+                        + (f", within {1000 * q[99]:.0f} ms in 99 % of them" if q else ""),
+                        # the claim is about errors in the computer: judged by alpha, and by
+                        # the whole state (which also holds the R remainders, below one
+                        # increment), both stated
+                        f"{verdict(s['alpha_recovered'])} by alpha; {verdict(r)} by the whole "
+                        "state" if "alpha_recovered" in s else verdict(r)))
         elif opts.get("check_points"):
             out.append(('DDA, check points: "If any errors have been made, they are '
                         'corrected" (V.3.3)',
