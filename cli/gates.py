@@ -35,6 +35,10 @@ def register(sub) -> None:
     argtypes.add_machine(p)
     p.add_argument("-o", "--output", metavar="DIR", default="build/gates",
                    help="folder for the netlist and the report (default: build/gates)")
+    p.add_argument("--word", type=int, metavar="BITS",
+                   help="DDA: a variant of the machine with BITS-bit words (default 20)")
+    p.add_argument("--units", metavar="I+S",
+                   help="DDA: a variant with I integrators and S servos (default 32+16)")
     p.set_defaults(func=cmd_gates)
 
     p = sub.add_parser("faults", help="stuck-at fault campaign on the gate lanes",
@@ -88,10 +92,15 @@ def cmd_gates(args) -> int:
     from alpha69.rtl.synth import synthesise
     from alpha69.rtl.synth.report import analyse, markdown
     from alpha69.sim.machines import machine
-    rtl = machine(args.machine).rtl
+    desc = machine(args.machine)
+    rtl, m = desc.rtl, args.machine
+    if args.word is not None or args.units is not None:
+        if "word" not in desc.run_options:
+            raise UserError(f"--word, --units: for --machine dda, not {args.machine}")
+        rtl = desc.variant_rtl(args.word, args.units)
+        m = f"{m}-{rtl.extra['params'].tag}" if rtl.extra["params"].tag else m
     folder = check_folder(args.output)
     outs = OutputSet()
-    m = args.machine
     net_out = outs.add(folder / f"{m}_netlist.v", folder=folder)
     md_out = outs.add(folder / f"{m}_gates.md", folder=folder)
     js_out = outs.add(folder / f"{m}_gates.json", folder=folder)
@@ -111,6 +120,8 @@ def cmd_gates(args) -> int:
     print(f"{m}: {t['gates']} gates, {t['flip_flops']} flip-flops, {t['ttl_packages']} TTL + "
           f"{t['mos_packages']} MOS packages, {t['power_w']:.1f} W (report: "
           f"{a['report']['power_w']:.0f} W); {time.perf_counter() - t0:.1f} s")
+    if a.get("variant"):
+        print(f"{m}: {a['variant']}")
     print(f"wrote {net_out.path}, {md_out.path}, {js_out.path}")
     return 0
 

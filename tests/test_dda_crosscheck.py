@@ -12,6 +12,13 @@ flipped Y or R bit at any clock, a wrong increment at a word's end). Most exampl
 on Verilator (one build per session), a few short ones on Amaranth's simulator;
 ``test_fault_is_caught`` proves the property has teeth. A failure shows the program as patch text
 (``asm.patch_format.format_patch``), the schedule and the first differing record.
+
+The machine's parameters (``isa.dda.params.DDAParams``: word length, integrators and servos,
+clock): of the 500 examples a CI run draws, 410 are on the report's machine and 30 on each of
+three variants, each parameter at one other value: a 24-bit word (``VARIANTS[0]``), 40 + 16
+units (``VARIANTS[1]``: 56 units, so 7-bit increment addresses and a 45-bit program word), and a
+20 MHz clock (``VARIANTS[2]``: the report's logic and build, the program a 20 MHz machine's).
+The first two are each their own Verilator build.
 """
 
 from __future__ import annotations
@@ -21,44 +28,50 @@ import os
 import pytest
 from hypothesis import Phase, example, given, settings, strategies as st
 
-from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DT_ADDR, INTEGRATORS, PROG_BITS,
-                                    UNITS, WORD_MAX, WORD_MIN, DDAProgram, encode_program_word)
+from alpha69.isa.dda.tables import (CHANNELS, DT_ADDR, INTEGRATORS, REPORT, UNITS, WORD_MAX,
+                                    WORD_MIN, DDAParams, DDAProgram, encode_program_word)
 from alpha69.asm.dda.format import format_patch
 from lockstep import agree as lockstep_agree, engine_of
 
-from dda_strategies import ad_schedules, programs, words
+from dda_strategies import ad_schedules, programs, words_of
 
 SCALE = 10 if os.environ.get("HYPOTHESIS_PROFILE") == "long" else 1
+# each parameter at one other value than the report's (see the module docstring)
+VARIANTS = (DDAParams(word_bits=24), DDAParams(integrators=40, servos=16),
+            DDAParams(clock_hz=20_000_000))
+VARIANT_EXAMPLES = 30
+DEFAULT_EXAMPLES = 500 - len(VARIANTS) * VARIANT_EXAMPLES
 
 
 @st.composite
-def random_walks(draw, cycles: int):
+def random_walks(draw, cycles: int, params=REPORT):
     """A/D words of one or two channels stepping -1/0/+1 a few times per cycle, at any clock."""
     events = []
     for ch in draw(st.sets(st.integers(0, CHANNELS - 1), min_size=1, max_size=2)):
         v = draw(st.integers(-100, 100))
         for _ in range(draw(st.integers(1, 3 * (cycles + 1)))):
-            v = max(WORD_MIN, min(WORD_MAX, v + draw(st.integers(-1, 1))))
-            events.append((draw(st.integers(0, (cycles + 1) * CYCLE_CLOCKS)), ch, v))
+            v = max(params.word_min, min(params.word_max, v + draw(st.integers(-1, 1))))
+            events.append((draw(st.integers(0, (cycles + 1) * params.cycle_clocks)), ch, v))
     return events
 
 
 @st.composite
-def cases(draw, max_cycles: int = 30):
+def cases(draw, max_cycles: int = 30, params=REPORT):
     cycles = draw(st.one_of(st.integers(1, 6), st.integers(1, max_cycles)))
-    program = draw(programs())
+    program = draw(programs(params=params))
+    cycle_clocks, bits, units = params.cycle_clocks, params.bit_times, params.units
     if draw(st.integers(0, 4)) == 0:         # raw words: unused fields and bits set
-        for u in draw(st.sets(st.integers(0, UNITS - 1), max_size=8)):
-            program.program[u] = draw(st.integers(0, (1 << PROG_BITS) - 1))
-    ad = draw(ad_schedules(cycles))
-    ad += draw(random_walks(cycles)) if draw(st.booleans()) else []
-    ad += draw(st.lists(st.tuples(st.integers(0, (cycles + 1) * CYCLE_CLOCKS),
-                                  st.integers(0, CHANNELS - 1), words), max_size=4))
+        for u in draw(st.sets(st.integers(0, units - 1), max_size=8)):
+            program.program[u] = draw(st.integers(0, (1 << params.prog_bits) - 1))
+    ad = draw(ad_schedules(cycles, params=params))
+    ad += draw(random_walks(cycles, params)) if draw(st.booleans()) else []
+    ad += draw(st.lists(st.tuples(st.integers(0, (cycles + 1) * cycle_clocks),
+                                  st.integers(0, CHANNELS - 1), words_of(params)), max_size=4))
     reload = draw(st.sets(st.integers(1, cycles), max_size=2)) if draw(st.booleans()) else set()
     # upsets (the fault experiments): Y/R bits at any clock, increments at a word's last clock
     upsets = draw(st.lists(st.one_of(
-        st.tuples(st.integers(0, (cycles + 1) * CYCLE_CLOCKS - 1), st.sampled_from(["y", "r"])),
-        st.tuples(st.integers(0, (cycles + 1) * UNITS - 1).map(lambda w: 20 * w + 19),
+        st.tuples(st.integers(0, (cycles + 1) * cycle_clocks - 1), st.sampled_from(["y", "r"])),
+        st.tuples(st.integers(0, (cycles + 1) * units - 1).map(lambda w: bits * w + bits - 1),
                   st.just("inc"))), max_size=4)) if draw(st.integers(0, 2)) == 0 else []
     return {"program": program, "cycles": cycles, "ad": ad, "reload": reload,
             "upsets": upsets}
@@ -85,7 +98,7 @@ def describe(case) -> str:
 
 def agree(engine, case):
     want = lockstep_agree(engine, case, describe=describe)
-    assert len(want.records) == UNITS * (case["cycles"] + 1)
+    assert len(want.records) == case["program"].params.units * (case["cycles"] + 1)
 
 
 def _pinned() -> list[dict]:
@@ -121,11 +134,35 @@ def _with_examples(test):
     return test
 
 
-@settings(max_examples=500 * SCALE)
+@settings(max_examples=DEFAULT_EXAMPLES * SCALE)
 @_with_examples
 @given(case=cases())
 def test_verilator_matches_golden(dda_verilator, case):
     agree(dda_verilator, case)
+
+
+@pytest.mark.parametrize("params", VARIANTS, ids=lambda p: p.tag)
+def test_verilator_matches_golden_on_a_variant(params):
+    """The same property on a variant of the machine: its own RTL and harness build."""
+    engine = engine_of("dda", "verilator", params=params)
+
+    @settings(max_examples=VARIANT_EXAMPLES * SCALE)
+    @given(case=cases(params=params))
+    def prop(case):
+        assert case["program"].params == params
+        agree(engine, case)
+
+    prop()
+
+
+def test_variants_differ_from_the_report():
+    """The variants' runs are not the report's machine's: a 24-bit word wraps where a 20-bit
+    one does not, and a unit number past 47 exists, so the property above tests new hardware;
+    a 20 MHz clock is the report's logic on a shorter cycle."""
+    assert VARIANTS[0].word_max > WORD_MAX and VARIANTS[0].cycle_clocks == 48 * 24
+    assert VARIANTS[1].units > UNITS and VARIANTS[1].inc_addr_bits == 7
+    assert VARIANTS[2].cycle_seconds < REPORT.cycle_seconds
+    assert all(not p.is_report for p in VARIANTS)
 
 
 @settings(max_examples=3 * SCALE)

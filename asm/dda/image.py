@@ -63,6 +63,8 @@ def _comment(prog: DDAProgram, name: str, i: int) -> str:
 
 def format_image(prog: DDAProgram) -> str:
     prog.check()
+    if not prog.params.is_report:         # the image's headers name no machine: the report's
+        raise ValueError(f"a program for {prog.params.describe()}: image files are the report's")
     out = [MAGIC, "// memories: @NAME WORDS BITS, then WORDS hex words (docs/dda-patch.md)"]
     for kind, (attr, n_max) in _NAMES.items():
         for i, n in sorted(getattr(prog, attr).items()):

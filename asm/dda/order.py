@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from alpha69.isa.dda.tables import CHANNEL_BASE, DT_ADDR, INTEGRATORS, UNITS
+from alpha69.isa.dda.tables import REPORT, DDAParams
 
 from alpha69.asm.lexer import AsmError
 
@@ -56,21 +56,24 @@ class Conn:
     reason: str = ""       # result: why delayed, or what kind of same-cycle
 
 
-def _range(kind: str) -> range:
-    return range(0, INTEGRATORS) if kind == "integrator" else range(INTEGRATORS, UNITS)
+def _range(kind: str, p: DDAParams = REPORT) -> range:
+    return range(0, p.integrators) if kind == "integrator" else range(p.integrators, p.units)
 
 
-def status(src_addr: int, dst_slot: int) -> bool:
-    """Whether the increment at ``src_addr`` reaches unit ``dst_slot`` in the same cycle."""
-    if src_addr == DT_ADDR:
+def status(src_addr: int, dst_slot: int, p: DDAParams = REPORT) -> bool:
+    """Whether the increment at ``src_addr`` reaches unit ``dst_slot`` in the same cycle (on
+    machine ``p``, the report's by default)."""
+    if src_addr == p.dt_addr:
         return True
-    if src_addr >= CHANNEL_BASE:
-        return src_addr - CHANNEL_BASE < dst_slot
+    if src_addr >= p.channel_base:
+        return src_addr - p.channel_base < dst_slot
     return src_addr < dst_slot
 
 
-def assign_slots(nodes: list[Node], conns: list[Conn], file: str) -> dict[str, int]:
-    """Slots for every node; sets each connection's ``same`` and ``reason``."""
+def assign_slots(nodes: list[Node], conns: list[Conn], file: str,
+                 params: DDAParams = REPORT) -> dict[str, int]:
+    """Slots for every node (on machine ``params``); sets each connection's ``same`` and
+    ``reason``."""
     by_name = {n.name: n for n in nodes}
 
     def err(c: Conn, msg: str) -> AsmError:
@@ -85,7 +88,8 @@ def assign_slots(nodes: list[Node], conns: list[Conn], file: str) -> dict[str, i
                          f"sees its own output one cycle late)")
         if s.kind == "servo" and d.kind == "integrator":
             raise err(c, f"{c.src}! cannot be same-cycle into integrator {c.dst!r}: servos "
-                         f"(slots 32-47) run after the integrators (0-31)")
+                         f"(slots {params.integrators}-{params.units - 1}) run after the "
+                         f"integrators (0-{params.integrators - 1})")
     _required_loops(conns, by_name, err)
     slots: dict[str, int] = {}
     for kind in ("integrator", "servo"):
@@ -93,9 +97,9 @@ def assign_slots(nodes: list[Node], conns: list[Conn], file: str) -> dict[str, i
         inner = [c for c in conns if isinstance(c.src, str) and c.src in by_name
                  and by_name[c.src].kind == kind and c.dst in by_name
                  and by_name[c.dst].kind == kind and c.src != c.dst]
-        slots.update(_place(kind, group, inner, conns, by_name, err))
+        slots.update(_place(kind, group, inner, conns, by_name, err, params))
     for c in conns:
-        _explain(c, slots, by_name)
+        _explain(c, slots, by_name, params)
         if c.required and not c.same:
             what = (f"channel {c.src} is served in word time {c.src}" if isinstance(c.src, int)
                     else f"{c.src!r} runs in slot {slots[c.src]}")
@@ -139,7 +143,7 @@ def _path(succ: dict[str, list[str]], a: str, b: str) -> list[str] | None:
 
 
 def _place(kind: str, group: list[Node], inner: list[Conn], conns: list[Conn],
-           by_name: dict[str, Node], err) -> dict[str, int]:
+           by_name: dict[str, Node], err, params: DDAParams = REPORT) -> dict[str, int]:
     slots = {n.name: n.pin for n in group if n.pin is not None}
     # the same-cycle graph: required connections first, then the others in declaration order
     succ: dict[str, list[str]] = {}
@@ -159,7 +163,7 @@ def _place(kind: str, group: list[Node], inner: list[Conn], conns: list[Conn],
     for u, vs in succ.items():
         for v in vs:
             preds[v].add(u)
-    free = [s for s in _range(kind) if s not in slots.values()]
+    free = [s for s in _range(kind, params) if s not in slots.values()]
     todo = [n for n in group if n.pin is None]
     # earliest slot: after a channel the unit reads (hard if '!'), after a pinned predecessor
     hard: dict[str, int] = {n.name: 0 for n in todo}
@@ -213,17 +217,18 @@ def _list_schedule(todo: list[Node], free: list[int], preds: dict[str, set[str]]
     return placed if not left else None
 
 
-def _explain(c: Conn, slots: dict[str, int], by_name: dict[str, Node]) -> None:
+def _explain(c: Conn, slots: dict[str, int], by_name: dict[str, Node],
+             p: DDAParams = REPORT) -> None:
     dst = slots[c.dst]
     if c.src == "dt":
         c.same, c.reason = True, "constant"
         return
     if isinstance(c.src, int):
-        c.same = status(CHANNEL_BASE + c.src, dst)
+        c.same = status(p.channel_base + c.src, dst, p)
         if not c.same:
             c.reason = f"channel {c.src} is served in word time {c.src}, after slot {dst}"
         return
-    c.same = status(slots[c.src], dst)
+    c.same = status(slots[c.src], dst, p)
     if c.same:
         c.reason = ""
     elif c.reason:

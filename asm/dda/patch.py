@@ -8,6 +8,15 @@ of the DDA's read-only memories (program, scale constants, initial conditions, D
 - ``patch_parse.py`` reads the text, ``patch_order.py`` chooses the slots, ``patch_listing.py``
   prints the listing, ``patch_image.py`` writes and reads the image file, ``patch_format.py``
   turns any program back into patch text. Language: ``docs/dda-patch.md``.
+
+A variant of the machine (``assemble_patch(..., params=DDAParams(word_bits=24))``,
+``isa.dda.params``) has its own limits: its integrators and servos, its word's range, and its
+full scale for fractions (``q=0.25`` is 0.25 x 2^(word_bits - 1)); the program is for it
+(``DDAProgram.params``). ``lift_bits``: a patch written for the report's 20-bit words placed on
+a longer word (docs/interpretations.md W-3): its units' raw words (``q=#``, ``y=#``, ``r=#``)
+shifted left by ``lift_bits``, the extra bits being fraction bits below the report's LSB, so
+every register holds the value it held and every increment keeps its weight; an input's
+whole word (``w=#``) is an A/D count and stays.
 """
 
 from __future__ import annotations
@@ -17,9 +26,8 @@ from dataclasses import dataclass, field
 
 from alpha69.errors import describe_number
 from alpha69.readers import read_text
-from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DT_ADDR, INTEGRATORS,
-                                    SERVOS, UNITS, WORD_BITS, WORD_MAX, WORD_MIN, DDAProgram,
-                                    encode_program_word)
+from alpha69.isa.dda.tables import (CHANNELS, DA_CHANNELS, REPORT, WORD_BITS, DDAParams,
+                                    DDAProgram, encode_program_word)
 
 from alpha69.asm.expr import (Binary, Expr, MAX_DEPTH, Sym, Unary, Value as ExprValue, evaluate,
                               fix_quantize)
@@ -34,9 +42,9 @@ FRAC_BITS = WORD_BITS - 1       # a value of 1.0 would be 2^19: full scale of a 
 _DY = ("dy1", "dy2", "dy3")
 
 
-def word_fraction(word: int) -> float:
+def word_fraction(word: int, params: DDAParams = REPORT) -> float:
     """A word as a fraction of full scale (what ``q=0.25`` means)."""
-    return word / (1 << FRAC_BITS)
+    return word / (1 << params.word_bits - 1)
 
 
 @dataclass
@@ -83,14 +91,18 @@ class CompiledPatch:
 
     def usage(self) -> str:
         n_int = sum(u.kind == "integrator" for u in self.units)
-        return (f"integrators {n_int}/{INTEGRATORS}, servos {len(self.units) - n_int}/{SERVOS}, "
+        p = self.program.params
+        return (f"integrators {n_int}/{p.integrators}, servos {len(self.units) - n_int}/"
+                f"{p.servos}, "
                 f"channels {len(self.inputs)}/{CHANNELS}, D/A {len(self.outputs)}/{DA_CHANNELS}, "
                 f"{len(self.delayed)} delayed connections")
 
 
 class _Compiler:
-    def __init__(self, patch: PatchText):
+    def __init__(self, patch: PatchText, params: DDAParams = REPORT, lift_bits: int = 0):
         self.patch, self.file = patch, patch.file
+        self.params = params
+        self.lift_bits = lift_bits
         self.equs = {e.name: e for e in patch.equs}
         self.decls = {d.name: d for d in patch.decls}
         self.cache: dict[str, ExprValue] = {}
@@ -140,12 +152,17 @@ class _Compiler:
             return 0
         x = self.number(v.expr, v.line)
         shown = describe_number(x)          # a message quotes a short form of any value
+        p = self.params
+        WORD_MIN, WORD_MAX, FRAC_BITS = p.word_min, p.word_max, p.word_bits - 1
         if v.raw:
             if isinstance(x, float):
                 raise self.err(f"{key}=#{shown}: a raw word (#) must be an integer", v.line,
                                v.col)
+            if key != "w":                  # a unit's word lifted; an A/D count stays
+                x <<= self.lift_bits
+                shown = describe_number(x)
             if not WORD_MIN <= x <= WORD_MAX:
-                raise self.err(f"{key}=#{shown} is outside the 20-bit word's range "
+                raise self.err(f"{key}=#{shown} is outside the {p.word_bits}-bit word's range "
                                f"{WORD_MIN}..{WORD_MAX}", v.line, v.col)
             return x
         if isinstance(x, int) and _divides(v.expr):
@@ -159,7 +176,8 @@ class _Compiler:
             where = (f"is {describe_number(w)} (x 2^{FRAC_BITS}), outside {WORD_MIN}..{WORD_MAX}"
                      if w is not None else "is far outside the word")
             raise self.err(f"{key}={shown} {where} (fractions -1 to "
-                           f"{word_fraction(WORD_MAX)!r}; #n gives a raw word)", v.line, v.col)
+                           f"{word_fraction(WORD_MAX, p)!r}; #n gives a raw word)", v.line,
+                           v.col)
         return w
 
     # --- the whole patch ------------------------------------------------------------------------
@@ -168,7 +186,8 @@ class _Compiler:
         if not decls:
             raise AsmError("nothing to compile: no integrator, servo, input or output",
                            file=self.file, line=1, column=1)
-        limits = {"integrator": INTEGRATORS, "servo": SERVOS, "input": CHANNELS,
+        p = self.params
+        limits = {"integrator": p.integrators, "servo": p.servos, "input": CHANNELS,
                   "output": DA_CHANNELS}
         counts = dict.fromkeys(limits, 0)
         for d in decls:
@@ -187,12 +206,12 @@ class _Compiler:
             if d.kind in ("integrator", "servo"):
                 nodes.append(self.node(d, len(nodes)))
                 conns += self.connections(d, channel_of, len(conns))
-        slots = assign_slots(nodes, conns, self.file)
+        slots = assign_slots(nodes, conns, self.file, p)
         units = [self.unit(d, slots[d.name], conns) for d in decls
                  if d.kind in ("integrator", "servo")]
         units.sort(key=lambda u: u.slot)
         outputs = self.outputs([d for d in decls if d.kind == "output"], slots)
-        prog = DDAProgram()
+        prog = DDAProgram(params=p)
         for u in units:
             addr = {f: self.address(c, slots) for f, c in u.conns.items()}
             neg = {f: self.decls[u.name].inputs[f].negate for f in u.conns}
@@ -202,7 +221,7 @@ class _Compiler:
                 raise self.err("check= takes a source without a sign (the check point is the "
                                "source's initial value)", c.line, c.col - 1)
             prog.program[u.slot] = encode_program_word(src["dx"], [src[f] for f in _DY],
-                                                       u.trapezoidal, addr.get("check"))
+                                                       u.trapezoidal, addr.get("check"), p)
             prog.scale[u.slot], prog.y0[u.slot], prog.r0[u.slot] = u.q, u.y0, u.r0
             prog.unit_names[u.slot] = u.name
         for i in inputs:
@@ -257,7 +276,9 @@ class _Compiler:
     def node(self, d: Decl, index: int) -> Node:
         pin = None
         if d.pin is not None:
-            lo, hi = (0, INTEGRATORS - 1) if d.kind == "integrator" else (INTEGRATORS, UNITS - 1)
+            p = self.params
+            lo, hi = ((0, p.integrators - 1) if d.kind == "integrator" else
+                      (p.integrators, p.units - 1))
             pin = self.integer(d.pin, d.line, d.pin_col + 1, f"{d.kind} slot", lo, hi)
             for other in self.pins:
                 if other[0] == pin:
@@ -301,12 +322,11 @@ class _Compiler:
         u.conns = {c.fld: c for c in conns if c.dst == d.name}
         return u
 
-    @staticmethod
-    def address(c: Conn, slots: dict[str, int]) -> int:
+    def address(self, c: Conn, slots: dict[str, int]) -> int:
         if c.src == "dt":
-            return DT_ADDR
+            return self.params.dt_addr
         if isinstance(c.src, int):
-            return CHANNEL_BASE + c.src
+            return self.params.channel_base + c.src
         return slots[c.src]
 
 
@@ -318,10 +338,16 @@ def _divides(e: Expr) -> bool:
     return False
 
 
-def assemble_patch(text: str, filename: str = "<patch>") -> CompiledPatch:
-    """Compile patch source text; ``filename`` locates errors."""
+def assemble_patch(text: str, filename: str = "<patch>", params: DDAParams = REPORT,
+                   lift_bits: int = 0) -> CompiledPatch:
+    """Compile patch source text for machine ``params`` (the report's by default);
+    ``filename`` locates errors; ``lift_bits`` (see above): 0, or up to the extra bits of the
+    variant's word."""
+    if not 0 <= lift_bits <= params.word_bits - REPORT.word_bits:
+        raise ValueError(f"lift_bits {lift_bits}: 0 to {params.word_bits - REPORT.word_bits} on "
+                         f"{params.word_bits}-bit words")
     patch = parse_patch(text, filename)
-    c = _Compiler(patch)
+    c = _Compiler(patch, params, lift_bits)
     try:
         return c.run()
     except RecursionError:

@@ -13,39 +13,30 @@ from __future__ import annotations
 import numpy as np
 
 from alpha69.isa.dda.golden import decode_program
-from alpha69.isa.dda.tables import (CHANNEL_BASE, CHANNELS, DA_CHANNELS, DA_NONE, DT_ADDR,
-                                    INC_ADDRS, INTEGRATORS, UNITS, WORD_MASK, WORD_MAX, WORD_MIN,
-                                    DDAProgram)
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS, DA_NONE, DDAProgram
 
 __all__ = ["DDAVector"]
-
-
-def _wrap(v):
-    return ((v - WORD_MIN) & WORD_MASK) + WORD_MIN
-
-
-def _out(v):
-    return (v < WORD_MIN) | (v > WORD_MAX)
-
-
-def _direction(v):
-    return (v > WORD_MAX).astype(np.int64) - (v < WORD_MIN).astype(np.int64)
 
 
 class DDAVector:
     """``n`` DDAs (``programs``: a list of DDAProgram), all at reset. ``run(cycles, ad=...)``
     advances them together; the state is in the arrays ``y``, ``r`` (n x 48), ``w`` (n x 15),
-    ``inc`` (n x 64), ``da`` (n x 8), ``alarm`` (n)."""
+    ``inc`` (n x 64), ``da`` (n x 8), ``alarm`` (n). All the programs are for one machine
+    (``DDAProgram.params``; a variant's sizes replace 48 and 64)."""
 
     def __init__(self, programs: list[DDAProgram]):
         n = len(programs)
         self.n = n
-        self.addr = np.zeros((n, UNITS, 4), np.int64)
-        self.sign = np.zeros((n, UNITS, 4), np.int64)     # 0: not connected
-        self.trap = np.zeros((n, UNITS), bool)
-        self.dx_gate = np.zeros((n, UNITS), bool)         # servo dx connected
-        self.check_on = np.zeros((n, UNITS), bool)        # D18: a check-point source
-        self.check_addr = np.zeros((n, UNITS), np.int64)
+        self.params = mp = programs[0].params
+        if any(q.params != mp for q in programs):
+            raise ValueError("the programs of one DDAVector are for one machine (params)")
+        units, addrs = mp.units, mp.inc_addrs
+        self.addr = np.zeros((n, units, 4), np.int64)
+        self.sign = np.zeros((n, units, 4), np.int64)     # 0: not connected
+        self.trap = np.zeros((n, units), bool)
+        self.dx_gate = np.zeros((n, units), bool)         # servo dx connected
+        self.check_on = np.zeros((n, units), bool)        # D18: a check-point source
+        self.check_addr = np.zeros((n, units), np.int64)
         for i, p in enumerate(programs):
             for u, (ins, trap, check) in enumerate(decode_program(p.check())):
                 if check is not None:
@@ -55,22 +46,33 @@ class DDAVector:
                         self.addr[i, u, j], self.sign[i, u, j] = src
                 self.trap[i, u] = trap
                 self.dx_gate[i, u] = ins[0] is not None
-        self.q = np.array([p.scale for p in programs], np.int64).reshape(n, UNITS)
-        self.y0 = np.array([p.y0 for p in programs], np.int64).reshape(n, UNITS)
-        self.r0 = np.array([p.r0 for p in programs], np.int64).reshape(n, UNITS)
+        self.q = np.array([p.scale for p in programs], np.int64).reshape(n, units)
+        self.y0 = np.array([p.y0 for p in programs], np.int64).reshape(n, units)
+        self.r0 = np.array([p.r0 for p in programs], np.int64).reshape(n, units)
         self.w0 = np.array([p.w0 for p in programs], np.int64).reshape(n, CHANNELS)
         self.da_map = np.array([p.da_map for p in programs], np.int64).reshape(n, DA_CHANNELS)
-        self.y = np.zeros((n, UNITS), np.int64)
-        self.r = np.zeros((n, UNITS), np.int64)
+        self.y = np.zeros((n, units), np.int64)
+        self.r = np.zeros((n, units), np.int64)
         self.w = np.zeros((n, CHANNELS), np.int64)
         self.ad = np.zeros((n, CHANNELS), np.int64)
-        self.inc = np.zeros((n, INC_ADDRS), np.int64)
-        self.inc[:, DT_ADDR] = 1
-        self.cp = np.zeros((n, INC_ADDRS), bool)
+        self.inc = np.zeros((n, addrs), np.int64)
+        self.inc[:, mp.dt_addr] = 1
+        self.cp = np.zeros((n, addrs), bool)
         self.da = np.zeros((n, DA_CHANNELS), np.int64)
         self.alarm = np.zeros(n, bool)
         self.cycle = 0
         self._rows = np.arange(n)
+
+    def _wrap(self, v):
+        lo = self.params.word_min
+        return ((v - lo) & self.params.word_mask) + lo
+
+    def _out(self, v):
+        return (v < self.params.word_min) | (v > self.params.word_max)
+
+    def _direction(self, v):
+        return ((v > self.params.word_max).astype(np.int64)
+                - (v < self.params.word_min).astype(np.int64))
 
     def run(self, cycles: int, ad: np.ndarray | None = None, reload=(), on_cycle=None) -> None:
         """``ad``: None, or an array (cycles, n, 15) of A/D words, row k written before the
@@ -92,10 +94,10 @@ class DDAVector:
         self.r[:] = self.r0
         self.w[:] = self.w0
         self.inc[:] = 0
-        self.inc[:, DT_ADDR] = 1
+        self.inc[:, self.params.dt_addr] = 1
         self.cp[:] = True
-        self.cp[:, DT_ADDR] = False
-        self._latch_da(range(UNITS))
+        self.cp[:, self.params.dt_addr] = False
+        self._latch_da(range(self.params.units))
 
     def _latch_da(self, units) -> None:
         for j in range(DA_CHANNELS):
@@ -107,7 +109,9 @@ class DDAVector:
 
     def _compute(self) -> None:
         rows, inc = self._rows, self.inc
-        for u in range(UNITS):
+        _wrap, _out, _direction = self._wrap, self._out, self._direction
+        base = self.params.channel_base
+        for u in range(self.params.units):
             vals = inc[rows[:, None], self.addr[:, u, :]] * self.sign[:, u, :]
             checked = self.check_on[:, u] & self.cp[rows, self.check_addr[:, u]]
             dx, dy1, dy2, dy3 = vals.T
@@ -118,7 +122,7 @@ class DDAVector:
             y2 = y1 + dy2 * q
             v |= _out(y2)
             y2 = _wrap(y2)
-            if u < INTEGRATORS:
+            if u < self.params.integrators:
                 t = r + dx * y
                 k3 = _direction(t)
                 t = _wrap(t)
@@ -139,11 +143,11 @@ class DDAVector:
                 new_y, new_r = y3, r
             new_y = np.where(checked, self.y0[:, u], new_y)      # D18
             if u < CHANNELS:
-                w = _wrap(self.w[:, u] + inc[:, CHANNEL_BASE + u])
+                w = _wrap(self.w[:, u] + inc[:, base + u])
                 self.w[:, u] = w
                 ch = np.sign(self.ad[:, u] - w)
-                inc[:, CHANNEL_BASE + u] = ch
-                self.cp[:, CHANNEL_BASE + u] = _wrap(w + ch) == self.w0[:, u]
+                inc[:, base + u] = ch
+                self.cp[:, base + u] = _wrap(w + ch) == self.w0[:, u]
             self.y[:, u], self.r[:, u] = new_y, new_r
             inc[:, u] = dz
             self.cp[:, u] = new_y == self.y0[:, u]

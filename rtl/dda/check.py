@@ -13,40 +13,40 @@ last, channel, load : In(1); word : In(range(48))
 dz, channel_dz : In(2); y_overflow, lost, checked, cp, channel_cp : In(1)   at bit 19
 y_tail, r_tail, w_tail : In(20)
 check : Out(CheckSignature); alarm : Out(1)
+
+A variant (``params``) has its words' width and units: ``check_signature(params)``.
 """
 
 from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import UNITS, WORD_BITS
+from alpha69.isa.dda.tables import REPORT, DDAParams
 
-__all__ = ["CheckPort", "CheckSignature"]
+__all__ = ["CheckPort", "CheckSignature", "check_signature"]
 
-CheckSignature = wiring.Signature({
-    "valid": Out(1), "unit": Out(range(UNITS)), "y": Out(WORD_BITS), "r": Out(WORD_BITS),
-    "dz": Out(2), "y_overflow": Out(1), "lost": Out(1), "w": Out(WORD_BITS), "ch_dz": Out(2),
-    "load": Out(1), "checked": Out(1), "cp": Out(1), "ch_cp": Out(1),
-})
+
+def check_signature(p: DDAParams = REPORT) -> wiring.Signature:
+    w = p.word_bits
+    return wiring.Signature({
+        "valid": Out(1), "unit": Out(range(p.units)), "y": Out(w), "r": Out(w),
+        "dz": Out(2), "y_overflow": Out(1), "lost": Out(1), "w": Out(w), "ch_dz": Out(2),
+        "load": Out(1), "checked": Out(1), "cp": Out(1), "ch_cp": Out(1),
+    })
+
+
+CheckSignature = check_signature()
 
 
 class CheckPort(wiring.Component):
-    last: In(1)
-    channel: In(1)
-    load: In(1)
-    word: In(range(UNITS))
-    dz: In(2)
-    channel_dz: In(2)
-    y_overflow: In(1)
-    lost: In(1)
-    checked: In(1)
-    cp: In(1)
-    channel_cp: In(1)
-    y_tail: In(WORD_BITS)
-    r_tail: In(WORD_BITS)
-    w_tail: In(WORD_BITS)
-    check: Out(CheckSignature)
-    alarm: Out(1)
+    def __init__(self, params: DDAParams = REPORT):
+        w = params.word_bits
+        super().__init__({
+            "last": In(1), "channel": In(1), "load": In(1), "word": In(range(params.units)),
+            "dz": In(2), "channel_dz": In(2), "y_overflow": In(1), "lost": In(1),
+            "checked": In(1), "cp": In(1), "channel_cp": In(1), "y_tail": In(w),
+            "r_tail": In(w), "w_tail": In(w), "check": Out(check_signature(params)),
+            "alarm": Out(1)})
 
     def elaborate(self, platform):
         m = Module()

@@ -29,13 +29,15 @@ channel_dz : Out(2)                       the channel's new increment (at bit 19
 cp : Out(1)                               the channel's check-point flag (at bit 19)
 w_tail : Out(20)                          whole-word memory tail (check port)
 peek_en, peek_addr : In; w_peek : Out(20) channel ``peek_addr``'s word (check port)
+
+On a variant (``params``) the words are ``word_bits`` wide and bit 19 is its last bit.
 """
 
 from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import CHANNELS, WORD_BITS
+from alpha69.isa.dda.tables import CHANNELS, REPORT, DDAParams
 from alpha69.rtl.serial_adder import SerialAdder
 
 from alpha69.rtl.dda.shiftmem import ShiftMemory
@@ -44,27 +46,20 @@ __all__ = ["IncrementGenerator"]
 
 
 class IncrementGenerator(wiring.Component):
-    first: In(1)
-    last: In(1)
-    channel: In(1)
-    load: In(1)
-    a_bit: In(1)
-    pending: In(2)
-    w0_bit: In(1)
-    channel_dz: Out(2)
-    cp: Out(1)
-    w_tail: Out(WORD_BITS)
-    peek_en: In(1)
-    peek_addr: In(6)
-    w_peek: Out(WORD_BITS)
-
-    def __init__(self, *, fault: str | None = None):
+    def __init__(self, *, fault: str | None = None, params: DDAParams = REPORT):
         self._fault = fault
-        super().__init__()
+        self.params = params
+        w = params.word_bits
+        super().__init__({
+            "first": In(1), "last": In(1), "channel": In(1), "load": In(1), "a_bit": In(1),
+            "pending": In(2), "w0_bit": In(1), "channel_dz": Out(2), "cp": Out(1),
+            "w_tail": Out(w), "peek_en": In(1), "peek_addr": In(params.inc_addr_bits),
+            "w_peek": Out(w)})
 
     def elaborate(self, platform):
         m = Module()
-        m.submodules.whole_words = mem = ShiftMemory(CHANNELS * WORD_BITS)
+        m.submodules.whole_words = mem = ShiftMemory(CHANNELS * self.params.word_bits,
+                                                     self.params)
         m.submodules.adder = add = SerialAdder(fault=self._fault)
         m.submodules.comparator = cmp = SerialAdder(fault=self._fault)
         m.submodules.check_point = chk = SerialAdder(fault=self._fault)

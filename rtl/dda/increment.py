@@ -34,6 +34,9 @@ write : In(1)                         the word's last clock: write ``dz`` (and `
 channel : In(1)                       a channel word time (unit < 15)
 clear : In(1)                         a load cycle: write zeros
 dz, channel_dz : In(2); cp, channel_cp : In(1)   what is written, with the flags
+
+On a variant with more units (``params``) the map is ``params``' (``isa.dda.params``: the
+channels after the units, "dt" at the last address) and the addresses are wider.
 """
 
 from amaranth import Cat, Const, Module, Mux, Signal
@@ -41,34 +44,36 @@ from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import (CHANNEL_BASE, CHECK_EN, CHECK_LSB, DT_ADDR, INC_ADDR_BITS,
-                                    INC_ADDRS, INPUTS, PROG_BITS, InputField, encode_increment)
+from alpha69.isa.dda.tables import REPORT, DDAParams, encode_increment, input_fields
 
 __all__ = ["IncrementMemory"]
 _PLUS_ONE = encode_increment(1)
 
 
 class IncrementMemory(wiring.Component):
-    def __init__(self):
-        members = {"program": In(PROG_BITS), "dx_en": Out(1), "check_hit": Out(1)}
-        for f in INPUTS:
+    def __init__(self, params: DDAParams = REPORT):
+        self.params = p = params
+        members = {"program": In(p.prog_bits), "dx_en": Out(1), "check_hit": Out(1)}
+        for f in input_fields(p):
             members[f.name] = Out(2)
         members.update({
-            "channel_data": Out(2), "peek_addr": In(INC_ADDR_BITS), "peek_data": Out(3),
-            "unit": In(INC_ADDR_BITS), "write": In(1), "channel": In(1), "clear": In(1),
+            "channel_data": Out(2), "peek_addr": In(p.inc_addr_bits), "peek_data": Out(3),
+            "unit": In(p.inc_addr_bits), "write": In(1), "channel": In(1), "clear": In(1),
             "dz": In(2), "channel_dz": In(2), "cp": In(1), "channel_cp": In(1),
         })
         super().__init__(members)
 
     def elaborate(self, platform):
         m = Module()
+        p = self.params
+        INC_ADDR_BITS, INPUTS = p.inc_addr_bits, input_fields(p)
         # bits 0-1 the increment code, bit 2 the source's check-point flag
-        m.submodules.storage = storage = Memory(shape=3, depth=INC_ADDRS, init=[])
+        m.submodules.storage = storage = Memory(shape=3, depth=p.inc_addrs, init=[])
 
         def read(addr, data):
             port = storage.read_port(domain="comb")
             m.d.comb += [port.addr.eq(addr),
-                         data.eq(Mux(addr == DT_ADDR, _PLUS_ONE, port.data))]
+                         data.eq(Mux(addr == p.dt_addr, _PLUS_ONE, port.data))]
 
         for f in INPUTS:
             field = self.program[f.lsb:f.lsb + f.WIDTH]
@@ -76,11 +81,11 @@ class IncrementMemory(wiring.Component):
             read(field[f.ADDR:f.ADDR + INC_ADDR_BITS], raw)
             nonzero = raw[0] & field[f.EN]
             m.d.comb += getattr(self, f.name).eq(Cat(nonzero, nonzero & (raw[1] ^ field[f.NEG])))
-        m.d.comb += self.dx_en.eq(self.program[INPUTS[0].lsb + InputField.EN])
+        m.d.comb += self.dx_en.eq(self.program[INPUTS[0].lsb + INPUTS[0].EN])
         check_raw = Signal(3)
-        read(self.program[CHECK_LSB:CHECK_LSB + INC_ADDR_BITS], check_raw)
-        m.d.comb += self.check_hit.eq(self.program[CHECK_EN] & check_raw[2])
-        channel_addr = self.unit + CHANNEL_BASE
+        read(self.program[p.check_lsb:p.check_lsb + INC_ADDR_BITS], check_raw)
+        m.d.comb += self.check_hit.eq(self.program[p.check_en] & check_raw[2])
+        channel_addr = self.unit + p.channel_base
         channel_raw = Signal(3)
         read(channel_addr, channel_raw)
         m.d.comb += self.channel_data.eq(channel_raw[:2])

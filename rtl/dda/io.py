@@ -18,6 +18,8 @@ ad_write_en : In(1); ad_write_addr : In(range(15)); ad_write_data : In(20); a_bi
 y_tail : In(20); y_in : In(1)           the Y memory's tail and the bit entering it
 da_map0 .. da_map7 : In(7)              from the D/A map (enable bit 6, unit bits 0-5)
 da_addr : In(3); da_data : Out(20)
+
+A variant (``params``): its words, units and unit numbers' width.
 """
 
 from amaranth import Array, Cat, Module, Mux, Signal
@@ -25,14 +27,15 @@ from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, DA_CHANNELS, DA_MAP_BITS, INC_ADDR_BITS,
-                                    UNITS, WORD_BITS)
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS, REPORT, DDAParams
 
 __all__ = ["IOUnit"]
 
 
 class IOUnit(wiring.Component):
-    def __init__(self):
+    def __init__(self, params: DDAParams = REPORT):
+        self.params = params
+        UNITS, BIT_TIMES, WORD_BITS = params.units, params.bit_times, params.word_bits
         members = {
             "run": In(1), "last": In(1), "word": In(range(UNITS)), "bit": In(range(BIT_TIMES)),
             "channel": In(1), "ad_write_en": In(1), "ad_write_addr": In(range(CHANNELS)),
@@ -40,11 +43,12 @@ class IOUnit(wiring.Component):
             "y_in": In(1), "da_addr": In(range(DA_CHANNELS)), "da_data": Out(WORD_BITS),
         }
         for j in range(DA_CHANNELS):
-            members[f"da_map{j}"] = In(DA_MAP_BITS)
+            members[f"da_map{j}"] = In(params.da_map_bits)
         super().__init__(members)
 
     def elaborate(self, platform):
         m = Module()
+        WORD_BITS, INC_ADDR_BITS = self.params.word_bits, self.params.inc_addr_bits
         m.submodules.ad = ad = Memory(shape=WORD_BITS, depth=CHANNELS, init=[])
         rd, wr = ad.read_port(domain="comb"), ad.write_port()
         m.d.comb += [

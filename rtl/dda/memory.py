@@ -21,6 +21,8 @@ program : Out(33)
 q_bit, q_next, y0_bit, r0_bit, w0_bit : Out(1)
 da_map : Out(7) x 8 (``da_map0`` .. ``da_map7``)
 load_en : In(1); load_sel : In(3); load_addr : In(6); load_data : In(33)
+
+A variant (``params``): its units, words and program-word width.
 """
 
 from amaranth import Cat, Module, Mux, Signal
@@ -28,8 +30,7 @@ from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, DA_CHANNELS, DA_MAP_BITS, INC_ADDR_BITS,
-                                    PROG_BITS, UNITS, WORD_BITS)
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS, REPORT, DDAParams
 
 __all__ = ["ReadOnlyMemories", "ROMS"]
 
@@ -37,7 +38,10 @@ ROMS = ("program", "scale", "y0", "r0", "w0", "da_map")     # load_sel values 0-
 
 
 class ReadOnlyMemories(wiring.Component):
-    def __init__(self):
+    def __init__(self, params: DDAParams = REPORT):
+        self.params = p = params
+        UNITS, BIT_TIMES, PROG_BITS, INC_ADDR_BITS = (p.units, p.bit_times, p.prog_bits,
+                                                      p.inc_addr_bits)
         members = {
             "run": In(1), "word": In(range(UNITS)), "bit": In(range(BIT_TIMES)),
             "channel": In(1), "program": Out(PROG_BITS), "q_bit": Out(1), "q_next": Out(1),
@@ -46,11 +50,14 @@ class ReadOnlyMemories(wiring.Component):
             "load_data": In(PROG_BITS),
         }
         for j in range(DA_CHANNELS):
-            members[f"da_map{j}"] = Out(DA_MAP_BITS)
+            members[f"da_map{j}"] = Out(p.da_map_bits)
         super().__init__(members)
 
     def elaborate(self, platform):
         m = Module()
+        p = self.params
+        UNITS, PROG_BITS, WORD_BITS, DA_MAP_BITS = (p.units, p.prog_bits, p.word_bits,
+                                                    p.da_map_bits)
         load = self.load_en & ~self.run
 
         def rom(name, width, depth, addr):

@@ -31,6 +31,8 @@ shift : In(1)                shift this clock (tied high for the Y and R memorie
 tail : Out(20)               the last 20 bits that entered (the word just written back)
 peek_en : In(1); peek_addr : In(6); peek : Out(20)
                              word ``peek_addr`` while ``peek_en`` (check port only), else 0
+
+A variant (``params``): words of ``word_bits`` (20 above), its cycle and its address width.
 """
 
 from dataclasses import dataclass
@@ -39,7 +41,7 @@ from amaranth import Array, Cat, Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import CYCLE_CLOCKS, WORD_BITS
+from alpha69.isa.dda.tables import REPORT, DDAParams
 
 __all__ = ["ShiftMemory", "ShiftView"]
 
@@ -53,38 +55,43 @@ class ShiftView:
     register: str
     words: int
     shift_words: int
+    params: DDAParams = REPORT
 
     @property
     def length(self) -> int:
-        return self.words * WORD_BITS
+        return self.words * self.params.word_bits
 
     def shifts(self, clock: int) -> int:
         """Shifts made by the end of run clock ``clock`` (clocks from reset, 0 the first; -1:
         none yet)."""
-        full, rest = divmod(clock + 1, CYCLE_CLOCKS)
-        return full * self.shift_words * WORD_BITS + min(rest, self.shift_words * WORD_BITS)
+        full, rest = divmod(clock + 1, self.params.cycle_clocks)
+        per_cycle = self.shift_words * self.params.word_bits
+        return full * per_cycle + min(rest, per_cycle)
 
     def position(self, word: int, bit: int, clock: int) -> int:
         """Where bit ``bit`` of word ``word`` is right after the edge that ends ``clock``."""
-        return (WORD_BITS * word + bit - self.shifts(clock)) % self.length
+        return (self.params.word_bits * word + bit - self.shifts(clock)) % self.length
 
     def word_bit(self, position: int, clock: int) -> tuple[int, int]:
         """The (word, bit) at ``position`` right after the edge that ends ``clock``."""
-        return divmod((position + self.shifts(clock)) % self.length, WORD_BITS)
+        return divmod((position + self.shifts(clock)) % self.length, self.params.word_bits)
 
 
 class ShiftMemory(wiring.Component):
-    def __init__(self, length: int):
+    def __init__(self, length: int, params: DDAParams = REPORT):
+        WORD_BITS = params.word_bits
         if length % WORD_BITS:
-            raise ValueError("a shift memory holds whole 20-bit words")
+            raise ValueError(f"a shift memory holds whole {WORD_BITS}-bit words")
         self.length = length
         self.words = length // WORD_BITS
+        self.word_bits = WORD_BITS
         super().__init__({"din": In(1), "dout": Out(1), "shift": In(1, init=1),
-                          "tail": Out(WORD_BITS), "peek_en": In(1), "peek_addr": In(range(64)),
-                          "peek": Out(WORD_BITS)})
+                          "tail": Out(WORD_BITS), "peek_en": In(1),
+                          "peek_addr": In(range(params.inc_addrs)), "peek": Out(WORD_BITS)})
 
     def elaborate(self, platform):
         m = Module()
+        WORD_BITS = self.word_bits
         bits = Signal(self.length)
         with m.If(self.shift):
             m.d.sync += bits.eq(Cat(bits[1:], self.din))

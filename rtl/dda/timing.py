@@ -20,35 +20,37 @@ servo : Out(1)        word time of a servo (units 32-47)
 channel : Out(1)      word time 0-14: the increment generator serves A/D channel ``word``
 cycle_last : Out(1)   the last clock of the cycle (bit 19 of word 47)
 load : Out(1)         this cycle is a load cycle
+
+``params`` (``isa.dda.params.DDAParams``): a variant's word time (``word_bits`` bit times) and
+units; the report's machine by default.
 """
 
 from amaranth import Module, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import BIT_TIMES, CHANNELS, INTEGRATORS, UNITS
+from alpha69.isa.dda.tables import CHANNELS, REPORT, DDAParams
 
 __all__ = ["Timing"]
 
 
 class Timing(wiring.Component):
-    reload: In(1)
-    bit: Out(range(BIT_TIMES))
-    word: Out(range(UNITS))
-    first: Out(1)
-    last: Out(1)
-    servo: Out(1)
-    channel: Out(1)
-    cycle_last: Out(1)
-    load: Out(1)
+    def __init__(self, params: DDAParams = REPORT):
+        self.params = params
+        super().__init__({
+            "reload": In(1), "bit": Out(range(params.bit_times)), "word": Out(range(params.units)),
+            "first": Out(1), "last": Out(1), "servo": Out(1), "channel": Out(1),
+            "cycle_last": Out(1), "load": Out(1)})
 
     def elaborate(self, platform):
         m = Module()
-        bit = Signal(range(BIT_TIMES))
-        word = Signal(range(UNITS))
+        p = self.params
+        bits, units = p.bit_times, p.units
+        bit = Signal(range(bits))
+        word = Signal(range(units))
         load = Signal(init=1)              # reset releases into the power-up load cycle
-        last = bit == BIT_TIMES - 1
-        cycle_last = last & (word == UNITS - 1)
+        last = bit == bits - 1
+        cycle_last = last & (word == units - 1)
         m.d.sync += bit.eq(bit + 1)
         with m.If(last):
             m.d.sync += [bit.eq(0), word.eq(word + 1)]
@@ -56,7 +58,7 @@ class Timing(wiring.Component):
                 m.d.sync += [word.eq(0), load.eq(self.reload)]
         m.d.comb += [
             self.bit.eq(bit), self.word.eq(word), self.first.eq(bit == 0), self.last.eq(last),
-            self.servo.eq(word >= INTEGRATORS), self.channel.eq(word < CHANNELS),
+            self.servo.eq(word >= p.integrators), self.channel.eq(word < CHANNELS),
             self.cycle_last.eq(cycle_last), self.load.eq(load),
         ]
         return m

@@ -28,6 +28,9 @@ peek_addr : In(6); peek_y, peek_r, peek_w : Out(20); peek_inc : Out(3)
     Final-state readout (engines only, machine held at a cycle boundary): word ``peek_addr`` of
     the Y, R and whole-word shift registers (unit or channel ``peek_addr``; 0 while running),
     increment-memory entry ``peek_addr`` (bit 2: the check-point flag).
+
+``DDA(params=...)``: a variant of the machine (``isa.dda.params.DDAParams``: a longer word,
+more units), the same ports at its widths; the report's machine by default.
 """
 
 from amaranth import Module
@@ -35,11 +38,10 @@ from amaranth.hdl import EnableInserter
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, DA_CHANNELS, INC_ADDR_BITS, PROG_BITS,
-                                    TRAP_BIT, UNITS, WORD_BITS)
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS, REPORT, DDAParams
 
 from alpha69.rtl.dda.arith import ArithmeticUnit
-from alpha69.rtl.dda.check import CheckPort, CheckSignature
+from alpha69.rtl.dda.check import CheckPort, check_signature
 from alpha69.rtl.dda.generator import IncrementGenerator
 from alpha69.rtl.dda.increment import IncrementMemory
 from alpha69.rtl.dda.io import IOUnit
@@ -49,52 +51,38 @@ from alpha69.rtl.dda.timing import Timing
 
 __all__ = ["DDA"]
 
-_Y_R_BITS = UNITS * WORD_BITS
-
 
 class DDA(wiring.Component):
-    run: In(1)
-    reload: In(1)
-    load_en: In(1)
-    load_sel: In(3)
-    load_addr: In(INC_ADDR_BITS)
-    load_data: In(PROG_BITS)
-    ad_write_en: In(1)
-    ad_write_addr: In(range(CHANNELS))
-    ad_write_data: In(WORD_BITS)
-    da_addr: In(range(DA_CHANNELS))
-    da_data: Out(WORD_BITS)
-    check: Out(CheckSignature)
-    alarm: Out(1)
-    word_count: Out(range(UNITS))
-    bit_count: Out(range(BIT_TIMES))
-    upset_y: In(1)
-    upset_r: In(1)
-    upset_inc: In(1)
-    peek_addr: In(INC_ADDR_BITS)
-    peek_y: Out(WORD_BITS)
-    peek_r: Out(WORD_BITS)
-    peek_w: Out(WORD_BITS)
-    peek_inc: Out(3)
-
-    def __init__(self, *, fault: str | None = None):
+    def __init__(self, *, fault: str | None = None, params: DDAParams = REPORT):
         self.fault = fault          # tests only: see rtl/serial_adder.py
-        super().__init__()
+        self.params = p = params
+        w, a = p.word_bits, p.inc_addr_bits
+        super().__init__({
+            "run": In(1), "reload": In(1), "load_en": In(1), "load_sel": In(3),
+            "load_addr": In(a), "load_data": In(p.prog_bits), "ad_write_en": In(1),
+            "ad_write_addr": In(range(CHANNELS)), "ad_write_data": In(w),
+            "da_addr": In(range(DA_CHANNELS)), "da_data": Out(w),
+            "check": Out(check_signature(p)), "alarm": Out(1),
+            "word_count": Out(range(p.units)), "bit_count": Out(range(p.bit_times)),
+            "upset_y": In(1), "upset_r": In(1), "upset_inc": In(1), "peek_addr": In(a),
+            "peek_y": Out(w), "peek_r": Out(w), "peek_w": Out(w), "peek_inc": Out(3)})
 
     def elaborate(self, platform):
         m = Module()
+        p = self.params
         held = EnableInserter(self.run)     # the machine's registers advance only while running
+        y_r_bits = p.units * p.word_bits
         units = {
-            "timing": Timing(), "y_memory": ShiftMemory(_Y_R_BITS),
-            "r_memory": ShiftMemory(_Y_R_BITS), "arith": ArithmeticUnit(fault=self.fault),
-            "increments": IncrementMemory(), "generator": IncrementGenerator(),
-            "check_port": CheckPort(),
+            "timing": Timing(p), "y_memory": ShiftMemory(y_r_bits, p),
+            "r_memory": ShiftMemory(y_r_bits, p), "arith": ArithmeticUnit(fault=self.fault),
+            "increments": IncrementMemory(p), "generator": IncrementGenerator(params=p),
+            "check_port": CheckPort(p),
         }
         for name, unit in units.items():
             m.submodules[name] = held(unit)
         tm, ym, rm, au, inc, gen, ck = units.values()
-        m.submodules.roms = rom = ReadOnlyMemories()
-        m.submodules.io = io = IOUnit()
+        m.submodules.roms = rom = ReadOnlyMemories(p)
+        m.submodules.io = io = IOUnit(p)
 
         c = m.d.comb
         for unit in (au, gen):
@@ -121,7 +109,7 @@ class DDA(wiring.Component):
             au.y_bit.eq(ym.dout), au.r_bit.eq(rm.dout), ym.din.eq(au.y_in), rm.din.eq(au.r_in),
             au.q_bit.eq(rom.q_bit), au.q_next.eq(rom.q_next), au.y0_bit.eq(rom.y0_bit),
             au.r0_bit.eq(rom.r0_bit), au.dx.eq(inc.dx), au.dy1.eq(inc.dy1), au.dy2.eq(inc.dy2),
-            au.dy3.eq(inc.dy3), au.dx_en.eq(inc.dx_en), au.trapezoidal.eq(rom.program[TRAP_BIT]),
+            au.dy3.eq(inc.dy3), au.dx_en.eq(inc.dx_en), au.trapezoidal.eq(rom.program[p.trap_bit]),
             # increment generator and the interface equipment
             gen.pending.eq(inc.channel_data), gen.w0_bit.eq(rom.w0_bit), gen.a_bit.eq(io.a_bit),
             io.run.eq(self.run), io.word.eq(tm.word), io.bit.eq(tm.bit),
@@ -139,7 +127,7 @@ class DDA(wiring.Component):
             gen.peek_en.eq(~self.run), self.peek_y.eq(ym.peek), self.peek_r.eq(rm.peek),
             self.peek_w.eq(gen.w_peek),
         ]
-        for name in CheckSignature.members:
+        for name in check_signature(p).members:
             c += getattr(self.check, name).eq(getattr(ck.check, name))
         for j in range(DA_CHANNELS):
             c += getattr(io, f"da_map{j}").eq(getattr(rom, f"da_map{j}"))

@@ -86,16 +86,21 @@ def analyse(machine: Machine, netlist_text: str, mos_modules_text: str = "") -> 
     }
     totals["packages"] = totals["ttl_packages"] + totals["mos_packages"]
     totals["power_w"] = totals["ttl_w"] + totals["mos_w"]
-    return {"machine": machine.name, "units": units, "parts": part_rows, "memories": mem_rows,
-            "totals": totals, "report": dict(machine.report)}
+    out = {"machine": machine.name, "units": units, "parts": part_rows, "memories": mem_rows,
+           "totals": totals, "report": dict(machine.report)}
+    if machine.extra.get("variant"):      # a machine with parameters (the DDA): which one
+        out["variant"] = machine.extra["variant"]
+    return out
 
 
 def markdown(a: dict, machine: Machine) -> str:
     """The analysis as Markdown tables (``alpha69 gates`` writes it as report.md)."""
     name = machine.figure
     t, r = a["totals"], a["report"]
-    out = [f"### The {name} in 1969 parts", "",
-           "| Unit | Gates | Flip-flops | TTL packages | Power (W) |", "|---|---:|---:|---:|---:|"]
+    out = [f"### The {name} in 1969 parts", ""]
+    if a.get("variant"):
+        out += [f"The machine: {a['variant']}.", ""]
+    out += ["| Unit | Gates | Flip-flops | TTL packages | Power (W) |", "|---|---:|---:|---:|---:|"]
     for u in a["units"]:
         note = {"logic": "", "shift register": " (MOS part, below)",
                 "check": " (not counted)"}[u["counted"]]

@@ -15,6 +15,8 @@ Flips of the RTL's state (``upsets=`` of the form ``(clock, target, word, bit)``
 register's or memory word's bit (``rtl.state.objects``; a shift register's bit by its position)
 between two clock edges, right after the edge that ends the flip's clock; a word time with a
 flip is run a clock at a time.
+
+A variant of the machine (``program.params``) elaborates its own RTL (``rtl.dda.DDA(params=)``).
 """
 
 from __future__ import annotations
@@ -24,9 +26,8 @@ import time
 from amaranth.hdl import Fragment
 from amaranth.sim import Simulator
 
-from alpha69.isa.dda.tables import (BIT_TIMES, CHANNELS, CLOCK_HZ, CYCLE_CLOCKS, DA_CHANNELS,
-                                    INC_ADDRS, UNITS, decode_increment, signed)
-from alpha69.rtl.dda import DDA, MACHINE as RTL
+from alpha69.isa.dda.tables import CHANNELS, DA_CHANNELS, decode_increment, signed
+from alpha69.rtl.dda import DDA, machine_for
 from alpha69.rtl.state import objects
 from alpha69.sim.engines.base import Engine, RunResult, unreached
 from alpha69.sim.engines.dda.common import (CYCLE_LOADS, check_cycles, load_image,
@@ -41,25 +42,27 @@ class DDAAmaranthEngine(Engine):
     machine = "dda"
     rtl = vcd = upsets = frame_progress = True
 
-    def __init__(self, fault: str | None = None):
-        self.fault = fault
+    def __init__(self, fault: str | None = None, params=None):
+        self.fault = fault          # ``params``: ignored, a run is its program's machine
 
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
             vcd=None, upsets=(), progress=None) -> RunResult:
         """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
-        inputs, pending = split_upsets(upsets)
+        p = program.params
+        BIT_TIMES, UNITS = p.bit_times, p.units
+        inputs, pending = split_upsets(upsets, p)
         upset_at: dict[int, set] = {}
         for c, kind in inputs:
             upset_at.setdefault(c, set()).add(kind)
         image = load_image(program)
-        events = schedule(ad)
+        events = schedule(ad, p)
         reload = set(reload)
-        dut = DDA(fault=self.fault)
+        dut = DDA(fault=self.fault, params=p)
         top = dut
         if pending:                 # elaborated here, so that the bench holds its very signals
             top = Fragment.get(dut, None)
-            state = objects(top, RTL)
+            state = objects(top, machine_for(p))
         out = {"records": [], "da": [], "state": None}
 
         def flips_at(ctx, c):       # the flips right after the edge ending clock c
@@ -73,7 +76,7 @@ class DDAAmaranthEngine(Engine):
             ck = dut.check
             return record_from_fields(cycle, *(ctx.get(getattr(ck, f)) for f in (
                 "unit", "y", "r", "dz", "y_overflow", "lost", "w", "ch_dz", "load", "checked",
-                "cp", "ch_cp")))
+                "cp", "ch_cp")), params=p)
 
         async def bench(ctx):
             ctx.set(dut.run, 0)
@@ -98,7 +101,7 @@ class DDAAmaranthEngine(Engine):
                         for _, ch, v in due:
                             ctx.set(dut.ad_write_en, 1)
                             ctx.set(dut.ad_write_addr, ch)
-                            ctx.set(dut.ad_write_data, v & 0xFFFFF)
+                            ctx.set(dut.ad_write_data, v & p.word_mask)
                             await ctx.tick()
                         ctx.set(dut.ad_write_en, 0)
                         ctx.set(dut.run, 1)
@@ -123,26 +126,26 @@ class DDAAmaranthEngine(Engine):
                 out["records"].append(record(ctx, n - 1))
             ctx.set(dut.run, 0)             # the shift registers' words show while held
             peek = {"y": [], "r": [], "w": [], "inc": [], "cp": []}
-            for a in range(INC_ADDRS):
+            for a in range(p.inc_addrs):
                 ctx.set(dut.peek_addr, a)
                 code = ctx.get(dut.peek_inc)
                 peek["inc"].append(decode_increment(code & 3))
                 peek["cp"].append(bool(code >> 2 & 1))
                 for name, n_words in (("y", UNITS), ("r", UNITS), ("w", CHANNELS)):
                     if a < n_words:
-                        peek[name].append(signed(ctx.get(getattr(dut, f"peek_{name}"))))
-            out["state"] = {"clock": clock, "cycle": clock // CYCLE_CLOCKS, **peek,
+                        peek[name].append(signed(ctx.get(getattr(dut, f"peek_{name}")), p))
+            out["state"] = {"clock": clock, "cycle": clock // p.cycle_clocks, **peek,
                             "da": out["da"][-1], "alarm": bool(ctx.get(dut.alarm))}
 
         def read_da(ctx):
             words = []
             for j in range(DA_CHANNELS):
                 ctx.set(dut.da_addr, j)
-                words.append(signed(ctx.get(dut.da_data)))
+                words.append(signed(ctx.get(dut.da_data), p))
             return words
 
         sim = Simulator(top)
-        sim.add_clock(1 / CLOCK_HZ)
+        sim.add_clock(1 / p.clock_hz)
         sim.add_testbench(bench)
         t0 = time.perf_counter()
         if vcd:
@@ -156,7 +159,7 @@ class DDAAmaranthEngine(Engine):
         else:
             sim.run()
         dt = time.perf_counter() - t0
-        clocks = n * CYCLE_CLOCKS
+        clocks = n * p.cycle_clocks
         unreached(pending, clocks)
         return RunResult(out["records"], out["state"], out["da"],
                          clocks / dt if dt > 0 else 0.0, self.name)

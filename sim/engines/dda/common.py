@@ -26,6 +26,10 @@ of ``target``, a ``rtl.state`` target, inverted right after the clock edge that 
 Everything that reads the machine after that edge sees the flip: the check port's record of
 the word that edge ends (its Y, R and whole word are the shift registers' tails), the D/A words
 read at a cycle end; the A/D words written at that boundary replace it.
+
+A variant of the machine (``isa.dda.params.DDAParams``: a longer word, more units) is the
+program's (``DDAProgram.params``): every engine runs the machine its program is for, the RTL
+engines on the variant's RTL (``rtl.dda.machine_for``), its own build.
 """
 
 from __future__ import annotations
@@ -37,9 +41,9 @@ import shutil
 import functools
 
 from alpha69.isa.dda.golden import ADSchedule, UnitRecord, check_upsets
-from alpha69.isa.dda.tables import (DA_NONE, INC_ADDR_BITS, DDAProgram, decode_increment,
+from alpha69.isa.dda.tables import (DA_NONE, REPORT, DDAParams, DDAProgram, decode_increment,
                                     signed, unsigned)
-from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.rtl.dda import machine_for
 from alpha69.rtl.state import targets
 from alpha69.sim.engines.base import RunResult, check_flips
 
@@ -53,17 +57,19 @@ CYCLE_LOADS = 1           # the power-up load cycle before the ``cycles`` comput
 
 
 @functools.lru_cache(maxsize=None)
-def upset_targets() -> dict:
+def upset_targets(params: DDAParams = REPORT) -> dict:
     """The registers and memories of the DDA's RTL a flip can invert, by name."""
-    return {t.name: t for t in targets(RTL)}
+    return {t.name: t for t in targets(machine_for(params))}
 
 
-def split_upsets(upsets) -> tuple[list[tuple[int, str]], list[tuple[int, str, int, int]]]:
+def split_upsets(upsets, params: DDAParams = REPORT
+                 ) -> tuple[list[tuple[int, str]], list[tuple[int, str, int, int]]]:
     """``upsets`` (see the module docstring) as (the upset inputs, sorted and checked; the
     flips, checked and sorted by clock)."""
     upsets = list(upsets)
-    return (check_upsets(u for u in upsets if len(u) == 2),
-            check_flips(upset_targets(), [u for u in upsets if len(u) != 2]))
+    flips = [u for u in upsets if len(u) != 2]
+    return (check_upsets((u for u in upsets if len(u) == 2), params),
+            check_flips(upset_targets(params), flips) if flips else [])
 
 
 def check_cycles(cycles) -> int:
@@ -75,26 +81,28 @@ def check_cycles(cycles) -> int:
 def load_image(program: DDAProgram) -> list[tuple[int, int, int]]:
     """``(load_sel, address, data)`` writes that load ``program`` through the load port."""
     program.check()
+    p = program.params
     out = []
     for name in ("program", "scale", "y0", "r0", "w0"):
         sel = ROM_SELECT[name]
-        out += [(sel, a, unsigned(v) if name != "program" else v)
+        out += [(sel, a, unsigned(v, p) if name != "program" else v)
                 for a, v in enumerate(getattr(program, name))]
     for j, u in enumerate(program.da_map):
-        out.append((ROM_SELECT["da_map"], j, 0 if u == DA_NONE else 1 << INC_ADDR_BITS | u))
+        out.append((ROM_SELECT["da_map"], j, 0 if u == DA_NONE else 1 << p.inc_addr_bits | u))
     return out
 
 
-def schedule(ad) -> ADSchedule:
-    return ad if isinstance(ad, ADSchedule) else ADSchedule(ad or [])
+def schedule(ad, params: DDAParams = REPORT) -> ADSchedule:
+    return ad if isinstance(ad, ADSchedule) else ADSchedule(ad or [], params)
 
 
 def record_from_fields(cycle, unit, y, r, dz, y_overflow, lost, w, ch_dz, load, checked, cp,
-                       ch_cp) -> UnitRecord:
+                       ch_cp, params: DDAParams = REPORT) -> UnitRecord:
     """A UnitRecord from the check port's raw fields (unsigned words, two-bit codes)."""
-    return UnitRecord(cycle, unit, signed(y), signed(r), decode_increment(dz), bool(y_overflow),
-                      bool(lost), signed(w), decode_increment(ch_dz), bool(load), bool(checked),
-                      bool(cp), bool(ch_cp))
+    p = params
+    return UnitRecord(cycle, unit, signed(y, p), signed(r, p), decode_increment(dz),
+                      bool(y_overflow), bool(lost), signed(w, p), decode_increment(ch_dz),
+                      bool(load), bool(checked), bool(cp), bool(ch_cp))
 
 
 def rename_dollar_vars(path: str) -> None:

@@ -8,7 +8,7 @@ that state: at the end of a word time (clock 20 n - 1, the flip right after the 
 the word time; -1: before the first) and in the Y, R or whole-word shift registers, the
 increment memory, the A/D words, the D/A registers or the alarm. Any other flip is refused,
 naming the engines that take it (docs/interpretations.md R3). The upset inputs (``(clock,
-kind)``) it takes at any clock.
+kind)``) it takes at any clock. It runs the machine its program is for (``program.params``).
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ import time
 
 from alpha69.errors import UserError
 from alpha69.isa.dda.golden import DDA
-from alpha69.isa.dda.tables import BIT_TIMES, CYCLE_CLOCKS, DA_CHANNELS
-from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.isa.dda.tables import DA_CHANNELS, REPORT, DDAParams
+from alpha69.rtl.dda import machine_for
 from alpha69.rtl.upset_names import shift_of
 from alpha69.sim.engines.base import Engine, RunResult, unreached
 from alpha69.sim.engines.dda.common import CYCLE_LOADS, check_cycles, schedule, split_upsets
@@ -33,25 +33,26 @@ STATE = {"y_memory.bits": ("y", None), "r_memory.bits": ("r", None),
 _RTL_ENGINES = "--engine verilator or amaranth"
 
 
-def refusal(upset) -> str | None:
+def refusal(upset, params: DDAParams = REPORT) -> str | None:
     """Why the golden model cannot take the flip ``upset`` (an engine form), or None."""
     clock, target, _, _ = upset
+    bits = params.bit_times
     if target not in STATE:
         return (f"the golden model has no {target} (it keeps the Y, R and whole-word memories, "
                 f"the increments, the A/D and D/A words and the alarm): the RTL takes it, "
                 f"{_RTL_ENGINES}")
-    if (clock + 1) % BIT_TIMES:
+    if (clock + 1) % bits:
         return (f"clock {clock} is inside a word time, where the golden model has no state (it "
-                f"takes the ends of word times, clocks 20 k - 1): the RTL takes it, "
+                f"takes the ends of word times, clocks {bits} k - 1): the RTL takes it, "
                 f"{_RTL_ENGINES}")
     return None
 
 
-def golden_flip(upset) -> tuple[int, str, int, int]:
+def golden_flip(upset, params: DDAParams = REPORT) -> tuple[int, str, int, int]:
     """A flip of the RTL's state as the golden model's ``(clock, part, index, bit)``."""
     clock, target, word, bit = upset
     part, index = STATE[target]
-    view = shift_of(RTL, target)
+    view = shift_of(machine_for(params), target)
     if view is not None:                    # a shift register's position: its word and bit
         word, bit = view.word_bit(bit, clock)
     return clock, part, word if index is None else index, bit
@@ -62,13 +63,17 @@ class DDAGoldenEngine(Engine):
     machine = "dda"
     upsets = frame_progress = True
 
+    def __init__(self, params=None):
+        """``params``: ignored, a run is its program's machine (``program.params``)."""
+
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True,
             upsets=(), progress=None) -> RunResult:
         """``progress``: called with the number of cycles done after every cycle."""
         n = check_cycles(cycles) + CYCLE_LOADS
-        inputs, flips = split_upsets(upsets)
+        p = program.params
+        inputs, flips = split_upsets(upsets, p)
         for u in flips:
-            why = refusal(u)
+            why = refusal(u, p)
             if why:
                 raise UserError(f"upset of {u[1]} at clock {u[0]}: {why}")
         dda = DDA(program)
@@ -79,9 +84,9 @@ class DDAGoldenEngine(Engine):
             if progress is not None:
                 progress(len(da))
         t0 = time.perf_counter()
-        recs = dda.run(n, ad=schedule(ad), reload=set(reload), records=records, on_cycle=cycle,
-                       upsets=inputs, flips=[golden_flip(u) for u in flips])
+        recs = dda.run(n, ad=schedule(ad, p), reload=set(reload), records=records,
+                       on_cycle=cycle, upsets=inputs, flips=[golden_flip(u, p) for u in flips])
         dt = time.perf_counter() - t0
-        unreached(dda.pending_flips, n * CYCLE_CLOCKS)
-        return RunResult(recs, dda.state(), da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0,
-                         self.name)
+        clocks = n * p.cycle_clocks
+        unreached(dda.pending_flips, clocks)
+        return RunResult(recs, dda.state(), da, clocks / dt if dt > 0 else 0.0, self.name)

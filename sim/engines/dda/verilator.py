@@ -12,6 +12,12 @@ Flips of the RTL's state (``upsets=`` of the form ``(clock, target, word, bit)``
 writable (``rtl.state.verilator_config``, a ``.vlt`` file) and the harness's flip schedule
 (``DDA_UPSETS``), a word time with a flip run a clock at a time (docs/interpretations.md R3).
 A run without flips keeps the plain build (the upset inputs are ports of every build).
+
+A variant of the machine (``DDAProgram.params``, ``isa.dda.params``) runs on its own build: the
+variant's RTL (``rtl.dda.machine_for``) and the harness compiled with its sizes
+(``harness_defines``: ``DDA_WORD_BITS``, ``DDA_INTEGRATORS``, ``DDA_SERVOS``,
+``DDA_INC_ADDRS``), cached by a hash of both like every build. The report's machine is built
+without them (its cached builds stay valid).
 """
 
 from __future__ import annotations
@@ -25,9 +31,9 @@ from pathlib import Path
 import numpy as np
 
 from alpha69.isa.dda.golden import UnitRecord
-from alpha69.isa.dda.tables import (CHANNELS, CYCLE_CLOCKS, DA_CHANNELS, INC_ADDRS, UNITS,
-                                    decode_increment, signed)
-from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.isa.dda.tables import (CHANNELS, DA_CHANNELS, REPORT, DDAParams, decode_increment,
+                                    signed)
+from alpha69.rtl.dda import MACHINE as RTL, machine_for
 from alpha69.rtl.export import verilog_text
 from alpha69.rtl.state import verilator_config, verilator_names
 from alpha69.sim.engines.base import Engine, RunResult, unreached
@@ -35,18 +41,31 @@ from alpha69.sim.engines.build import build as _build
 from alpha69.sim.engines.dda.common import (CYCLE_LOADS, check_cycles, load_image,
                                             rename_dollar_vars, schedule, split_upsets)
 
-__all__ = ["DDAVerilatorEngine", "build", "FAST_SYMBOLS"]
+__all__ = ["DDAVerilatorEngine", "build", "FAST_SYMBOLS", "harness_defines"]
 
 # the generated internals dda.cpp's fast path uses besides build.FAST_SYMBOLS: the active and
 # NBA phases alone
 FAST_SYMBOLS = (r"\bVtop___024root___eval_phase__act\b", r"\bVtop___024root___eval_phase__nba\b")
 
 
+def harness_defines(params: DDAParams = REPORT) -> tuple[str, ...]:
+    """The harness's sizes for machine ``params`` (none for the report's: dda.cpp's defaults;
+    the clock is not the harness's: it counts clocks)."""
+    params = params.structure
+    if params.is_report:
+        return ()
+    return (f"DDA_WORD_BITS={params.word_bits}", f"DDA_INTEGRATORS={params.integrators}",
+            f"DDA_SERVOS={params.servos}", f"DDA_INC_ADDRS={params.inc_addrs}")
+
+
 def build(*, trace: bool = False, fault: str | None = None, verbose: bool = False,
-          progress=None) -> Path:
-    """The DDA's shared library, through the one build-and-cache mechanism (``build.py``)."""
-    return _build(RTL, trace=trace, fault=fault, verbose=verbose, progress=progress,
-                  fast_symbols=FAST_SYMBOLS)
+          progress=None, params: DDAParams = REPORT, defines: tuple[str, ...] = (),
+          config: str = "") -> Path:
+    """The DDA's shared library (of machine ``params``), through the one build-and-cache
+    mechanism (``build.py``)."""
+    return _build(machine_for(params), trace=trace, fault=fault, verbose=verbose,
+                  progress=progress, fast_symbols=FAST_SYMBOLS, tag=params.structure.tag,
+                  defines=harness_defines(params) + tuple(defines), config=config)
 
 
 class Record(ctypes.Structure):
@@ -108,14 +127,15 @@ _CODES = [decode_increment(c) for c in range(4)]
 _UPSET_CODE = {"y": 1, "r": 2, "inc": 3}          # dda.h
 
 
-def _records(recs, n: int) -> list[UnitRecord]:
+def _records(recs, n: int, params: DDAParams = REPORT) -> list[UnitRecord]:
     """The first ``n`` harness records as UnitRecords (column-wise through numpy: faster)."""
     dtype = np.dtype([(name, np.dtype(ctype)) for name, ctype in Record._fields_], align=True)
     assert dtype.itemsize == ctypes.sizeof(Record)
     arr = np.frombuffer(recs, dtype=dtype, count=n)
     if n and (arr["flags"] & 0x80).any():
         raise RuntimeError("the DDA's check port showed no record at a word boundary")
-    sign = lambda col: np.where(col & 0x80000, col.astype(np.int64) - (1 << 20), col).tolist()
+    top, size = 1 << params.word_bits - 1, 1 << params.word_bits
+    sign = lambda col: np.where(col & top, col.astype(np.int64) - size, col).tolist()
     flags = arr["flags"]
     cols = (arr["cycle"].tolist(), arr["unit"].tolist(), sign(arr["y"]), sign(arr["r"]),
             [_CODES[c] for c in arr["dz"].tolist()], (flags & 1).astype(bool).tolist(),
@@ -138,28 +158,48 @@ class DDAVerilatorEngine(Engine):
     VCD_CHUNK = 8
 
     def __init__(self, fault: str | None = None, trace_build: bool = False,
-                 upset_build: bool = False):
+                 upset_build: bool = False, params: DDAParams = REPORT):
         """``upset_build``: ``prepare`` builds the upset variant too (else the first run with
-        flips builds it)."""
+        flips builds it). ``params``: the machine ``prepare`` builds (a run builds its
+        program's, ``DDAProgram.params``)."""
         self.fault = fault
         self.trace_build = trace_build
         self.upset_build = upset_build
+        self.params = params
 
-    def library(self, trace: bool = False, progress=None):
+    def library(self, trace: bool = False, progress=None, params: DDAParams | None = None):
         """The shared library this engine runs (the gate-level engine builds another)."""
-        return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
-                      fast_symbols=self.fast_symbols)
+        p = self.params if params is None else params
+        return build(trace=trace, fault=self.fault, progress=progress, params=p)
 
-    def upset_library(self, trace: bool = False, progress=None) -> Path:
+    def upset_library(self, trace: bool = False, progress=None,
+                      params: DDAParams | None = None) -> Path:
         """The upset build: the RTL's registers and memories writable, the flip schedule."""
-        config = verilator_config(self.RTL, verilog_text(self.RTL, self.fault))
-        return _build(self.RTL, trace=trace, fault=self.fault, progress=progress,
-                      fast_symbols=self.fast_symbols, defines=("DDA_UPSETS",), config=config)
+        rtl = machine_for(self.params if params is None else params)
+        config = verilator_config(rtl, verilog_text(rtl, self.fault))
+        return build(trace=trace, fault=self.fault, progress=progress,
+                     params=self.params if params is None else params, defines=("DDA_UPSETS",),
+                     config=config)
+
+    def _library_for(self, params: DDAParams, trace: bool, upsets: bool):
+        """The library of machine ``params`` (the report's through the subclasses' own
+        ``library``, which a gate-level engine replaces)."""
+        params = params.structure
+        if upsets:
+            return self.upset_library(trace=trace) if params.is_report else \
+                self.upset_library(trace=trace, params=params)
+        return self.library(trace=trace) if params.is_report else \
+            self.library(trace=trace, params=params)
 
     def prepare(self, progress=None, trace: bool = False) -> None:
-        self.library(trace=trace or self.trace_build, progress=progress)
+        self._prepare(self.params, progress, trace)
+
+    def _prepare(self, params, progress, trace) -> None:
+        params = params.structure
+        kw = {} if params.is_report else {"params": params}
+        self.library(trace=trace or self.trace_build, progress=progress, **kw)
         if self.upset_build:
-            self.upset_library(trace=trace or self.trace_build, progress=progress)
+            self.upset_library(trace=trace or self.trace_build, progress=progress, **kw)
 
     def loaded(self, lib, handle) -> None:
         """Called after the images are loaded, before the run (the fault campaign's hook)."""
@@ -167,12 +207,12 @@ class DDAVerilatorEngine(Engine):
     def run(self, program, *, cycles=None, ad=(), reload=(), records=True, vcd=None,
             vcd_window=None, upsets=()) -> RunResult:
         n = check_cycles(cycles) + CYCLE_LOADS
-        upsets, flips = split_upsets(upsets)
+        p = program.params
+        upsets, flips = split_upsets(upsets, p)
         image = load_image(program)
-        events = schedule(ad).events
+        events = schedule(ad, p).events
         tracing = bool(vcd) or self.trace_build
-        lib = _load(str(self.upset_library(trace=tracing) if flips else
-                        self.library(trace=tracing)))
+        lib = _load(str(self._library_for(p, tracing, bool(flips))))
         window = vcd_window or (0, 2**63)
         h = lib.dda_create(vcd.encode() if vcd else None, window[0], window[1])
         try:
@@ -182,7 +222,7 @@ class DDAVerilatorEngine(Engine):
             self.loaded(lib, h)
             lib.dda_set_ad(h, _array(ctypes.c_int64, (e[0] for e in events)),
                            _array(ctypes.c_uint8, (e[1] for e in events)),
-                           _array(ctypes.c_uint32, (e[2] & 0xFFFFF for e in events)),
+                           _array(ctypes.c_uint32, (e[2] & p.word_mask for e in events)),
                            len(events))
             flags = [0] * (n + 1)
             for k in reload:
@@ -193,10 +233,10 @@ class DDAVerilatorEngine(Engine):
                                _array(ctypes.c_uint8, (_UPSET_CODE[k] for _, k in upsets)),
                                len(upsets))
             if flips:
-                _set_flips(lib, h, flips,
-                           verilator_names(self.RTL, verilog_text(self.RTL, self.fault)))
+                rtl = machine_for(p)
+                _set_flips(lib, h, flips, verilator_names(rtl, verilog_text(rtl, self.fault)))
             chunk = min(self.VCD_CHUNK if vcd else self.CHUNK, n) or 1
-            recs = (Record * (chunk * UNITS))()
+            recs = (Record * (chunk * p.units))()
             da_buf = (ctypes.c_int32 * (chunk * DA_CHANNELS))()
             out, da = [], []
             t0 = time.perf_counter()
@@ -208,8 +248,8 @@ class DDAVerilatorEngine(Engine):
                     k = min(chunk, n - done)
                     lib.dda_run(h, k, int(bool(records)), recs, da_buf)
                     if records:
-                        out.extend(_records(recs, k * UNITS))
-                    flat = [signed(v) for v in da_buf[:k * DA_CHANNELS]]
+                        out.extend(_records(recs, k * p.units, p))
+                    flat = [signed(v, p) for v in da_buf[:k * DA_CHANNELS]]
                     da.extend(flat[i:i + DA_CHANNELS] for i in range(0, len(flat), DA_CHANNELS))
                     done += k
             finally:
@@ -217,8 +257,8 @@ class DDAVerilatorEngine(Engine):
                     gc.enable()
             dt = time.perf_counter() - t0
             clock = ctypes.c_uint64()
-            y, r = (ctypes.c_uint32 * UNITS)(), (ctypes.c_uint32 * UNITS)()
-            w, inc = (ctypes.c_uint32 * CHANNELS)(), (ctypes.c_uint8 * INC_ADDRS)()
+            y, r = (ctypes.c_uint32 * p.units)(), (ctypes.c_uint32 * p.units)()
+            w, inc = (ctypes.c_uint32 * CHANNELS)(), (ctypes.c_uint8 * p.inc_addrs)()
             da_now, alarm = (ctypes.c_uint32 * DA_CHANNELS)(), ctypes.c_int()
             lib.dda_state(h, ctypes.byref(clock), y, r, w, inc, da_now, ctypes.byref(alarm))
             if flips:
@@ -227,9 +267,10 @@ class DDAVerilatorEngine(Engine):
             lib.dda_destroy(h)
         if vcd:
             rename_dollar_vars(vcd)
-        state = {"clock": clock.value, "cycle": clock.value // CYCLE_CLOCKS,
-                 "y": [signed(v) for v in y], "r": [signed(v) for v in r],
-                 "w": [signed(v) for v in w], "inc": [decode_increment(c & 3) for c in inc],
+        state = {"clock": clock.value, "cycle": clock.value // p.cycle_clocks,
+                 "y": [signed(v, p) for v in y], "r": [signed(v, p) for v in r],
+                 "w": [signed(v, p) for v in w], "inc": [decode_increment(c & 3) for c in inc],
                  "cp": [bool(c >> 2 & 1) for c in inc],
-                 "da": [signed(v) for v in da_now], "alarm": bool(alarm.value)}
-        return RunResult(out, state, da, n * CYCLE_CLOCKS / dt if dt > 0 else 0.0, self.name)
+                 "da": [signed(v, p) for v in da_now], "alarm": bool(alarm.value)}
+        return RunResult(out, state, da, n * p.cycle_clocks / dt if dt > 0 else 0.0,
+                         self.name)

@@ -8,6 +8,10 @@
 // and shift registers are public_flat_rw (rtl/state.py's .vlt) and a schedule of bit flips
 // inverts each right after the clock edge that ends its clock (common.h's HARNESS_UPSETS);
 // a word time with a flip is run a clock at a time.
+//
+// A variant of the machine (isa/dda/params.py: a longer word, more units) is compiled with its
+// sizes (sim/engines/dda/verilator.py harness_defines): DDA_WORD_BITS, DDA_INTEGRATORS,
+// DDA_SERVOS, DDA_INC_ADDRS; without them, the report's machine.
 #include "dda.h"
 #define HARNESS_CLOCK_EDGE
 #ifdef DDA_UPSETS
@@ -18,8 +22,21 @@
 // Verilator spells the flattened port "check__y" (Amaranth) as "check___05Fy"
 #define CHECK(field) check___05F##field
 
-static const int BIT_TIMES = 20, UNITS = 48, CHANNELS = 15, DA_CHANNELS = 8, INC_ADDRS = 64;
-static const uint64_t CYCLE_CLOCKS = 960;
+#ifndef DDA_WORD_BITS
+#define DDA_WORD_BITS 20
+#endif
+#ifndef DDA_INTEGRATORS
+#define DDA_INTEGRATORS 32
+#endif
+#ifndef DDA_SERVOS
+#define DDA_SERVOS 16
+#endif
+#ifndef DDA_INC_ADDRS
+#define DDA_INC_ADDRS 64
+#endif
+// a word time is a clock per bit (docs/interpretations.md W-1: the clock stays 5 MHz)
+static const int BIT_TIMES = DDA_WORD_BITS, UNITS = DDA_INTEGRATORS + DDA_SERVOS, CHANNELS = 15,
+                 DA_CHANNELS = 8, INC_ADDRS = DDA_INC_ADDRS;
 static const uint64_t HALF_NS = 100;      // 5 MHz: 200 ns a clock
 
 struct Harness : Model {

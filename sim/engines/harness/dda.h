@@ -8,7 +8,8 @@
 extern "C" {
 
 // One word time, as the check port shows it on the clock after the word's last bit
-// (isa.dda.golden.UnitRecord); words are raw 20-bit, increments two-bit codes.
+// (isa.dda.golden.UnitRecord); words are raw 20-bit (a variant's DDA_WORD_BITS, at most 32),
+// increments two-bit codes.
 struct dda_record {
     uint32_t cycle;
     uint8_t unit, dz, ch_dz, flags;    // flags: bit 0 y_overflow, bit 1 lost, bit 2 load,
@@ -28,7 +29,8 @@ void dda_set_ad(void *h, const int64_t *clock, const uint8_t *channel, const uin
 void dda_set_reload(void *h, const uint8_t *reload, int n);
 // upsets (isa.dda.golden "Upsets"), sorted by clock: kind 1 Y bit, 2 R bit, 3 increment
 void dda_set_upsets(void *h, const uint64_t *clock, const uint8_t *kind, int n);
-// Run ``cycles`` more whole cycles; records (48 per cycle, if keep) and D/A words (8 per cycle)
+// Run ``cycles`` more whole cycles; records (48 per cycle, if keep; a variant's units) and
+// D/A words (8 per cycle)
 // go to the buffers, which the caller sizes for ``cycles``.
 void dda_run(void *h, int cycles, int keep, dda_record *rec, int32_t *da);
 // state at the cycle boundary: clock, Y[48], R[48], W[15] (raw 20-bit), increment codes[64]

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from alpha69.errors import UserError
 from alpha69.isa.dda.golden import UnitRecord, check_upsets
 from alpha69.isa.dda.tables import decode_increment, signed
 from alpha69.sim.engines.base import RunResult
@@ -90,6 +91,8 @@ class DDALaneEngine(LaneBase):
         """``da_array``: each lane's ``da`` as a numpy array (cycle ends x 8, int32) instead of
         lists (a 2-s flight of 512 lanes is 43 M words: about 2 GB as Python lists)."""
         n = check_cycles(cycles) + CYCLE_LOADS
+        if not program.params.structure.is_report:     # the report's machine's netlist
+            raise UserError(f"the gate lanes run the report's DDA, not {program.params.describe()}")
         upsets = check_upsets(upsets)
         image = load_image(program)
         p = self.plan(faults)

@@ -7,6 +7,10 @@ at the flight's reset point), ``twin.py`` (the patch's double-precision twin), `
 (``--inject ff:`` and ``mem:``, as on the WNC; ``inc:``, ``y:``, ``r:``, the upset inputs),
 ``timing.py`` (``alpha69 timing --machine dda``: the slew),
 ``exec_image.py`` (``alpha69 exec --machine dda``).
+
+A variant of the machine (``alpha69 run --machine dda --word 24 --units 40+16``;
+``isa.dda.params``) is the program's: ``run_settings`` puts it in the program's options
+(``AlphaProgram.params``), and every engine runs the machine its program is for.
 """
 
 from __future__ import annotations
@@ -14,11 +18,12 @@ from __future__ import annotations
 import numpy as np
 
 from alpha69.errors import UserError
-from alpha69.firmware.dda.alpha import ALPHA_FS
+from alpha69.firmware.dda.alpha import ALPHA_FS, ALPHA_INC_DEG
 from alpha69.firmware.dda.classic import measured_markdown
 from alpha69.isa.dda.docgen import SECTIONS
+from alpha69.isa.dda.params import REPORT, parse_params
 from alpha69.isa.dda.tables import CLOCK_HZ, CYCLE_CLOCKS, CYCLE_SECONDS, WORD_BITS
-from alpha69.rtl.dda import MACHINE as RTL
+from alpha69.rtl.dda import MACHINE as RTL, machine_for
 from alpha69.sim.engines.dda.common import first_difference
 from alpha69.sim.loop.fits import appendix_fit
 from alpha69.sim.loop.metrics import alpha_rate_dps
@@ -66,7 +71,8 @@ class DDA(Machine):
     quiet_faults_note = "such as the units and D/A channels the alpha patch does not use"
     doc_sections = {"dda.md": {**SECTIONS, "dda_measured": measured_markdown}}
     image_kind = "DDA image"
-    run_options = {"reload_every": "--reload-every", "check_points": "--check-points"}
+    run_options = {"reload_every": "--reload-every", "check_points": "--check-points",
+                   "word": "--word", "units": "--units", "clock": "--clock"}
     vcd_option = "--vcd-cycles"
     vcd_default = "1:3"
     vcd_max_steps = 1000                # every shift-register bit is traced: about 4 MB a cycle
@@ -79,14 +85,31 @@ class DDA(Machine):
     def run_settings(self, args) -> tuple[dict, dict]:
         if args.reload_every is not None and not 0.001 <= args.reload_every <= 3600:
             raise UserError(f"--reload-every {args.reload_every:g}: give 0.001 to 3600 seconds")
-        return ({"check_points": True} if args.check_points else {},
-                {"reload_every_s": args.reload_every} if args.reload_every else {})
+        program = {"check_points": True} if args.check_points else {}
+        params = parse_params(getattr(args, "word", None), getattr(args, "units", None),
+                              getattr(args, "clock", None))
+        if not params.is_report:
+            for flag in ("inject", "vcd"):      # their clocks are the report's machine's
+                if getattr(args, flag, None) is not None:
+                    raise UserError(f"--{flag}: on the report's machine only (leave out --word "
+                                    "and --units)")
+            program["params"] = params
+        return program, {"reload_every_s": args.reload_every} if args.reload_every else {}
 
     def program(self, fit=None, source_name: str = "", **options):
         return AlphaProgram(appendix_fit() if fit is None else fit, dict(options))
 
+    def variant_rtl(self, word=None, units=None):
+        """The RTL of the variant ``--word BITS --units I+S`` (UserError naming a bad one)."""
+        return machine_for(parse_params(word, units))
+
     def describe_program(self, program) -> str:
-        return program.nominal()[1].usage()
+        usage = program.nominal()[1].usage()
+        p = program.params
+        if p.is_report:
+            return usage
+        lift = f", the report's patch lifted {program.lift_bits} bits" if program.lift_bits else ""
+        return f"{usage}; on {p.describe()}{lift}"
 
     def flight_steps(self, samples: int) -> int:
         return cycles_of(samples) + 1            # the power-up load cycle and the computing ones
@@ -121,8 +144,11 @@ class DDA(Machine):
                 SummaryColumn("scales\nq_fs / dC_z", _scales, 1)]
 
     def summary_caption(self, runs) -> str:
-        return (f"slew capability {timing_.predicted_slew_dps():.0f} deg/s (one 0.025 deg "
-                f"increment a cycle of {CYCLE_SECONDS * 1e6:.0f} us)")
+        p = runs[0].detail.get("params", REPORT) if runs else REPORT
+        machine = "" if p.is_report else f"; {p.describe()}"
+        return (f"slew capability {timing_.predicted_slew_dps(params=p):.0f} deg/s (one "
+                f"{ALPHA_INC_DEG:g} deg increment a cycle of {p.cycle_seconds * 1e6:.4g} us)"
+                f"{machine}")
 
     first_difference = staticmethod(first_difference)
 

@@ -22,11 +22,13 @@ from alpha69.sim.world.methods import method2
 __all__ = ["float_alpha", "float_method2"]
 
 
-def float_alpha(f, rec_frames, m2=None):
+def float_alpha(f, rec_frames, m2=None, model=None):
     """The patch's equations on the frame samples ``rec_frames``, the weight the aircraft's, or
     (``m2``, the patch's Method II scales) the weight loop's estimate from Method II's alpha_i.
+    ``model``: the patch's Mach polynomials (``AlphaPatch.model``; default the fit's quartics).
     Returns alpha, or (alpha, alpha_i, weight) with ``m2``."""
-    c0, c1, cde = (poly(f.c[k]) for k in ("c0", "c1", "cde"))
+    c0, c1, cde = ((poly(f.c[k]) for k in ("c0", "c1", "cde")) if not model else
+                   (model["c0"], model["c1"], model["cde"]))
     s = poly([0.0, 1.0, f.s2, f.s3])
     df = float(rec_frames["df"][0]) if "df" in rec_frames else 0.0
     th = float(rec_frames["throttle"][0]) if "throttle" in rec_frames else 0.0
