@@ -51,12 +51,17 @@ def _alpha_deg(y):
     return math.degrees(y * alpha_dda.ALPHA_FS / (1 << 19))
 
 
-def test_patch_fits_the_machine(fc3):
+def test_patch_fits_the_machine(fit, fc3):
     patch, cp = fc3
     kinds = [u.kind for u in cp.units]
     assert kinds.count("integrator") <= INTEGRATORS and kinds.count("servo") <= SERVOS
     assert cp.program.da_map[0] == {u.name: u.slot for u in cp.units}["alpha"]
-    assert abs(math.degrees(patch.alpha0) - 2.33) < 0.1      # the model's trim alpha at FC-3
+    # the model's trim alpha at FC-3 is the whole-number program's (the fit's segment
+    # quadratic of the reset Mach's side, B-1), not the single quartic's (0.16 deg away)
+    czw = fit.weight * -1.0 / (1200.0 * fit.wing_area)
+    want = alpha_dda.solve_alpha(lambda a: fit.cz(a, 0.9, -0.066) - czw)
+    assert abs(math.degrees(patch.alpha0 - want)) < 0.005
+    assert abs(math.degrees(patch.alpha0) - 2.17) < 0.05
 
 
 def test_rests_at_its_reset_point(fc3):
@@ -89,7 +94,9 @@ class _Rec(dict):
 def test_slew_rate_is_what_the_clock_predicts():
     st = slew_test(machine("dda").program(), engine_of("dda", "golden"))
     assert abs(st["measured_dps"] / predicted_slew_dps() - 1) <= 0.05
-    assert abs(predicted_slew_dps() - 130.2) < 0.1
+    # the patch's increment is a quarter of the report's 0.025 deg (B-3): 130.2 / 4 deg/s
+    assert abs(predicted_slew_dps() - 130.2 * alpha_dda.ALPHA_Q / 512) < 0.1
+    assert abs(predicted_slew_dps(alpha_dda.REPORT_INC_DEG) - 130.2) < 0.1
 
 
 def _alpha_after(cp, patch, faults, reload=(), ad=None, engine="golden"):
@@ -137,14 +144,25 @@ def test_check_points_remove_an_error_when_its_input_passes_its_reset_value(fc3_
                                                                             kind, unit, bit):
     """Errors held in the Y of a unit that is a function of alpha (or of Mach) are gone once
     alpha (Mach) passes its reset value: every Y register and D/A word is the fault-free run's
-    again (a remainder may keep a difference below one output increment)."""
+    again, but for where the alpha servo comes to rest: a remainder may keep a difference below
+    one output increment, and the servo rests anywhere in the dead zone of the loop's C_z
+    increment (B-3: a few alpha increments), so alpha and the units that follow it may rest a
+    few increments away."""
     ad = _pull_and_release(fc3[0])
+    follow_alpha = {"alpha", "sd2", "sd1a", "sd1b", "pb", "wl"}
     for (patch, cp), corrected in ((fc3, False), (fc3_checked, True)):
+        name = {u.slot: u.name for u in cp.units}
         slot = {u.name: u.slot for u in cp.units}[unit]
         clean = _final_state(cp, [], ad)
         faulty = _final_state(cp, [(kind, slot, 150, bit)], ad)
-        same = faulty["y"] == clean["y"] and faulty["da"] == clean["da"]
-        assert same == corrected, (corrected, unit)
+        differ = {name[i] for i, (a, b) in enumerate(zip(clean["y"], faulty["y"]))
+                  if a != b and i in name}
+        rest = abs(_alpha_deg(faulty["da"][0] - clean["da"][0]))
+        if corrected:       # the faulty unit exact again; the rest follows alpha's rest point
+            assert differ == set() or rest > 0, (unit, differ)     # alpha rests elsewhere
+            assert differ <= follow_alpha and rest <= 5 * alpha_dda.ALPHA_INC_DEG, (unit, differ)
+        else:               # the error stays in the registers
+            assert differ, unit
 
 
 def test_check_points_do_not_reach_an_error_summed_into_the_alpha_loop(fc3_checked):
@@ -153,8 +171,9 @@ def test_check_points_do_not_reach_an_error_summed_into_the_alpha_loop(fc3_check
     patch, cp = fc3_checked
     ad = _pull_and_release(patch)
     slot = {u.name: u.slot for u in cp.units}["cz0_1"]
+    # one C_z increment of the loop, 6 alpha increments here (B-3): it stays
     assert abs(_alpha_after(cp, patch, [("inc", slot, 150, 0)], ad=ad)
-               - _alpha_after(cp, patch, [], ad=ad)) > 0.1
+               - _alpha_after(cp, patch, [], ad=ad)) > 3 * alpha_dda.ALPHA_INC_DEG
 
 
 def test_check_points_change_nothing_in_a_fault_free_run(fc3_checked, fc3):

@@ -38,21 +38,33 @@ import numpy as np
 
 from alpha69.errors import UserError
 from alpha69.firmware.dda.method2 import M2_CHANNELS, write_method2
+from alpha69.firmware.dda.model import alpha_per_lb, poly, solve_alpha
+from alpha69.firmware.dda.model import mach_polys as choose_polys
 
 __all__ = ["DDAScales", "ResetPoint", "AlphaPatch", "build_patch", "P", "ALPHA_INC_DEG",
            "ALPHA_FS", "poly", "solve_alpha"]
 
 P = float(1 << 20)            # the R register's overflow point p
 FILL = 0.9 * (1 << 19)        # the most of a Y register a scale may use
-ALPHA_INC_DEG = 0.025         # V.3.5: "an increment of 0.025 degree"
-ALPHA_FS = 1024 * math.radians(ALPHA_INC_DEG)   # alpha summer: q = 512, 2^19 LSB = 25.6 deg
-ALPHA_Q = 512
+REPORT_INC_DEG = 0.025        # V.3.5: "an increment of 0.025 degree"
+ALPHA_FS = 1024 * math.radians(REPORT_INC_DEG)  # alpha summer: 2^19 LSB = 25.6 deg
+# the patch's alpha increment: a quarter of the report's (B-3): every C_z stream of the loop,
+# the divider's and the Az count scale with it (the error budget, docs/dda-alpha.md), and the
+# slew falls to a quarter, 32.6 deg/s, four times the fastest built-in flight's alpha rate
+ALPHA_Q = 128                 # the alpha summer's q: 512 would be the report's 0.025 deg
+ALPHA_INC_DEG = REPORT_INC_DEG * ALPHA_Q / 512
 AZ_MAX_G = 12.0               # |Az| the Az whole word must hold
 CZW_MAX = 3.5                 # |measured C_z| the quotient must hold
 DE_MAX = 0.45                 # rad: elevator travel the de register must hold
 ALPHA_MAX = 0.35              # rad: the alpha range the s(alpha) chain is scaled for
 MACH_WINDOW = 0.15            # the Mach registers are scaled for the reset Mach +- this
 Q_MARGIN = 1.4               # the q register holds 1.4 x the reset point's dynamic pressure
+# the streams' increments (docs/dda-alpha.md, B-2): the divider's quotient (and with it the Az
+# count) DIV_FINE x finer than the slew rate needs, the elevator count DE_FINE x finer than
+# fills pc's Y (16 was measured: the F-15's pull-up then outruns the elevator channel's one
+# count a cycle), the Mach count the finest whose chains fit (1, coarsest: the first patch's)
+DIV_FINE = 1
+DE_FINE = 1
 
 
 @dataclass
@@ -99,28 +111,8 @@ class AlphaPatch:
     channels: dict = field(default_factory=dict)    # input name -> (ad channel, scale name)
     notes: list = field(default_factory=list)
     method2: object = None              # alpha_dda_m2.Method2Scales, or None (Method III only)
-
-
-def poly(coef_low_first):
-    return np.polynomial.Polynomial(np.asarray(coef_low_first, dtype=float))
-
-
-def _alpha_per_lb(b0, b1, s, W, S, reset, zt) -> float:
-    """d alpha / d W at the reset point (rad per lb), by the model's own solution."""
-    def alpha_at(w):
-        czw = (w * reset.az_g - zt) / (reset.qbar * S)
-        return solve_alpha(lambda a: b0 + b1 * s(a) - czw)
-    return abs(alpha_at(W * 1.001) - alpha_at(W * 0.999)) / (0.002 * W)
-
-
-def _taylor(p, u0: float, degree: int):
-    """p's Taylor polynomial of ``degree`` about u0, as a polynomial in u."""
-    coef = [float(p.deriv(k)(u0)) / math.factorial(k) for k in range(degree + 1)]
-    return np.polynomial.Polynomial(coef)(np.polynomial.Polynomial([-u0, 1.0]))
-
-
-def _pow2_at_least(x):
-    return 2.0 ** math.ceil(math.log2(x))
+    exact: dict = field(default_factory=dict)       # unit -> {"q"/"y": the unrounded value}
+    model: dict = field(default_factory=dict)       # the Mach polynomials the chains compute
 
 
 # The check points (3.3, first method; D18): a unit whose Y is an exact function of one input
@@ -139,11 +131,15 @@ class _Writer:
         self.servos = 0
         self.check = ({u: src for src, units in CHECK_POINTS.items() for u in units}
                       if check_points else {})
+        self.exact: dict[str, dict] = {}        # the values before rounding (the budget's)
 
     def unit(self, kind, name, comment="", **keys):
         if name in self.check:
             keys["check"] = self.check[name]
         parts = [f"{k}={v}" for k, v in keys.items() if v is not None]
+        for k in ("q", "y"):
+            if isinstance(keys.get(k), _Word):
+                self.exact.setdefault(name, {})[k] = keys[k].exact
         line = f"{kind:<10} {name:<8} " + "  ".join(parts)
         self.lines.append(line + (f"   ; {comment}" if comment else ""))
         if kind == "integrator":
@@ -155,20 +151,32 @@ class _Writer:
         self.lines.append(text)
 
 
-def _w(v: float) -> str:
+class _Word(str):
+    """A raw word ``#n`` of the patch text that remembers the value it was rounded from (the
+    error budget switches the 20-bit word's rounding off with it)."""
+    exact: float
+
+
+def _word(n: int, v: float) -> _Word:
+    out = _Word(f"#{n}")
+    out.exact = float(v)
+    return out
+
+
+def _w(v: float) -> _Word:
     """A raw word, checked to fit a signed 20-bit register."""
     n = int(round(v))
     if not -(1 << 19) <= n < (1 << 19):
         raise UserError(f"alpha.dda: a register value {n} does not fit 20 bits (scales)")
-    return f"#{n}"
+    return _word(n, v)
 
 
-def _q(v: float, what: str) -> int:
+def _q(v: float, what: str) -> _Word:
     n = int(round(v))
     if n < 1 or n >= 1 << 19:
         raise UserError(f"alpha.dda: scale constant q of {what} = {v:.3g} is outside "
                         "1..2^19 (scales)")
-    return n
+    return _word(n, v)
 
 
 def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
@@ -203,7 +211,10 @@ def _chain(wr, name, poly, var, dv, v0, vrange, w_out, dx_src, urange, notes):
 def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
                 dc: float | None = None, dc_div: float | None = None,
                 rule: str = "trapezoidal", mach_inc: float | None = None,
-                check_points: bool = False, method2: bool = True) -> AlphaPatch:
+                check_points: bool = False, method2: bool = True,
+                mach_polys: str = "segment", div_fine: int = DIV_FINE,
+                de_fine: int = DE_FINE, mach_fine: bool = True,
+                alpha_q: int = ALPHA_Q, cycle_s: float | None = None) -> AlphaPatch:
     """The patch text for fit ``f`` (a :class:`alpha69.firmware.fit.Fit`), with every register
     initialised at ``reset`` (default: level flight at the fit's centre Mach). The Mach count
     is the coarsest of 2^-12 .. 2^-15 whose polynomial chains fit their registers.
@@ -213,10 +224,11 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     free carry Method II); else Method III alone with the fixed weight and quartics in Mach."""
     if mach_inc is None:
         err = None
-        for k in range(12, 16):
+        for k in (range(15, 11, -1) if mach_fine else range(12, 16)):
             try:
                 return build_patch(f, reset, q_fs, dc, dc_div, rule, 2.0 ** -k, check_points,
-                                   method2)
+                                   method2, mach_polys, div_fine, de_fine, mach_fine, alpha_q,
+                                   cycle_s)
             except UserError as exc:
                 err = exc
         raise err
@@ -228,8 +240,8 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
         reset = replace(reset, vt=1116.4 * reset.mach)      # sea-level speed of sound
     q_fs = q_fs or Q_MARGIN * reset.qbar
     notes = []
-    da = ALPHA_FS / (1 << 19) * ALPHA_Q            # rad per alpha increment
-    c0, c1, cde = (poly(f.c[k]) for k in ("c0", "c1", "cde"))
+    da = ALPHA_FS / (1 << 19) * alpha_q            # rad per alpha increment
+    c0, c1, cde = choose_polys(f, reset.mach, mach_polys if method2 else "quartic")
     s = poly([0.0, 1.0, f.s2, f.s3])
     urange = tuple(np.clip([(reset.mach - MACH_WINDOW - mc) / mr,
                             (reset.mach + MACH_WINDOW - mc) / mr], -1.0, 1.0))
@@ -247,7 +259,7 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     ds = max(ds, ds_min)
     # the quotient's increment: as small as lets CZW follow alpha at the slew rate (one alpha
     # increment changes C_z by at most c1 s' dalpha), below the loop's (czp's Y < 2^19)
-    dc_div = dc_div or min(1.1 * c1max * sdmax * da, dc / 2.1)
+    dc_div = dc_div or min(1.1 * c1max * sdmax * da, dc / 2.1) / div_fine
     # divider: q register (den), quotient register (quot); weights of d(q CZW): dF
     qd = 2 ** math.floor(math.log2(FILL * dc_div / CZW_MAX))
     dq = q_fs * qd / (1 << 19)
@@ -255,7 +267,7 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     daz = dF * S / W
     if AZ_MAX_G / daz > FILL:
         raise UserError("alpha.dda: the Az word cannot hold 12 g at this q scale")
-    dde = 0.45 * dc / cdemax * 0.98
+    dde = 0.45 * dc / cdemax * 0.98 / de_fine
     dde = 2.0 ** math.floor(math.log2(dde))
     du = mach_inc / mr
     sc = DDAScales(daz, dq, mach_inc, dde, dc, dc_div, q_fs)
@@ -270,7 +282,7 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     wr = _Writer(check_points)
     wr.raw("; alpha.dda: Figure 23's high-accuracy alpha computer on the DDA (report V.3.5,")
     wr.raw("; Figure 27 designed anew). Generated by `alpha69 dda-alpha` from the C_z fit")
-    wr.raw(f"; of {f.aircraft}: do not edit (firmware/alpha_dda.py explains every unit).")
+    wr.raw(f"; of {f.aircraft}: do not edit (firmware/dda/alpha.py explains every unit).")
     wr.raw(f"; increments: alpha {math.degrees(da):.5f} deg, C_z {dc:g} (loop), "
            f"{dc_div:g} (divider), Az {daz:.5g} g, q {dq:.5g} psf, Mach {mach_inc:g}, "
            f"de {math.degrees(dde):.4f} deg")
@@ -307,10 +319,7 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     l_b = ds / q_b
     w_c1 = dc * q_b / (P * ds)
     q_a = w_c1 / l_a
-    # with Method II the chains are quadratics about the reset Mach (V.1.3: "a functional
-    # relationship ... expressing C_z as a function of powers of alpha and Mach"): over the
-    # +-0.15 Mach window they differ from the quartics by at most 0.03 deg of alpha
-    ch = (lambda p: _taylor(p, u0, 2)) if method2 else (lambda p: p)
+    ch = lambda p: p            # the chains compute _mach_polys' polynomials
     c0n = _chain(wr, "cz0_", ch(c0), "u", du, u0, urange, dc, "mach", urange, notes)
     c1n = _chain(wr, "cz1_", ch(c1), "u", du, u0, urange, w_c1, "mach", urange, notes)
     l_d = dde / max(2, 2 * math.floor(dde * FILL / DE_MAX / 2))
@@ -320,14 +329,14 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     wr.raw("; --- products c1 s and cde de by integrator pairs")
     for k, src in enumerate(s_names):
         wr.unit("integrator", f"pa{k + 1}", f"Y = c1 + F1 df; sends (c1 + F1 df) ds/2 ({src})",
-                dx=src, dy=c1n, q=f"#{_q(q_a, 'pa')}", y=_w(b1 / l_a))
+                dx=src, dy=c1n, q=_q(q_a, 'pa'), y=_w(b1 / l_a))
     wr.unit("integrator", "pb", "Y = s(alpha); sends s dc1", dx=c1n, dy=", ".join(s_names),
             q=f"#{q_b}", y=_w(s(alpha0) / l_b))
     l_c = dc / (P * dde)
     wr.unit("integrator", "pc", "Y = cde(u); sends cde d(de)", dx="de", dy=cden,
-            q=f"#{_q(w_cde / l_c, 'pc')}", y=_w(cde(u0) / l_c))
+            q=_q(w_cde / l_c, 'pc'), y=_w(cde(u0) / l_c))
     wr.unit("integrator", "pd", "Y = de; sends de dcde", dx=cden, dy="de",
-            q=f"#{_q(q_d, 'pd')}", y=_w(reset.de / l_d))
+            q=_q(q_d, 'pd'), y=_w(reset.de / l_d))
     wr.raw("; --- e = C_z(alpha) - CZW through three followers; the alpha servo steps alpha")
     wr.unit("servo", "sum1", "follows (c1 + F1 df) ds", dy="pa1, pa2, -sum1", q="#1")
     wr.unit("servo", "sum2", "follows d(cde de)", dy="pc, pd, -sum2", q="#1")
@@ -336,14 +345,14 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     wr.unit("servo", "aerr", "register e; one alpha increment a cycle of its sign",
             dy="sum1, sum2, sum3", q="#1")
     wr.unit("integrator", "alpha", f"Y = alpha, 2^19 = {math.degrees(ALPHA_FS):.1f} deg",
-            dy="aerr", q=f"#{ALPHA_Q}", y=_w(alpha0 / (ALPHA_FS / (1 << 19))))
+            dy="aerr", q=f"#{alpha_q}", y=_w(alpha0 / (ALPHA_FS / (1 << 19))))
     chans = {"az": (0, "az_g"), "qbar": (1, "qbar"), "mach": (2, "mach"), "de": (3, "de")}
     outputs = ["output da0 = alpha"]
     if method2:
         m2, ai0 = write_method2(
             wr, _w, reset, weight=W, wing_area=S, dF=dF, daz_iii=daz, alpha0=alpha0,
-            alpha_step=da, alpha_per_lb=_alpha_per_lb(b0, b1, s, W, S, reset, zt),
-            notes=notes)
+            alpha_step=da, alpha_per_lb=alpha_per_lb(b0, b1, s, W, S, reset, zt),
+            notes=notes, **({"cycle_s": cycle_s} if cycle_s else {}))
         for name, (c, scale) in M2_CHANNELS.items():
             setattr(sc, scale, getattr(m2, scale))
             chans[name] = (c, scale)
@@ -351,8 +360,10 @@ def build_patch(f, reset: ResetPoint | None = None, q_fs: float | None = None,
     wr.raw()
     wr.lines += outputs
     notes.append(f"units: {wr.integrators} integrators, {wr.servos} servos")
+    model = {"c0": ch(c0), "c1": ch(c1), "cde": ch(cde), "s": s, "mc": mc, "mr": mr,
+             "zt": zt, "f0": f.f0, "f1": f.f1, "df": reset.df}
     return AlphaPatch("\n".join(wr.lines) + "\n", sc, reset, alpha0, chans, notes,
-                      m2 if method2 else None)
+                      m2 if method2 else None, wr.exact, model)
 
 
 def _s_chain(wr, s, da, alpha0, ds, notes):
@@ -376,19 +387,3 @@ def _s_chain(wr, s, da, alpha0, ds, notes):
                 q=f"#{q1}", y=_w(0.5 * d1(alpha0) / l1))
     notes.append(f"s chain: q1 {q1}, q2 {q2:.2f} (s''' = {d3:.3f})")
     return ["sd1a", "sd1b"]
-
-
-def solve_alpha(fun, lo=-0.45, hi=0.45):
-    """The alpha where the model's C_z meets the measured one (bisection; C_z falls with
-    alpha)."""
-    flo, fhi = fun(lo), fun(hi)
-    if flo * fhi > 0:
-        return 0.0 if abs(flo) < abs(fhi) else (lo if abs(flo) < abs(fhi) else hi)
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        fm = fun(mid)
-        if (fm > 0) == (flo > 0):
-            lo, flo = mid, fm
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)

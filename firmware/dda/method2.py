@@ -37,6 +37,7 @@ import math
 from dataclasses import dataclass
 
 from alpha69.errors import UserError
+from alpha69.isa.dda.tables import CYCLE_SECONDS
 
 __all__ = ["Method2Scales", "write_method2", "M2_CHANNELS", "solve_alpha_i", "CIRCLE_Q",
            "AZ_HOLD_G", "AZ_M2_MAX_G", "LAG_Q", "WEIGHT_TAU_S"]
@@ -44,7 +45,7 @@ __all__ = ["Method2Scales", "write_method2", "M2_CHANNELS", "solve_alpha_i", "CI
 P = float(1 << 20)
 FILL = 0.9 * (1 << 19)
 G = 32.174
-CYCLE_S = 192e-6
+CYCLE_S = CYCLE_SECONDS    # the report's cycle; a variant's comes as write_method2's cycle_s
 CIRCLE_Q = 46            # alpha_i increment = 46 / 2^20 rad = 0.00251 deg (13 deg/s slew)
 Q_FINE = 4               # hdot/V steps per e increment: the divider resolves 4 x finer
 AZ_M2_MAX_G = 6.0        # |Ax|, |Az| the Method II products hold
@@ -94,17 +95,21 @@ def _int(v: float, what: str, lo: int = 1) -> int:
 
 
 def write_method2(wr, w, reset, *, weight: float, wing_area: float, dF: float, daz_iii: float,
-                  alpha0: float, alpha_step: float, alpha_per_lb: float, notes: list):
+                  alpha0: float, alpha_step: float, alpha_per_lb: float, notes: list,
+                  cycle_s: float = CYCLE_S):
     """Write the Method II units and the weight loop with ``wr`` (alpha_dda._Writer); ``w`` is
     alpha_dda's word formatter. Returns the channel scales and the alpha_i reset value. The
-    caller feeds ``azw`` (Az dW, weight dF) into the measured C_z's servo."""
+    caller feeds ``azw`` (Az dW, weight dF) into the measured C_z's servo. ``cycle_s``: the
+    machine's cycle (a variant's clock or units): the lag's and the weight loop's time
+    constants are kept in seconds."""
     da = CIRCLE_Q / P                               # rad per alpha_i increment
     l = 1.0 / FILL                                  # LSB of sin and cos
     w_circ = P * l * da                             # the dsin / -dcos streams' weight
     l_a = AZ_M2_MAX_G / FILL                        # LSB of Az (and Ax) in the products
     de = P * l_a * w_circ                           # weight of every stream into e (g)
     daz = de / (P * l)                              # the fine Az (and Ax) count (g)
-    tau = P * CYCLE_S / LAG_Q
+    lag_q = max(1, int(round(LAG_Q * cycle_s / CYCLE_S)))
+    tau = P * cycle_s / lag_q
     dv = de * G * tau                               # ft/s per airspeed count
     vmax = V_MARGIN * max(reset.vt, 100.0)
     q_v = max(1, int(math.floor(dv * FILL / vmax)))
@@ -124,10 +129,10 @@ def write_method2(wr, w, reset, *, weight: float, wing_area: float, dF: float, d
     l_zw = daz_iii / q_zw
     dW = dF * wing_area / (P * l_zw)                # lb per weight increment (Az dW/S = dF)
     alpha_w = max(alpha_per_lb, 1e-12)               # rad of alpha per lb
-    q_w = max(1, _int(alpha_step * P * CYCLE_S / (WEIGHT_TAU_S * dW * alpha_w), "the weight "
+    q_w = max(1, _int(alpha_step * P * cycle_s / (WEIGHT_TAU_S * dW * alpha_w), "the weight "
                           "loop's q", lo=0))      # at least 1: a shorter time constant
     l_w = alpha_step / q_w
-    tau_w = P * CYCLE_S * l_w / (dW * alpha_w)
+    tau_w = P * cycle_s * l_w / (dW * alpha_w)
     k_crs = P * da / alpha_step                      # alpha_i increments -> alpha's increments
     if k_crs > FILL:
         raise UserError("alpha.dda: alpha_i's increment is coarser than alpha's (scales)")
@@ -140,7 +145,7 @@ def write_method2(wr, w, reset, *, weight: float, wing_area: float, dF: float, d
         wr.raw(f"input {name:<5} ad={ch}  w={w(value / count)}")
     wr.raw("; --- Method II (eq. 70-72): e = Vdot/g + hdot/V - Ax cos(alpha_i) - Az sin(alpha_i)")
     wr.unit("integrator", "lag", f"Y = V - V_f = tau Vdot, tau {tau:.3f} s (pseudo-rate)",
-            dx="dt", dy="vt, -lag", q=f"#{LAG_Q}", y="#0")
+            dx="dt", dy="vt, -lag", q=f"#{lag_q}", y="#0")
     wr.unit("integrator", "vdq", "Y = V; sends V d(hdot/V)", dx="dq", dy="vt", q=f"#{q_v}",
             y=w(reset.vt / l_v))
     wr.unit("integrator", "qdv", "Y = hdot/V; sends (hdot/V) dV", dx="vt", dy="dq",
@@ -189,4 +194,4 @@ def write_method2(wr, w, reset, *, weight: float, wing_area: float, dF: float, d
                  f"Az/Ax count {daz:.3g} g, V count {dv:.4g} ft/s, hdot count {dh:.3g} ft/s, "
                  f"weight step {dW:.3g} lb, weight loop tau {tau_w:.0f} s")
     return Method2Scales(daz, daz, dv, dh, da, de, dW, dW / q_wt, l_ai,
-                         dW / (l_w * P * CYCLE_S), tau), ai0
+                         dW / (l_w * P * cycle_s), tau), ai0
