@@ -68,17 +68,29 @@ def _output(args, packaged: Path, folder: str, stem: str, suffix: str) -> Path:
 def cmd_fit(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.firmware.wnc import INCLUDE
-    from alpha69.firmware.wnc.include import include_text
+    from alpha69.firmware.wnc.include import PITCH_INCLUDE, include_text, pitch_text
     from alpha69.sim.loop.fits import fit_aircraft, fit_options
     from alpha69.sim.world.aircraft import load_aircraft
     out_path = _output(args, INCLUDE, "build/fit", "appendix", ".inc")
+    if args.update_firmware and args.pitch_rate is not None:
+        raise UserError("--update-firmware regenerates the Appendix aircraft's packaged "
+                        "include, which has no pitch-rate term: leave out --pitch-rate")
+    if args.chord is not None and args.pitch_rate is None:
+        raise UserError("--chord is the chord of the pitch-rate term: give --pitch-rate too")
     outputs = OutputSet(inputs=[args.aircraft] if args.aircraft else [])
     out = outputs.add(out_path, ".inc", folder=out_path.parent)
+    # the packaged build reads generated/pitch.inc; a user's fit writes it with --pitch-rate
+    pitch = (outputs.add(out_path.parent / PITCH_INCLUDE, ".inc", folder=out_path.parent)
+             if args.update_firmware or args.pitch_rate is not None else None)
     ac = load_aircraft(args.aircraft)
     f = fit_aircraft(args.aircraft, ac,
-                     **fit_options(args.alpha_range, args.mach_range, args.weighting))
+                     **fit_options(args.alpha_range, args.mach_range, args.weighting,
+                                   args.pitch_rate, args.chord))
+    source = args.aircraft or "(Appendix aircraft)"
     with outputs:
-        out.stage().write_text(include_text(f, args.aircraft or "(Appendix aircraft)"))
+        out.stage().write_text(include_text(f, source))
+        if pitch is not None:
+            pitch.stage().write_text(pitch_text(f, source))
     r = f.report
     print(f"{out_path}: C_z(alpha, Mach) fit over Mach {f.mach_range[0]:.3f}.."
           f"{f.mach_range[1]:.3f}: alpha error rms {r['alpha_error_deg_rms']:.3f} deg, max "
@@ -91,6 +103,14 @@ def cmd_fit(args) -> int:
     print(f"  scales: weight/{sc.wt_fs:g} lb, C_z/{sc.cz_fs:g}, numerator shift {sc.q_shift}, "
           f"flap/{math.degrees(sc.df_fs):.1f} deg; alpha fitted over "
           f"{math.degrees(f.alpha_range[0]):.1f}..{math.degrees(f.alpha_range[1]):.1f} deg")
+    worst = max(r["alpha_steps"], key=lambda p: p["total"] / p["limit"])
+    print(f"  weight {f.weight:,.0f} lb on {f.wing_area:,.1f} ft^2: the words' steps, at most "
+          f"{worst['total']:.3f} deg of alpha (at q = {worst['q']:.4g} lb/ft^2; limit "
+          f"{worst['limit']:g})")
+    if f.kq is not None:
+        print(f"  pitch-rate term: C_z_q {f.czq:g} per rad, chord {f.chord:g} ft (Kq "
+              f"{f.kq:.4g} ft); rate gyro full scale {sc.qr_fs:.4g} rad/s, shift "
+              f"{sc.qr_shift}: {out_path.parent / PITCH_INCLUDE}")
     return 0
 
 

@@ -114,6 +114,12 @@ def add_fit_options(p) -> None:
     p.add_argument("--mach-range", metavar="LO:HI",
                    help="Mach range of the C_z fit, e.g. 0.2:0.95 (default: the flight "
                         "conditions' +-10 %%, or the C_z table's Mach range)")
+    p.add_argument("--pitch-rate", type=float, default=None, metavar="C_Z_Q",
+                   help="beyond the report: add the pitch-rate term C_z_q q c/(2V) (C_z_q per "
+                        "rad, negative when pitch rate adds lift; a rate gyro on A/D word 30); "
+                        "fit writes pitch.inc beside the include; run flies the trace column q_dps")
+    p.add_argument("--chord", type=float, default=None, metavar="FT",
+                   help="mean aerodynamic chord for --pitch-rate (default: the file's c_ft)")
     p.add_argument("--weighting", choices=("envelope", "uniform"), default="envelope",
                    help="fit points: where the flight conditions fly (-5..+8 g, Mach +-10 %%), "
                         "or a uniform alpha-Mach grid (default: envelope)")

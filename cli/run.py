@@ -41,6 +41,16 @@ def add_run_options(p) -> None:
     p.add_argument("--check-points", action="store_true",
                    help="DDA: the check-point correction (3.3, D18): a unit's Y is set to its "
                         "initial value whenever its input passes its reset value")
+    p.add_argument("--word", type=int, metavar="BITS",
+                   help="DDA: a variant of the machine with BITS-bit words, 16 to 32 (default "
+                        "20, the report's; the clock stays 5 MHz, so the cycle grows: "
+                        "docs/interpretations.md W-1)")
+    p.add_argument("--units", metavar="I+S",
+                   help="DDA: a variant with I integrators and S servos (default 32+16, the "
+                        "report's)")
+    p.add_argument("--clock", type=options.finite, metavar="MHZ",
+                   help="DDA: a variant with a faster (or slower) clock, 1 to 40 MHz (default 5, "
+                        "the report's): the same logic, a shorter cycle (W-4)")
     inject = p.add_argument("--inject", metavar="KIND:WHERE:WHEN[:BIT]",
                             help="an upset, in the machine's forms: %(forms)s "
                                  "(docs/interpretations.md R3 lists the names)")
@@ -206,10 +216,15 @@ def cmd_run(args) -> int:
     if args.input:                           # a trace the loop cannot fly fails now, too
         with progress(f"reading {args.input}") as bar:
             flights = [trace_flight(args.input, progress=bar)]
+    if args.chord is not None and args.pitch_rate is None:
+        raise UserError("--chord is the chord of the pitch-rate term: give --pitch-rate too")
+    if args.pitch_rate is not None and aircraft is None:
+        raise UserError("--pitch-rate refits the C_z model: give --aircraft FILE too")
     fit = None
     if aircraft is not None:
         fit = fit_aircraft(args.aircraft, aircraft,
-                           **fit_options(args.alpha_range, args.mach_range, args.weighting))
+                           **fit_options(args.alpha_range, args.mach_range, args.weighting,
+                                       args.pitch_rate, args.chord))
     program = machine.program(fit, args.aircraft or "(Appendix aircraft)", **program_options)
     upsets = [machine.parse_upset(args.inject, program)] if args.inject is not None else []
     if upsets:

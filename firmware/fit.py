@@ -20,10 +20,15 @@ in alpha and Mach, so Method III inverts it with one division and a short fixed-
 iteration, and its coefficients fit the 256-word ROM. This module fits that model to an
 aircraft's own C_z (the reconstructed Appendix aircraft, or a user's table) over the attached-flow
 range, chooses the scales the program's words are held at for that aircraft (:func:`scales`:
-weight, C_z, flap, numerator shift), checks that no sum the program forms can wrap, and writes an
-assembler include file. A quantity the machine cannot represent is a one-line UserError naming
-the aircraft file, the quantity, its value and the limit. The fit error is reported in degrees
-of alpha.
+weight, C_z, flap, numerator shift, from the wing loading W/S, the dynamic pressures of the
+envelope and the lift), checks that no sum the program forms can wrap and that the words' steps
+keep alpha within the report's target, and writes an assembler include file. No window of
+weight or wing area: a quantity the machine cannot represent is a one-line UserError naming
+the aircraft file, the quantity, its measured value and the limit. The fit error is reported in
+degrees of alpha.
+
+Beyond the report (an option, docs/firmware.md): a pitch-rate term C_z_q q c/(2V) in the C_z
+model, ``pitch_rate=C_z_q`` with the chord, measured with a rate gyro on one more A/D word.
 """
 
 from __future__ import annotations
@@ -36,15 +41,19 @@ import numpy as np
 from alpha69.errors import UserError
 from alpha69.firmware.polyfit import lstsq, seg_poly
 from alpha69.firmware.wnc.segments import choose_split, fit_segments, side_polyfit
-from alpha69.firmware.wnc.words import Scales, s_fits, scales, seg_mach
+from alpha69.firmware.wnc.words import KT_FPS, Scales, resolution, s_fits, scales, seg_mach
 
 __all__ = ["Fit", "fit", "parse_range", "attached_range", "default_mach_range", "envelope",
-           "uniform", "ACCEPT", "MACH_DEGREE"]
+           "uniform", "ACCEPT", "MACH_DEGREE", "envelope_points"]
 
 MACH_DEGREE = 4          # the DDA patch's c0, c1, cde: quartic in u over the whole range
 FLAP_MARGIN = 1.25       # the flap word's full scale over the flap travel
 ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
-ACCEPT = {"weight": (5000.0, 100000.0), "wing area": (100.0, 2000.0), "Mach": (0.1, 3.0)}
+# the Mach word holds 0..4 (alpha.s, MA_FS) and the report's envelope reaches Mach 3 (IV.4);
+# weight and wing area have no window: the scales follow them (firmware/wnc/words.py)
+ACCEPT = {"Mach": (0.1, 3.0)}
+RHO_SL = 0.0023769       # slug/ft^3: sea level, for the airspeed of a q (equivalent airspeed)
+TARGET_FROM_KT = 90.0    # the report's accuracy targets start at 90 kt (IV.4)
 
 
 @dataclass
@@ -71,6 +80,14 @@ class Fit:
     cw: dict = field(default_factory=dict)
     split: float = 1.0
     seg_range: float = 1.0
+    # beyond the report: the pitch-rate term C_z_q q c/(2V) = kq q/V (kq = C_z_q c/2, ft)
+    czq: float | None = None                  # per rad of q c/(2V)
+    chord: float | None = None                # ft
+    v_min: float = 100.0                      # ft/s: the lowest airspeed of the envelope
+
+    @property
+    def kq(self) -> float | None:
+        return None if self.czq is None else self.czq * self.chord / 2
 
     def cz(self, alpha, mach, de=0.0, df=0.0):
         """The WNC program's model (the segmented Mach polynomials)."""
@@ -193,23 +210,56 @@ def flap_scale(ac) -> float:
     return FLAP_MARGIN * max(abs(lim[0]), abs(lim[1]), math.radians(1.0))
 
 
-def _check_aircraft(ac) -> None:
-    for what, v in (("weight", ac.W), ("wing area", ac.S)):
-        lo, hi = ACCEPT[what]
-        unit = "lb" if what == "weight" else "ft^2"
-        if not lo <= v <= hi:
-            raise UserError(f"{what} {v:g} {unit} is outside the accepted {lo:g}..{hi:g} {unit}",
-                            file=ac.path)
+def envelope_points(aero, A, M, cz, slope, alpha_hi) -> list[tuple[float, float, float, float]]:
+    """Where the words' resolution is judged (words.resolution): (q lb/ft^2, |C_z| at 1 g,
+    |dC_z/dalpha|, airspeed ft/s) at each flight condition's trim that the aircraft can fly
+    (its 1-g C_z within the lift of the fitted alpha range, ``alpha_hi``); for a firmware aircraft
+    (or one that flies none of its conditions) at the slowest 1-g flight the report's targets
+    cover: 90 kt (IV.4), or the stall speed of the fitted C_z's largest lift if faster
+    (sea-level airspeeds)."""
+    ac = aero.ac
+    out = []
+    for f in ac.flight_conditions.values():
+        cz1 = ac.W / (f.q * ac.S)
+        reach = -(aero.cz_basic(alpha_hi, f.mach)[0] + aero.cz_flap(alpha_hi, f.df)[0])
+        if cz1 > 1.05 * reach:
+            continue                  # not a flight of this aircraft: no target to keep there
+        sl = abs(aero.dcz_dalpha(f.alpha0, f.mach, f.de0, f.df))
+        out.append((f.q, cz1, sl, f.va))
+    if not out:                       # a firmware aircraft, or none of its conditions flies
+        k = int(np.argmin(cz))                   # the most lift (C_z most negative)
+        czmax = max(-float(cz[k]), 1e-6)
+        q = max(ac.W / (ac.S * czmax), 0.5 * RHO_SL * (TARGET_FROM_KT * KT_FPS) ** 2)
+        cz1 = ac.W / (ac.S * q)
+        j = int(np.argmin(np.abs(cz + cz1)))     # the fitted point nearest that lift
+        out.append((q, cz1, abs(float(slope[j])), math.sqrt(2 * q / RHO_SL)))
+    return out
+
+
+def _pitch(ac, pitch_rate, chord):
+    """(C_z_q, chord) of the pitch-rate option, checked; (None, None) without it."""
+    if pitch_rate is None:
+        return None, None
+    c = ac.c if chord is None else float(chord)
+    if not (math.isfinite(c) and c > 0):
+        raise UserError("the pitch-rate term C_z_q q c/(2V) needs the mean chord: the file has "
+                        "no c_ft (a firmware aircraft); give --chord FT", file=ac.path)
+    if not (math.isfinite(pitch_rate) and pitch_rate != 0):
+        raise UserError(f"pitch-rate C_z_q {pitch_rate!r}: need a finite, nonzero number (per "
+                        "rad of q c/2V; lift grows with pitch rate: negative)", file=ac.path)
+    return float(pitch_rate), c
 
 
 def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
-        split=None) -> Fit:
+        split=None, pitch_rate: float | None = None, chord: float | None = None) -> Fit:
     """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel), over
     ``alpha_range`` (rad; default: the attached-flow range, :func:`attached_range`) and
     ``mach_range`` (default: the flight conditions' +-10 %, or the table's), sampled where the
-    aircraft flies (:func:`envelope`) or on a uniform grid; then the scales (:func:`scales`)."""
+    aircraft flies (:func:`envelope`) or on a uniform grid; then the scales (:func:`scales`).
+    ``pitch_rate``: C_z_q (per rad of q c/2V) for the program's optional q term, with
+    ``chord`` (ft; default the file's c_ft)."""
     ac = aero.ac
-    _check_aircraft(ac)
+    czq, chord = _pitch(ac, pitch_rate, chord)
     mr_given = mach_range is not None
     mach_range = tuple(mach_range) if mr_given else default_mach_range(aero)
     lo, hi = ACCEPT["Mach"]
@@ -298,7 +348,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
     zt = (0.0, float(t1), float(t2))
     f = Fit(ac.name, fit_mach, alpha_range, {"c0": c0, "c1": c1, "cde": cde},
             float(s2), float(s3), float(f0), float(f1), zt, ac.W, ac.S, mc, mr, path=ac.path,
-            df_fs=flap_scale(ac), cw=cw, split=msplit, seg_range=mrs)
+            df_fs=flap_scale(ac), cw=cw, split=msplit, seg_range=mrs, czq=czq, chord=chord)
     err = np.degrees((f.cz(A, M) - cz) / slope_safe)
     f.report = {
         "alpha_error_deg_max": float(np.abs(err).max()),
@@ -311,7 +361,13 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
         if near.any():
             e = err[near]
             f.report["per_fc"][fc.id] = (float(np.abs(e).max()), float(np.sqrt((e ** 2).mean())))
+    f.report["points"] = envelope_points(aero, A, M, cz, slope, alpha_range[1])
+    f.v_min = min((p[3] for p in f.report["points"]), default=TARGET_FROM_KT * KT_FPS) * (
+        1 - ENVELOPE_MACH)
     f.scales = scales(f)
     f.report["scales"] = {"WT_FS": f.scales.wt_fs, "CZ_FS": f.scales.cz_fs, "DF_FS": f.df_fs,
                           "Q_SHIFT": f.scales.q_shift}
+    if f.kq is not None:
+        f.report["scales"].update(QR_FS=f.scales.qr_fs, QR_SHIFT=f.scales.qr_shift)
+    f.report["alpha_steps"] = resolution(f, f.scales)
     return f

@@ -164,11 +164,13 @@ def test_arbitrary_ad_words_never_wrap_a_state(verilator_engine, kind):
 
 
 def test_refusals_are_one_line_with_the_file(tmp_path):
-    small = scaled_aircraft(tmp_path, APPENDIX_W, 50.0)
+    # no window on weight or wing area (issue 19): the refusal left is a measured one, 1 g at
+    # 20,000 lb/ft^2 needs more dynamic pressure than the q word holds
+    heavy = scaled_aircraft(tmp_path, 1e6, 50.0)
     with pytest.raises(UserError) as exc:
-        fit(AeroModel(load_aircraft(small)))
+        fit(AeroModel(load_aircraft(heavy)))
     msg = str(exc.value)
-    assert small in msg and "wing area 50" in msg and "100..2000" in msg and "\n" not in msg
+    assert heavy in msg and "beyond the q word's full scale 4096" in msg and "\n" not in msg
     with pytest.raises(UserError, match="Mach range"):
         fit(AeroModel(), mach_range=(0.2, 3.5))
     with pytest.raises(UserError, match="alpha range"):
@@ -230,7 +232,9 @@ def test_run_json_summary(tmp_path):
     ([[0.1, 0.1, 0.1], [0.1, 0.1, 0.1]], [0.2, 0.9], "no slope"),
     ([[-0.5, 0.0, 0.5], [-0.5, 0.0, 0.5]], [0.2, 0.9], "rises with alpha"),
     ([[0.8, 0.0, -0.8]], [0.5], None),                       # one Mach: every Mach alike
-    ([[8e-5, 0.0, -8e-5], [8e-5, 0.0, -8e-5]], [0.2, 0.9], None),   # a straight line
+    ([[0.8, 0.0, -0.8], [0.8, 0.0, -0.8]], [0.2, 0.9], None),       # a straight line
+    # a slope of 0.00046 per rad: 1 g needs q = 833,333 lb/ft^2, beyond the q word
+    ([[8e-5, 0.0, -8e-5], [8e-5, 0.0, -8e-5]], [0.2, 0.9], "beyond the q word's full scale"),
 ])
 def test_odd_tables_fit_or_refuse_in_one_line(tmp_path, rows, mach, ok):
     p = tmp_path / "odd.toml"

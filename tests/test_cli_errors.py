@@ -69,9 +69,10 @@ HEAVY = ("mass_slug = 680.0", "mass_slug = 1e12")
     # 10^12 slugs: once fitted with exit 0, then "no level-flight trim" from run
     ([HEAVY], "W_lb': 21889 lb is not mass_slug x g = 3.2174e+13 lb"),
     ([("W_lb = 21889.0", "W_lb = 3.2e13")], "W_lb': 3.2e+13 lb is not mass_slug x g"),
-    # heavy and consistent: beyond the weights the alpha program's scales take
+    # heavy and consistent: no weight window (issue 19), but no scale of the alpha program's
+    # words holds W/S = 8e10 lb/ft^2: a measured limit, with its number
     ([HEAVY, ("W_lb = 21889.0", "W_lb = 3.2174e13")],
-     "weight 3.2174e+13 lb is outside the accepted 5000..100000 lb"),
+     "limit 0.49: the program cannot represent this aircraft"),
 ])
 def test_an_impossible_aircraft_is_refused_with_its_reason(tmp_path, capsys, command, edits,
                                                            words):

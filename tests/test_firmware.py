@@ -7,7 +7,7 @@ import pytest
 
 from alpha69.errors import UserError
 from alpha69.firmware.wnc import INCLUDE
-from alpha69.firmware.wnc.include import include_text
+from alpha69.firmware.wnc.include import PITCH_INCLUDE, include_text, pitch_text
 from alpha69.firmware.wnc.interface import build, from_words, to_words
 from alpha69.firmware.wnc.model import run_float
 from alpha69.firmware.wnc.timing import worst_case
@@ -38,6 +38,10 @@ def test_generated_include_is_current():
     have = INCLUDE.read_text()
     strip = lambda t: [l for l in t.splitlines() if not l.startswith("; Generated")]
     assert strip(have) == strip(text), "run `alpha69 fit` to regenerate the include"
+    # and beside it the pitch-rate include: no words for the Appendix aircraft (no C_z_q)
+    pitch = (INCLUDE.parent / PITCH_INCLUDE).read_text()
+    assert strip(pitch) == strip(pitch_text(appendix_fit(), "(Appendix aircraft)"))
+    assert all(l.startswith(";") for l in pitch.splitlines())
 
 
 def test_mach_tables_are_picked_by_the_index(prog):

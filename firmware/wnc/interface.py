@@ -26,6 +26,9 @@ from alpha69.isa.wnc.tables import SCRATCH_WORDS
 # the A/D input words the program reads: accelerations Az, Ax (g), airspeed (ft/s), altitude
 # rate (ft/s), Mach, dynamic pressure (lb/ft^2), elevator and flap (rad), throttle (0..1)
 INPUT_NAMES = ("AZ", "AX", "VT", "HD", "MA", "QB", "DE", "DF", "TH")
+# beyond the report: the pitch rate (rad/s, a rate gyro), read by a program fitted with
+# alpha69 fit --pitch-rate (generated/pitch.inc declares it)
+OPTIONAL_INPUTS = ("QR",)
 OUTPUT_UNITS = {"ALPHA": "rad", "ALPHAI": "rad", "WT": "lb"}
 
 
@@ -62,7 +65,8 @@ class AlphaProgram:
         missing = [n for n in INPUT_NAMES if n not in image.inputs]
         if missing:
             raise UserError(f"the program lacks A/D input words {', '.join(missing)}")
-        ins = {n: (image.inputs[n], fs(n)) for n in INPUT_NAMES}
+        ins = {n: (image.inputs[n], fs(n)) for n in INPUT_NAMES + OPTIONAL_INPUTS
+               if n in image.inputs}
         outs = {n: (image.outputs[n], fs(n)) for n in OUTPUT_UNITS}
         return cls(image, ins, outs, int(sym["idle"].value), float(sym["W_INIT_LB"].value))
 
@@ -70,6 +74,10 @@ class AlphaProgram:
     def input_words(self, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """A/D words per frame for every input, from ``values[name]`` per frame in the unit of
         the input's full scale."""
+        missing = [n for n in self.inputs if n not in values]
+        if missing:
+            raise UserError(f"the program reads A/D words {', '.join(missing)} that the flight "
+                            "does not give (QR: the pitch rate, trace column q_dps)")
         return {name: to_words(values[name], fs) for name, (_, fs) in self.inputs.items()}
 
     def initial_scratchpad(self, words: dict[str, np.ndarray]) -> list[int]:
@@ -113,6 +121,6 @@ def build(fit=None, source_name: str = "(Appendix aircraft)") -> "AlphaProgram":
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(source("alpha.s"), Path(tmp) / "alpha.s")
         (Path(tmp) / "generated").mkdir()
-        write_include(fit, Path(tmp) / "generated" / "appendix.inc", source_name)
+        write_include(fit, Path(tmp) / "generated" / "appendix.inc", source_name)   # + pitch.inc
         image = assemble_file(Path(tmp) / "alpha.s")
     return AlphaProgram.from_image(image)

@@ -34,6 +34,7 @@ STATE_BOUNDS = {
     "B1": (-0.5, 0.5), "CZW": (-0.5, 0.5), "ZT": (-0.25, 0.25), "WL": (-64 / 32768, 63 / 32768),
     "WT": (-0.5, 0.5), "ALPHA": (-1.0, MAX), "ALPHAI": (-1.0, MAX),
 }
+# with the pitch-rate term CZW is below C_QS + 2^-QR_SHIFT < 1/2 (the fit's bound): the same
 
 
 class TwinError(RuntimeError):
@@ -61,7 +62,10 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
     x = {n: from_words(words[n], 1.0) for n in words}      # fractions, as the program sees them
     n = len(x["AZ"])
     degree = int(sym["MACH_DEGREE"].value)
-    q_shift = int(sym["Q_SHIFT"].value)
+    q_field = int(sym["Q_FIELD"].value)          # the SR field; the index adds Q_HIGH_X above
+    high_x = int(sym["Q_HIGH_X"].value)           # 256 lb/ft^2, and q is rotated LOW_Q_SL below
+    low_sl = int(sym["LOW_Q_SL"].value)
+    qr_shift = int(sym["QR_SHIFT"].value) if "QR" in prog.inputs else None
     k_dv = round(c["K_DV"] * 32768) / 32768.0
     # the two sides' tables (u < 0: CZ_Mj, u >= 0: CZ_Pj), rows c0, c1, cde two words apart
     table = {side: {j: [_next(prog.image, f"{side}{j}", r) for r in (0, 2, 4)]
@@ -88,9 +92,11 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
         b1 = c1 + c["CZ_F1"] * df
         # 3. C_z measured = (W Az - Z_T)/(q S), the two ranges of q
         zt = (c["ZT_2"] * th + c["ZT_1"]) * th
-        den, low = _den(int(words["QB"][k]), round(c["K_16TH"] * 32768))
-        shift = q_shift + (0 if low else 4)
+        den, low = _den(int(words["QB"][k]), round(c["K_16TH"] * 32768), low_sl)
+        shift = q_field + (0 if low else high_x)
         czw = _div((w * az - zt) / 2 ** shift, den) * c["C_QS"]
+        if qr_shift is not None:                 # less the pitch-rate term (beyond the report)
+            czw += _div(x["QR"][k], vt) / 2 ** qr_shift
         # 4. Method II and the weight, unless |Az| < 0.5 g (Az^2; -1 x -1 reads -1, W7)
         az2 = -1.0 if az == -1.0 else az * az
         if az2 - c["K_AZ2"] >= 0:
@@ -116,13 +122,14 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
     return out
 
 
-def _den(qb: int, k16: int) -> tuple[float, bool]:
+def _den(qb: int, k16: int, sl: int = 4) -> tuple[float, bool]:
     """The divisor of C_z and its range, on the words as alpha.s forms them: q - 1/16 (which
-    wraps only for q below -15/16), then q rotated left 4 places for q < 256 lb/ft^2 (exact for
-    the 0 <= q < 256 of flight; for an impossible negative q the rotation, as the machine)."""
+    wraps only for q below -15/16), then q rotated left ``sl`` places (LOW_Q_SL: 4, less for
+    a high wing loading) for q < 256 lb/ft^2 (exact for the 0 <= q < 256 of flight; for an
+    impossible negative q the rotation, as the machine)."""
     low = ((qb - k16) & 0xFFFF) >= 0x8000
-    if low:
-        qb = ((qb << 4) | (qb >> 12)) & 0xFFFF
+    if low and sl:
+        qb = ((qb << sl) | (qb >> (16 - sl))) & 0xFFFF
     return _signed(qb) / 32768.0, low
 
 

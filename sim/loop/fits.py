@@ -24,7 +24,7 @@ def appendix_fit() -> Fit:
 
 def fit_aircraft(path: str | None, aircraft=None, **options) -> Fit:
     """The fit of the aircraft file ``path`` (or of ``aircraft`` already loaded); ``options``:
-    ``alpha_range`` (rad), ``mach_range``, ``weighting``."""
+    ``alpha_range`` (rad), ``mach_range``, ``weighting``, ``pitch_rate`` and ``chord``."""
     if path is None and aircraft is None and not options:
         return appendix_fit()
     ac = aircraft if aircraft is not None else load_aircraft(path)
@@ -36,9 +36,13 @@ def fit_aircraft(path: str | None, aircraft=None, **options) -> Fit:
                         "outside any aircraft's", file=ac.path) from None
 
 
-def fit_options(alpha_range: str | None, mach_range: str | None, weighting: str) -> dict:
-    """The fit's keyword arguments from the command line's ``LO:HI`` texts (degrees of alpha)."""
+def fit_options(alpha_range: str | None, mach_range: str | None, weighting: str,
+                pitch_rate: float | None = None, chord: float | None = None) -> dict:
+    """The fit's keyword arguments from the command line's ``LO:HI`` texts (degrees of alpha);
+    ``pitch_rate``: C_z_q per rad of q c/(2V), with ``chord`` (ft), beyond the report."""
     out = {"weighting": weighting}
+    if pitch_rate is not None:
+        out.update(pitch_rate=pitch_rate, chord=chord)
     if alpha_range:
         lo, hi = parse_range(alpha_range, "--alpha-range")
         out["alpha_range"] = (np.radians(lo), np.radians(hi))

@@ -8,6 +8,9 @@
         .equ    WT_FS, 65536.0
         .equ    CZ_FS, 16.0
         .equ    Q_SHIFT, 0
+        .equ    Q_FIELD, 0   ; SR field of the numerator's shift
+        .equ    Q_HIGH_X, 4   ; X above 256 lb/ft^2: shift 4 + Q_SHIFT
+        .equ    LOW_Q_SL, 4   ; q rotated left this far below 256 lb/ft^2
         .equ    DF_FS, 0.654498   ; rad: flap word, full scale = flap travel
         .equ    ALPHA_FIT_LO, -0.279253   ; rad: the fitted alpha range
         .equ    ALPHA_FIT_HI, 0.322886

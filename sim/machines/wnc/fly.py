@@ -30,13 +30,15 @@ INPUT_CHANNELS = {
     "AZ": ("az", 1 / G), "AX": ("ax", 1 / G), "VT": ("vt", 1.0), "HD": ("hdot", 1.0),
     "MA": ("mach", 1.0), "QB": ("qbar", 1.0), "DE": ("de", 1.0), "DF": ("df", 1.0),
     "TH": ("throttle", 1.0),
+    "QR": ("q", 1.0),       # the pitch-rate program only (fit --pitch-rate; beyond the report)
 }
 
 
 def input_words(prog: AlphaProgram, record: FlightRecord) -> dict[str, np.ndarray]:
     """A/D words per frame (one record sample per frame) for every input of ``prog``."""
     values = {}
-    for name, (ch, factor) in INPUT_CHANNELS.items():
+    for name in prog.inputs:            # only what the program reads: QR is optional
+        ch, factor = INPUT_CHANNELS[name]
         if ch not in record:
             raise UserError(f"the flight record has no channel {ch!r} for input {name}")
         values[name] = record[ch] * factor
