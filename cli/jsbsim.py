@@ -56,6 +56,7 @@ def register(sub) -> None:
                     "at a few flight conditions; write an aircraft TOML that alpha69 fit and "
                     "alpha69 run --aircraft take.")
     a.add_argument("model", help="JSBSim model name or NAME.xml")
+    _band_options(a)
     a.add_argument("--full", action="store_true",
                    help="also the 6-DOF data (inertias, drag polar, trims with their Table IV "
                         "derivatives): a file alpha69 fly --aircraft can fly")
@@ -68,12 +69,15 @@ def register(sub) -> None:
                         "file extracted from a JSBSim model (as alpha69 jsbsim-aircraft).")
         b.add_argument("--jsbsim", metavar="MODEL", required=True,
                        help="JSBSim model name or NAME.xml")
+        _band_options(b)
         b.add_argument("--full", action="store_true",
                        help="also the 6-DOF data (see alpha69 jsbsim-aircraft --help)")
         b.add_argument("-o", "--output", required=True, metavar="FILE.toml",
                        help="file to write")
         b.set_defaults(func=lambda args: cmd_jsbsim_aircraft(
-            argparse.Namespace(model=args.jsbsim, full=args.full, output=args.output)))
+            argparse.Namespace(model=args.jsbsim, full=args.full, output=args.output,
+                               altitude=args.altitude, mach=args.mach,
+                               mach_range=args.mach_range)))
 
     r = sub.add_parser(
         "jsbsim-run", help="the alpha program on the whole-number computer, flying a JSBSim model",
@@ -90,6 +94,40 @@ def register(sub) -> None:
                    help="output folder (default: build/run/jsbsim-<model>-<maneuver>)")
     argtypes.add_machine(r, "the machine that computes alpha")
     r.set_defaults(func=cmd_jsbsim_run)
+
+
+def _band_options(p) -> None:
+    p.add_argument("--altitude", type=_float, metavar="FT", action="append",
+                   help="an altitude to sample at (repeat for several: the table is their "
+                        "mean; default: the altitudes of the model's two fleet conditions)")
+    p.add_argument("--mach", type=_float, action="append",
+                   help="a Mach to be flown: the band sampled is its +-20 %% (repeat for "
+                        "several; default: the model's two fleet conditions)")
+    p.add_argument("--mach-range", metavar="LO:HI", default=None,
+                   help="the Mach band to sample instead (the fit then takes it)")
+
+
+def _band(args) -> tuple[tuple[float, float], list[float], str]:
+    """(Mach band, altitudes, where they came from) of ``aircraft --jsbsim``."""
+    # deferred: the simulation is imported when a command runs, not when the parser is built
+    from alpha69.firmware.fit import parse_range
+    from alpha69.sim.world.jsbsim_envelope import conditions
+    from alpha69.sim.world.jsbsim_fly import flown_band
+    alts, machs, src = list(args.altitude or []), list(args.mach or []), "given"
+    if not args.mach_range and not machs or not alts:
+        ok = [c for c in conditions(args.model) if c.ok]
+        if not ok:
+            raise UserError(f"JSBSim '{args.model}': no level-flight trim at its fleet "
+                            "conditions; give --altitude and --mach")
+        if not args.mach_range and not machs:
+            machs, src = [c.mach for c in ok], "the model's fleet conditions"
+        alts = alts or sorted({c.h for c in ok})
+    if args.mach_range:
+        band = parse_range(args.mach_range, "--mach-range")
+    else:
+        bands = [flown_band(m) for m in machs]
+        band = (min(b[0] for b in bands), max(b[1] for b in bands))
+    return band, alts, src
 
 
 def cmd_run_jsbsim(args) -> int:
@@ -182,11 +220,14 @@ def cmd_jsbsim_aircraft(args) -> int:
     require_jsbsim()
     out = check_writable(args.output, ".toml")
     with model_errors(args.model):
-        data = extract(args.model, full=args.full)
+        band, alts, src = _band(args)
+        data = extract(args.model, full=args.full, mach_range=band, altitudes=alts)
     out.write_text(format_toml(data))
     kind = f"{len(data['fcs'])} trim points" if args.full else "firmware aircraft"
     print(f"wrote {args.output} (JSBSim {args.model}: S {data['S']:g} ft2, W {data['W']:.0f} lb, "
-          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach, {kind})")
+          f"C_z table {len(data['alpha_deg'])} alphas x {len(data['mach'])} Mach "
+          f"{band[0]:.3g}..{band[1]:.3g} at {', '.join(f'{h:g}' for h in alts)} ft ({src}), "
+          f"{kind}; {data['convention'].split(':')[0]})")
     return 0
 
 
@@ -195,25 +236,25 @@ def cmd_jsbsim_run(args) -> int:
     # the command line's parser is this module's caller
     from alpha69.cli import build_parser
     from alpha69.sim.loop.flights import sensor_config
-    from alpha69.sim.world.jsbsim_aircraft import MACH, extract, format_toml
-    from alpha69.sim.world.jsbsim_fly import condition
+    from alpha69.sim.world.jsbsim_aircraft import extract, format_toml
+    from alpha69.sim.world.jsbsim_fly import condition, flown_band
     from alpha69.sim.world.jsbsim_model import model_errors, require_jsbsim
     require_jsbsim()
     h, mach = condition(args.fc, args.altitude, args.mach)
     name = Path(args.model).stem
     folder = args.output or f"build/run/jsbsim-{name}-{args.maneuver}"
     check_folder(folder)                       # an unusable folder fails before the work
-    # the fit covers the flight's Mach +-20 %, not the whole table (a closer C_z fit)
-    lo, hi = max(MACH[0], 0.8 * mach), min(MACH[-1], 1.2 * mach)
     with tempfile.TemporaryDirectory() as tmp:
         ac_file = str(Path(tmp) / f"{name}.toml")
         with model_errors(args.model):                   # fails before the flight
-            Path(ac_file).write_text(format_toml(extract(args.model)))
+            # sampled over the band flown, at the altitude flown; the fit takes that band
+            Path(ac_file).write_text(format_toml(extract(
+                args.model, mach_range=flown_band(mach), altitudes=[h])))
         trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
         cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
         print(fly_to_trace(args, trace_file, config=cfg))
         argv = ["run", "--input", trace_file, "--aircraft", ac_file, "--engine", args.engine,
-                "--mach-range", f"{lo:.4f}:{hi:.4f}", "-o", folder]
+                "-o", folder]
         if args.json:
             argv += ["--json", args.json]
         argv += ["--machine", args.machine]

@@ -3,8 +3,10 @@ cross-check of our 6-DOF, extraction, the CLI's one-line failures. Needs the `js
 (`make test` installs it)."""
 
 import math
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +17,7 @@ from alpha69.cli import main  # noqa: E402
 from alpha69.errors import UserError  # noqa: E402
 from alpha69.sim.world import jsbsim_fly as jf  # noqa: E402
 from alpha69.sim.world import jsbsim_model as jm  # noqa: E402
+from alpha69.sim.world import jsbsim_trim as jt  # noqa: E402
 from alpha69.sim.world.channels import G  # noqa: E402
 
 DEG = math.pi / 180
@@ -70,9 +73,9 @@ def test_unknown_model_trim_failure_envelope():
     with pytest.raises(UserError, match="unknown JSBSim model 'nosuch'"):
         jm.open_model("nosuch")
     with pytest.raises(UserError, match="no level-flight trim"):
-        jm.trim("f16", 1000.0, 3.5)
+        jt.trim("f16", 1000.0, 3.5)
     with pytest.raises(UserError, match="outside"):
-        jm.trim("f16", 200000.0, 0.5)
+        jt.trim("f16", 200000.0, 0.5)
 
 
 def test_bad_xml_and_unflyable_models_one_line(tmp_path, capsys):
@@ -199,21 +202,142 @@ def test_extract_firmware_file_fits(tmp_path):
     from alpha69.sim.world.aero import AeroModel
     from alpha69.sim.world.aircraft import load_aircraft
     out = tmp_path / "f15.toml"
-    assert main(["aircraft", "--jsbsim", "f15", "-o", str(out)]) == 0     # = jsbsim-aircraft
+    # = jsbsim-aircraft; no band given: the Mach bands of the model's two fleet conditions
+    assert main(["aircraft", "--jsbsim", "f15", "-o", str(out)]) == 0
     ac = load_aircraft(out)
     assert not ac.can_fly and ac.S == 608
+    # sampled at most 1 deg of alpha and 0.025 of Mach apart over the band flown
+    assert np.max(np.diff(ac.cz.alpha)) <= 1 * DEG + 1e-9
+    assert np.max(np.diff(ac.cz.mach)) <= 0.025 + 1e-9
+    assert 0.4 < ac.cz.mach[0] < ac.cz.mach[-1] < 0.75
     am = AeroModel(ac)
-    assert am.cz_de(0.7) < 0
-    f = fit(am, mach_range=(0.56, 0.84))
+    assert am.cz_de(0.6) < 0
+    f = fit(am)                                    # the fit takes the table's band
+    assert f.mach_range == pytest.approx((ac.cz.mach[0], ac.cz.mach[-1]))
     assert f.report["alpha_error_deg_rms"] < 0.5
+    assert "elevator convention: de = +fcs/elevator-pos-rad" in out.read_text()
 
 
-def test_extract_refuses_positive_elevator_lift(capsys, tmp_path):
-    # the JSBSim F-16's CLDh table: lift falls with trailing-edge-down tail (docs/jsbsim.md)
-    assert main(["jsbsim-aircraft", "f16", "-o", str(tmp_path / "f16.toml")]) == 1
+def test_extract_f16_by_its_pitching_moment(tmp_path):
+    # the JSBSim F-16's CLDh table: its lift falls with a trailing-edge-down tail while its
+    # pitching moment says nose down; the file holds C_z_de < 0 in the nose-up sense
+    from alpha69.sim.world.aircraft import load_aircraft
+    out = tmp_path / "f16.toml"
+    assert main(["aircraft", "--jsbsim", "f16", "--altitude", "20000", "--mach", "0.7",
+                 "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "de = -fcs/elevator-pos-rad" in text and "positive nose up" in text
+    ac = load_aircraft(out)
+    assert all(v < 0 for v in ac.elevator[1])
+    # the trace uses the same convention: trimmed level, the F-16's tail is trailing edge up
+    # (negative fcs/elevator-pos-rad), so the trace's de is positive
+    r = jf.fly_jsbsim("f16", 20000.0, 0.7, "steady", seconds=0.5)
+    assert r.meta["elevator"].startswith("de = -fcs/elevator-pos-rad")
+    fdm, tp = jt.trim("f16", 20000.0, 0.7)
+    assert r["de"][0] == pytest.approx(-fdm["fcs/elevator-pos-rad"], abs=1e-6)
+
+
+DATA = Path(__file__).parent / "data" / "jsbsim"
+
+
+def _xml(name):
+    return str(DATA / name / f"{name}.xml")
+
+
+def _extract(name, **kw):
+    from alpha69.sim.world.jsbsim_aircraft import extract
+    return extract(_xml(name), mach_range=(0.3, 0.4), altitudes=[10000.0], **kw)
+
+
+def test_extract_corners_fit(tmp_path):
+    # 1,000 lb and 1,000,000 lb: extracted with their weights, and the fit takes both
+    from alpha69.firmware.fit import fit
+    from alpha69.sim.world.aero import AeroModel
+    from alpha69.sim.world.aircraft import load_aircraft
+    from alpha69.sim.world.jsbsim_aircraft import format_toml
+    for name, w in (("light", 1000.0), ("heavy", 1_000_000.0)):
+        d = _extract(name)
+        assert d["W"] == pytest.approx(w)
+        p = tmp_path / f"{name}.toml"
+        p.write_text(format_toml(d))
+        f = fit(AeroModel(load_aircraft(p)))
+        assert f.report["alpha_error_deg_rms"] < 0.1        # a linear lift curve
+
+
+def test_extract_elevator_forms_and_signs():
+    # the test aircraft all have dC_z/d(de) = -0.4 and dC_m/d(de) = -1.2 per rad of a
+    # trailing-edge-down elevator, however their XML keeps it
+    for name, conv in (("light", "de = +fcs/elevator-pos-rad (radians)"),
+                       ("normelev", "de = +fcs/elevator-pos-norm (normalised; -20.05..20.05 "
+                                    "deg from the aerosurface_scale to fcs/elevator-pos-rad)"),
+                       ("reversed", "de = -fcs/elevator-pos-rad (radians)"),
+                       ("fbw", "de = +fcs/elevator-pos-rad (radians)")):
+        d = _extract(name)
+        assert d["convention"].startswith(conv), name
+        assert "positive trailing edge down, nose down (C_m_de -1.2 per rad)" in d["convention"]
+        assert d["cz_de"] == pytest.approx([-0.4] * len(d["mach"]), abs=0.005), name
+        # the table is the lift at zero elevator: C_L = 0.1 + 4.5 alpha (to the stall)
+        a = np.radians(d["alpha_deg"])
+        row = np.array(d["cz"][0])
+        lin = np.abs(a) < 0.25
+        assert row[lin] == pytest.approx(-(0.1 + 4.5 * a[lin]) * np.cos(a[lin])
+                                         - (0.02 + 0.8 * a[lin] ** 2) * np.sin(a[lin]),
+                                         abs=2e-3), name
+
+
+def test_fbw_elevator_is_driven_past_its_flight_control_system():
+    # the fbw aircraft's surface integrates the stick: a static command does not move it, so
+    # only driving the surface position itself finds the elevator's lift
+    s = __import__("alpha69.sim.world.jsbsim_aircraft", fromlist=["Sampler"]).Sampler(_xml("fbw"))
+    base = s.sample(10000.0, 0.3, 2 * DEG)
+    cmd = s.sample(10000.0, 0.3, 2 * DEG, cmds={"elevator-cmd-norm": 0.5})
+    assert cmd["cz"] == pytest.approx(base["cz"], abs=1e-9)      # commands do nothing here
+    up = s.sample(10000.0, 0.3, 2 * DEG, de=0.05)
+    assert (up["cz"] - base["cz"]) / 0.05 == pytest.approx(-0.4, abs=1e-3)
+    assert up["de"] == pytest.approx(0.05)
+
+
+def test_flight_trace_uses_the_files_convention():
+    # a pull-up on the reversed-sign aircraft: its property goes positive (trailing edge up),
+    # the trace's de negative, as on a conventional aircraft (Table IV's sign)
+    r = jf.fly_jsbsim(_xml("reversed"), 12000.0, 0.464, "pullup", seconds=2.5)
+    k = int(np.argmax(-r["az"]))
+    assert -r["az"][k] / G > 2.0
+    assert r["de"][k] < r["de"][0]
+    n = jf.fly_jsbsim(_xml("normelev"), 12000.0, 0.464, "steady", seconds=0.2)
+    # trimmed: de = -(C_m0 + C_m_a alpha) / C_m_de, in radians (norm x 0.35)
+    a = n["alpha"][0]
+    assert n["de"][0] == pytest.approx((0.03 - 0.8 * a) / 1.2, abs=2e-3)
+
+
+@pytest.mark.parametrize("name,what", [
+    ("badtable", "table of aero/coefficient/CLalpha (aero/alpha-rad): breakpoints of its rows "
+                 "do not increase"),
+    ("noprop", "it reads the property aero/no-such-coefficient"),
+])
+def test_bad_aircraft_data_one_line(name, what, tmp_path, capsys):
+    out = tmp_path / "a.toml"
+    assert main(["aircraft", "--jsbsim", _xml(name), "--altitude", "10000", "--mach", "0.3",
+                 "-o", str(out)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "C_z_de = +0.18" in err[0]
-    assert not (tmp_path / "f16.toml").exists()
+    assert len(err) == 1 and f"JSBSim '{_xml(name)}'" in err[0] and what in err[0]
+    assert not out.exists()
+
+
+def test_nan_and_no_lift_one_line(tmp_path, capsys):
+    text = Path(_xml("light")).read_text()
+    cases = {"nan": text.replace("0.000 0.1000", "0.000 nan"),
+             "nolift": re.sub(r'<axis name="LIFT">.*?</axis>', "", text, count=1, flags=re.S)}
+    for name, t in cases.items():
+        d = tmp_path / name
+        d.mkdir()
+        (d / f"{name}.xml").write_text(t)
+        assert main(["aircraft", "--jsbsim", str(d / f"{name}.xml"), "--altitude", "5000",
+                     "--mach", "0.2", "-o", str(tmp_path / f"{name}.toml")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2
+    assert "nan.xml': table of aero/coefficient/CLalpha has a NaN" in err[0]
+    assert "nolift.xml'" in err[1] and "LIFT" in err[1]
 
 
 def test_closed_loop_wnc_on_jsbsim(tmp_path):

@@ -1,15 +1,18 @@
 """The firmware's aircraft file from a JSBSim model (the C_z(alpha, Mach) relation of
 Method III, Section V.1.3, and the Appendix's Table IV layout).
 
-``extract(model)`` samples the model's aerodynamic functions with JSBSim's initial-condition
-pass (``run_ic``: every model evaluated once, no time step), so at zero body rates and zero
-alpha-dot: the body-z force coefficient C_z = ``forces/fbz-aero-lbs`` / (qbar S) on a grid of
-alpha and Mach (at SAMPLE_ALT_FT, surfaces at zero command, automatic surfaces such as the F-16's
-leading-edge flap where the model's schedule puts them), the elevator term C_z_de(M) by a finite
-difference of the elevator position, the flap increment, a drag polar, and a few level-flight
-trims with their Table IV derivatives (finite differences at the trim). ``format_toml`` writes
-the existing aircraft-file format (docs/aircraft.md) with ``[cz] model = "table"``, which
-``alpha69 fit`` and ``alpha69 run --aircraft`` read.
+``extract(model, mach_range, altitudes)`` samples the model's aerodynamic functions with
+JSBSim's initial-condition pass (``run_ic``: every model evaluated once, no time step), so at
+zero body rates and zero alpha-dot, with the flight-control system bypassed: the elevator the
+lift reads (sim.world.jsbsim_xml) is driven directly (``jsbsim_model.Drive``), in the sign
+convention the model's pitching moment gives (``jsbsim_model.elevator_convention``), and the
+automatic surfaces (the F-16's leading-edge flap) sit at their schedule (JSBSim's trim status).
+The body-z force coefficient C_z = ``forces/fbz-aero-lbs`` / (qbar S) is sampled at the elevator
+at zero, every ALPHA_STEP_DEG of alpha and at most MACH_STEP of Mach over the band to be flown,
+at each altitude flown (the table is their mean); C_z_de(M) by a central difference of the
+elevator; the flap increment, a drag polar, and with ``full`` a few level-flight trims with
+their Table IV derivatives. ``format_toml`` writes the aircraft-file format (docs/aircraft.md)
+with ``[cz] model = "table"`` and, in its header, the convention and the sampling used.
 """
 
 from __future__ import annotations
@@ -20,43 +23,60 @@ import numpy as np
 
 from alpha69.errors import UserError
 from alpha69.sim.world.aircraft import DERIVATIVES
-from alpha69.sim.world.jsbsim_model import has_property, open_model, quiet, surfaces, trim
+from alpha69.sim.world.jsbsim_model import (engines_of, has_property, open_model, quiet,
+                                             start_engines)
+from alpha69.sim.world.jsbsim_trim import Drive, surfaces, trim
 
-SAMPLE_ALT_FT = 20000.0
-ALPHA_DEG = tuple(range(-8, 27, 2))
-MACH = (0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 1.05, 1.2, 1.5, 2.0)
+ALPHA_DEG = tuple(range(-8, 27))          # 1 deg: the issue's "at most 1 deg of alpha"
+MACH_STEP = 0.025
+DEFAULT_MACH = (0.2, 0.9)                 # a band when none is given (the CLI gives one)
+DEFAULT_ALT_FT = (20000.0,)
+DE_STEP = 2 * math.pi / 180               # the elevator's finite difference (rad)
+DE_ALPHAS_DEG = (0.0, 4.0, 8.0)           # C_z_de(M): the mean of these alphas' differences
 TRIM_POINTS = ((1, 5000.0, 0.4), (2, 20000.0, 0.7), (3, 30000.0, 0.9), (4, 35000.0, 1.2))
 _DEG = math.pi / 180
 
 
+def mach_grid(lo: float, hi: float, step: float = MACH_STEP) -> list[float]:
+    """lo..hi in equal steps of at most ``step`` (both ends included)."""
+    n = max(1, int(math.ceil((hi - lo) / step - 1e-9)))
+    return [round(float(m), 6) for m in np.linspace(lo, hi, n + 1)]
+
+
 class Sampler:
-    """Aerodynamic coefficients of one model at a static state (run_ic)."""
+    """Aerodynamic coefficients of one model at a static state (run_ic), the elevator driven."""
 
     def __init__(self, model: str):
         self.model = model
         self.fdm = open_model(model)
         self.sf = surfaces(self.fdm, model)
-        if has_property(self.fdm, "fcs/fbw-override"):
-            self.fdm["fcs/fbw-override"] = 1        # surfaces follow the commands directly
+        self.drive = Drive(self.fdm, self.sf)
         f = self.fdm
         self.S, self.b, self.c = f["metrics/Sw-sqft"], f["metrics/bw-ft"], f["metrics/cbarw-ft"]
 
-    def sample(self, h, mach, alpha, beta=0.0, p=0.0, q=0.0, r=0.0, cmds=None) -> dict:
+    def sample(self, h, mach, alpha, de=0.0, beta=0.0, p=0.0, q=0.0, r=0.0, cmds=None) -> dict:
+        """The coefficients at ``alpha``, ``mach``, ``h``, the elevator at ``de`` (rad, the
+        file's convention); ``cmds``: other surfaces' normalised commands (flown to)."""
         f = self.fdm
+        self.drive.set(de)
         f["ic/h-sl-ft"], f["ic/mach"] = h, mach
         f["ic/alpha-rad"], f["ic/beta-rad"], f["ic/gamma-deg"] = alpha, beta, 0.0
         f["ic/p-rad_sec"], f["ic/q-rad_sec"], f["ic/r-rad_sec"] = p, q, r
-        cmds = dict({"elevator-cmd-norm": 0.0, "aileron-cmd-norm": 0.0, "rudder-cmd-norm": 0.0,
-                     "pitch-trim-cmd-norm": 0.0, "flap-cmd-norm": 0.0}, **(cmds or {}))
+        cmds = dict({"aileron-cmd-norm": 0.0, "rudder-cmd-norm": 0.0, "flap-cmd-norm": 0.0},
+                    **(cmds or {}))
+        moved = False
         for k, v in cmds.items():
             if has_property(f, f"fcs/{k}"):
+                moved |= v != 0.0 or f[f"fcs/{k}"] != v
                 f[f"fcs/{k}"] = v
-        last = None
         with quiet():
-            # actuators and rate limits move only in time steps: fly half a second (the surfaces
-            # move to their commands), then restore the state with run_ic, until they are still
+            f.set_trim_status(True)             # actuators at their input at once
             f.run_ic()
-            for _ in range(8):
+            f.run_ic()
+            last = None
+            # commanded surfaces other than the elevator move through their actuators: fly half
+            # a second and restore the state with run_ic, until they are still
+            for _ in range(8 if moved else 0):
                 for _ in range(100):
                     f.run()
                 f.run_ic()
@@ -65,20 +85,34 @@ class Sampler:
                     break
                 last = pos
         qs = f["aero/qbar-psf"] * self.S
-        de, da, dr, df = self.positions()
-        return dict(cx=f["forces/fbx-aero-lbs"] / qs, cy=f["forces/fby-aero-lbs"] / qs,
-                    cz=f["forces/fbz-aero-lbs"] / qs,
-                    cl=f["moments/l-aero-lbsft"] / (qs * self.b),
-                    cm=f["moments/m-aero-lbsft"] / (qs * self.c),
-                    cn=f["moments/n-aero-lbsft"] / (qs * self.b),
-                    de=de, da=da, dr=dr, df=df, qbar=f["aero/qbar-psf"],
-                    vt=f["velocities/vt-fps"], rho=f["atmosphere/rho-slugs_ft3"])
+        de_, da, dr, df = self.positions()
+        out = dict(cx=f["forces/fbx-aero-lbs"] / qs, cy=f["forces/fby-aero-lbs"] / qs,
+                   cz=f["forces/fbz-aero-lbs"] / qs,
+                   cl=f["moments/l-aero-lbsft"] / (qs * self.b),
+                   cm=f["moments/m-aero-lbsft"] / (qs * self.c),
+                   cn=f["moments/n-aero-lbsft"] / (qs * self.b),
+                   de=de_, da=da, dr=dr, df=df, qbar=f["aero/qbar-psf"],
+                   vt=f["velocities/vt-fps"], rho=f["atmosphere/rho-slugs_ft3"])
+        if not all(math.isfinite(v) for v in out.values()):
+            bad = next(k for k, v in out.items() if not math.isfinite(v))
+            raise UserError(f"JSBSim '{self.model}': its aerodynamics give a non-finite (NaN) "
+                            f"{bad} at alpha {math.degrees(alpha):.0f} deg, Mach {mach:g}, "
+                            f"{h:g} ft")
+        return out
 
     def positions(self):
         f, sf = self.fdm, self.sf
-        return (f[sf.elevator], f[sf.aileron] if sf.aileron else 0.0,
-                f[sf.rudder] if sf.rudder else 0.0,
-                f[sf.flap] * sf.flap_scale if sf.flap else 0.0)
+        return (sf.de(f), f[sf.aileron] if sf.aileron else 0.0,
+                f[sf.rudder] if sf.rudder else 0.0, sf.df(f))
+
+
+def stall(model: str, h: float, mach: float) -> tuple[float, float]:
+    """(alpha (rad), C_z) of the model's peak lift at ``h``, ``mach`` (elevator at zero, zero
+    rates): the most negative C_z over ALPHA_DEG."""
+    s = Sampler(model)
+    cz = [s.sample(h, mach, a * _DEG)["cz"] for a in ALPHA_DEG]
+    i = int(np.argmin(cz))
+    return ALPHA_DEG[i] * _DEG, float(cz[i])
 
 
 def _diff(s: Sampler, base: dict, key_pos: str, **kw) -> dict:
@@ -90,50 +124,81 @@ def _diff(s: Sampler, base: dict, key_pos: str, **kw) -> dict:
     return {k: (d[k] - base[k]) / dpos for k in ("cy", "cz", "cl", "cm", "cn")}
 
 
-def extract(model: str, full: bool = False, check: bool = True) -> dict:
-    """What the aircraft file needs, from the JSBSim model (see the module docstring); with
+def _cz_de(s: Sampler, h: float, m: float) -> dict:
+    """dC/d de (per rad, the file's convention) at Mach ``m``: central differences of the
+    driven elevator, the mean over DE_ALPHAS_DEG."""
+    out = {k: 0.0 for k in ("cz", "cm")}
+    for a in DE_ALPHAS_DEG:
+        up = s.sample(h, m, a * _DEG, de=DE_STEP)
+        dn = s.sample(h, m, a * _DEG, de=-DE_STEP)
+        for k in out:
+            out[k] += (up[k] - dn[k]) / (2 * DE_STEP) / len(DE_ALPHAS_DEG)
+    return out
+
+
+def _monotonic_check(model: str, alphas, rows, machs) -> None:
+    """Method III inverts C_z in alpha: the sampled lift must rise with alpha near zero."""
+    for m, row in zip(machs, rows):
+        i0 = list(alphas).index(0)
+        if not row[i0 + 2] < row[i0 - 2]:
+            raise UserError(f"JSBSim '{model}': its C_z (forces/fbz-aero-lbs / qbar S) does not "
+                            f"fall with alpha near zero at Mach {m:g} (no lift slope)")
+
+
+def extract(model: str, full: bool = False, check: bool = True, mach_range=None,
+            altitudes=None) -> dict:
+    """What the aircraft file needs, from the JSBSim model (see the module docstring), C_z
+    sampled over ``mach_range`` (default DEFAULT_MACH) at ``altitudes`` (ft; their mean); with
     ``full`` also the inertias, trims and Table IV derivatives of the 6-DOF format. ``check``:
     refuse a C_z_de the aircraft file cannot hold (docs/aircraft.md: negative)."""
+    lo, hi = mach_range or DEFAULT_MACH
+    if not 0 < lo < hi < 5:
+        raise UserError(f"JSBSim '{model}': Mach range {lo:g}..{hi:g} is not within 0..5")
+    machs = mach_grid(lo, hi)
+    alts = list(altitudes or DEFAULT_ALT_FT)
     s = Sampler(model)
     f = s.fdm
     with quiet():
-        f["ic/h-sl-ft"], f["ic/mach"] = SAMPLE_ALT_FT, 0.6
+        f["ic/h-sl-ft"], f["ic/mach"] = alts[0], machs[0]
         f.run_ic()
     out = dict(model=model, S=s.S, b=s.b, c=s.c, W=f["inertia/weight-lbs"],
                mass=f["inertia/mass-slugs"], Ix=f["inertia/ixx-slugs_ft2"],
                Iy=f["inertia/iyy-slugs_ft2"], Iz=f["inertia/izz-slugs_ft2"],
-               Ixz=f["inertia/ixz-slugs_ft2"], alpha_deg=list(ALPHA_DEG), mach=list(MACH))
-    cz_de, table, cd0, kk = [], [], [], []
-    for m in MACH:
-        base = s.sample(SAMPLE_ALT_FT, m, 4 * _DEG)
-        czde = _diff(s, base, "de", h=SAMPLE_ALT_FT, mach=m, alpha=4 * _DEG,
-                     cmds={"elevator-cmd-norm": 0.5})["cz"]
-        cz_de.append(czde)
-        # the next sample starts from the deflected elevator: settle back at zero command
-        row, cls, cds = [], [], []
-        for a in ALPHA_DEG:
-            d = s.sample(SAMPLE_ALT_FT, m, a * _DEG)
-            cz = d["cz"] - czde * d["de"]
-            row.append(cz)
-            ar = a * _DEG
-            cls.append(-cz * math.cos(ar) + d["cx"] * math.sin(ar))
-            cds.append(-d["cx"] * math.cos(ar) - d["cz"] * math.sin(ar))
+               Ixz=f["inertia/ixz-slugs_ft2"], alpha_deg=list(ALPHA_DEG), mach=machs,
+               altitudes=alts, convention=s.sf.convention)
+    cz_de, table, cd0, kk, spread = [], [], [], [], 0.0
+    for m in machs:
+        cz_de.append(float(np.mean([_cz_de(s, h, m)["cz"] for h in alts])))
+        per_alt = []
+        for h in alts:
+            per_alt.append([s.sample(h, m, a * _DEG) for a in ALPHA_DEG])
+        czs = np.array([[d["cz"] for d in row] for row in per_alt])
+        spread = max(spread, float(np.ptp(czs, axis=0).max()))
+        row = list(czs.mean(axis=0))
         table.append(row)
-        k, c0 = np.polyfit(np.square(cls[2:10]), cds[2:10], 1)      # -4..10 deg: the polar
+        cls, cds = [], []
+        for a, d in zip(ALPHA_DEG, per_alt[0]):
+            ar = a * _DEG
+            cls.append(-d["cz"] * math.cos(ar) + d["cx"] * math.sin(ar))
+            cds.append(-d["cx"] * math.cos(ar) - d["cz"] * math.sin(ar))
+        sel = [i for i, a in enumerate(ALPHA_DEG) if -4 <= a <= 10]      # the polar
+        k, c0 = np.polyfit(np.square([cls[i] for i in sel]), [cds[i] for i in sel], 1)
         cd0.append(max(float(c0), 1e-4))
         kk.append(max(float(k), 0.0))
-    out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk)
-    bad = [(m, v) for m, v in zip(MACH, cz_de) if not v < 0]
+    _monotonic_check(model, ALPHA_DEG, table, machs)
+    out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk, alt_spread=spread)
+    bad = [(m, v) for m, v in zip(machs, cz_de) if not v < 0]
     if bad and check:
         m, v = bad[0]
         if abs(v) < 1e-9:
-            raise UserError(f"JSBSim '{model}': {s.sf.elevator} does not change its lift (no "
-                            "elevator term found, or the model keeps its elevator in another "
-                            "property); the aircraft file needs C_z_de < 0 (docs/jsbsim.md)")
-        raise UserError(f"JSBSim '{model}': its lift falls with a trailing-edge-down elevator "
-                        f"(C_z_de = {v:+.3f} per rad at Mach {m:g}); the aircraft file needs "
-                        "C_z_de < 0 (docs/aircraft.md, docs/jsbsim.md)")
-    out["fcs"] = _trims(model, s) if full else []
+            raise UserError(f"JSBSim '{model}': {s.sf.elevator} does not change its lift at "
+                            f"Mach {m:g} (driven directly, the flight-control system bypassed); "
+                            "the aircraft file needs C_z_de < 0 (docs/jsbsim.md)")
+        raise UserError(f"JSBSim '{model}': C_z_de changes sign across the band ({v:+.3f} per "
+                        f"rad at Mach {m:g}, {s.sf.convention}); the aircraft file needs one "
+                        "sign, C_z_de < 0 (docs/aircraft.md, docs/jsbsim.md)")
+    s.drive.release()
+    out["fcs"] = _trims(model, Sampler(model)) if full else []
     # flap increment at Mach 0.3 (flaps are low-speed devices), on a fresh copy: a deployed
     # flap retracts over many initial-condition passes and must not leak into other samples
     s = Sampler(model)
@@ -148,6 +213,7 @@ def extract(model: str, full: bool = False, check: bool = True) -> dict:
             ref = max(f0["df"], f8["df"])
             out["flap"] = dict(df_ref_deg=math.degrees(ref), dcz0=inc0 * ref,
                                dcz_alpha=(inc8 - inc0) * ref / (8 * _DEG))
+    s.drive.release()
     out["thrust"] = _thrust(model)
     return out
 
@@ -160,10 +226,9 @@ def _trims(model: str, s: Sampler) -> list[dict]:
         except UserError:
             continue                      # outside this model's envelope: fewer conditions
         a0 = tp.alpha
-        base = s.sample(h, m, a0)
-        de_pos = fdm["fcs/elevator-pos-rad"]
+        de_pos = tp.de
         d = {}
-        da_ = _diff(s, base, "de", h=h, mach=m, alpha=a0, cmds={"elevator-cmd-norm": 0.2})
+        da_ = {k: v for k, v in _cz_de(s, h, m).items()}
         base = s.sample(h, m, a0)
         up = s.sample(h, m, a0 + 1 * _DEG)
         d["C_z_de"], d["C_m_de"] = da_["cz"], da_["cm"]
@@ -202,10 +267,14 @@ def _thrust(model: str) -> dict:
     with quiet():
         fdm["propulsion/set-running"] = -1
         fdm.run_ic()
+        start_engines(fdm)
         fdm["fcs/throttle-cmd-norm"] = 1.0
         for _ in range(600):               # three seconds: the engine spools up
             fdm.run()
-    fx, fz = fdm["forces/fbx-prop-lbs"], fdm["forces/fbz-prop-lbs"]
+    if not engines_of(fdm):                # no engine (a glider): no thrust
+        fx = fz = 0.0
+    else:
+        fx, fz = fdm["forces/fbx-prop-lbs"], fdm["forces/fbz-prop-lbs"]
     t = math.hypot(fx, fz)
     angle = math.degrees(math.atan2(-fz, fx)) if t > 0 else 0.0
     return dict(tmax_sl_lb=max(t, 1.0), density_exponent=0.7, mach_gain=0.0,
@@ -222,8 +291,14 @@ def format_toml(d: dict) -> str:
     full = bool(d["fcs"])
     L = [f"# Extracted from the JSBSim model '{d['model']}' by alpha69 jsbsim-aircraft "
          "(docs/jsbsim.md).",
-         f"# C_z sampled at {SAMPLE_ALT_FT:g} ft, zero rates, elevator term removed"
+         f"# C_z sampled at {', '.join(f'{h:g}' for h in d['altitudes'])} ft (the mean; they "
+         f"differ by up to {d['alt_spread']:.2g}), Mach {d['mach'][0]:g}..{d['mach'][-1]:g} in "
+         f"steps of {d['mach'][1] - d['mach'][0] if len(d['mach']) > 1 else 0:.4g}, alpha "
+         f"{d['alpha_deg'][0]:g}..{d['alpha_deg'][-1]:g} deg by 1 deg, zero rates, the elevator "
+         "at zero",
+         "# and driven directly (the flight-control system bypassed)"
          + ("; the derivatives are finite differences at each trim." if full else "."),
+         f"# elevator convention: {d['convention']}",
          "format = 1", f'name = "JSBSim {d["model"]}"', "", "[constants]",
          f"S_ft2 = {d['S']:.6g}", f"W_lb = {d['W']:.6g}"]
     if full:

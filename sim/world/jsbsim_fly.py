@@ -13,10 +13,12 @@ Conversions (docs/jsbsim.md, "Conventions"):
   propulsive + ground, no gravity) over ``inertia/mass-slugs``: the project's Ax, Ay, Az of
   eq. (1)-(6), so Az = -g cos(theta) in level flight (JSBSim's ``accelerations/Nz`` is -Az/g);
 - angles in radians, rates ``velocities/{p,q,r}-rad_sec`` (body rates, the rate gyros);
-- de, da, dr: the surface positions ``fcs/elevator-pos-rad``, ``fcs/left-aileron-pos-rad``
-  (or ``fcs/aileron-pos-rad``), ``fcs/rudder-pos-rad``, positive trailing edge down / left as in
-  Table IV; df: ``fcs/flap-pos-rad``, or ``fcs/flap-pos-deg``, or a normalised flap position
-  times its full travel (MODEL_FLAPS), or 0 where the model has no flap;
+- de: the elevator position the model's lift reads (sim.world.jsbsim_xml: ``-rad``, ``-deg``, or
+  ``-norm`` times the deflection limits its XML gives), in radians, in the sign convention the
+  extraction uses (``jsbsim_model.elevator_convention``: positive trailing edge down = nose
+  down, from the pitching moment; reversed where the model's lift falls with it);
+  da, dr: ``fcs/left-aileron-pos-rad`` (or ``fcs/aileron-pos-rad``), ``fcs/rudder-pos-rad``;
+  df: the flap position the lift reads, in radians, or 0 where the model has no flap;
 - throttle: the mean engine throttle position over its value at full command, so that the
   trace's 0..1 is idle..full afterburner for models whose afterburner range is above 1;
 - gusts: inertial minus air-relative body velocity (``velocities/u-fps`` - ``u-aero-fps``).
@@ -34,12 +36,15 @@ import numpy as np
 from alpha69.errors import UserError
 from alpha69.sim.world.aircraft import default_aircraft
 from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
-from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, JTrim, Surfaces, engines_of,
-                                             has_property, quiet, require_jsbsim, surfaces,
-                                             throttle_full, trim)
+from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, engines_of, has_property, quiet,
+                                             require_jsbsim, throttle_full)
+from alpha69.sim.world.jsbsim_trim import JTrim, Surfaces, surfaces, trim
+from alpha69.sim.world.jsbsim_aircraft import stall
 from alpha69.sim.world.maneuvers import MANEUVERS, pulse, ramp
 
 _DEG = math.pi / 180
+STALL_MARGIN = 3 * _DEG      # the pull-up's alpha limit below the lift's peak
+PULLUP_G_SHARE = 0.35        # the pull-up's g limit: this share of the g above 1 available
 RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simulated second + 10
 
 # JSBSim MIL-F-8785C turbulence: probability-of-exceedance curve index (JSBSim's POE table, 1..7;
@@ -47,36 +52,6 @@ RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simul
 # 30 moderate, 45 severe, MIL-F-8785C) for the low-altitude model
 TURBULENCE = {"none": (0, 0.0), "slight": (3, 15.0), "moderate": (4, 30.0), "heavy": (5, 37.5),
               "very-heavy": (6, 45.0)}
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 
 # --- the pilot ---------------------------------------------------------------------------------
 
@@ -114,9 +89,12 @@ def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
     return Gains(safe(g, -5.0), safe(p, 1.0), safe(b, -0.1))
 
 
-def pilot(maneuver: str, tp: JTrim, gains: Gains, rng):
+def pilot(maneuver: str, tp: JTrim, gains: Gains, rng, alpha_max: float | None = None,
+          n_max: float | None = None):
     """``controls(t, fdm) -> (elevator, aileron, rudder)`` normalised commands for a maneuver of
-    sim.world.maneuvers, re-expressed in g, roll rate and side-slip through ``gains``."""
+    sim.world.maneuvers, re-expressed in g, roll rate and side-slip through ``gains``;
+    ``alpha_max``: the pull-up's alpha limit (default trim + 14 deg); ``n_max``: its g limit
+    (default none: 4-5 g)."""
     kg, kp, kb = gains.g_per_stick, gains.p_per_aileron, gains.beta_per_rudder
     e0, a0, r0 = tp.elevator_cmd, tp.aileron_cmd, tp.rudder_cmd
     v_g = tp.vt / G
@@ -159,18 +137,24 @@ def pilot(maneuver: str, tp: JTrim, gains: Gains, rng):
                     r0 + 0.5 * _DEG * env * s(2, t) / kb)
         return gentle
     if maneuver == "pullup":
+        a_lim = tp.alpha + 14 * _DEG if alpha_max is None else min(tp.alpha + 14 * _DEG,
+                                                                   alpha_max)
         n_t = u(4.0, 5.0)
+        n_t = n_t if n_max is None else min(n_t, n_max)
         hold = u(1.5, 2.0)
         b_amp = 3 * _DEG * u(0.9, 1.1)
 
+        t_rec = 1.0 + 0.8 + hold          # the pull ends: back to the trim attitude
+
         def pullup(t, f):
-            dn = (n_t - 1) * pulse(t, 1.0, 0.8, hold) \
-                - 0.5 * (n_t - 1) * pulse(t, 2.6 + 0.8 + hold, 0.6, 0.6)
+            dn = (n_t - 1) * pulse(t, 1.0, 0.8, hold)
             # an alpha limiter (the aircraft may stall before the g)
-            over = max(0.0, f["aero/alpha-rad"] - (tp.alpha + 14 * _DEG))
+            over = max(0.0, f["aero/alpha-rad"] - a_lim)
             dn -= 20.0 * over * v_g
             dr = b_amp * (pulse(t, 5.5, 0.3, 0.7) - pulse(t, 6.8, 0.3, 0.7))
-            return stick(dn), wings_level(f), r0 + dr / kb
+            w = ramp(t, t_rec, t_rec + 0.8)
+            e = (1 - w) * stick(dn) + w * attitude(f, tp.theta)
+            return e, wings_level(f), r0 + dr / kb
         return pullup
     if maneuver == "pushover":
         n_low = u(-1.0, -0.5)
@@ -230,7 +214,7 @@ def _sample(fdm, sf: Surfaces, n_eng: int, thr_full: float, t: float) -> dict:
         phi=fdm["attitude/phi-rad"], vt=fdm["velocities/vt-fps"],
         hdot=fdm["velocities/h-dot-fps"], mach=fdm["velocities/mach"],
         rho=fdm["atmosphere/rho-slugs_ft3"], qbar=fdm["aero/qbar-psf"],
-        de=fdm[sf.elevator], df=fdm[sf.flap] * sf.flap_scale if sf.flap else 0.0,
+        de=sf.de(fdm), df=sf.df(fdm),
         throttle=min(1.0, max(0.0, thr / thr_full)),
         p=fdm["velocities/p-rad_sec"], q=fdm["velocities/q-rad_sec"],
         r=fdm["velocities/r-rad_sec"], alpha=fdm["aero/alpha-rad"], beta=fdm["aero/beta-rad"],
@@ -261,7 +245,16 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
     n_eng = engines_of(fdm)
     ss = np.random.SeedSequence(seed)
     s_pilot, s_air = ss.spawn(2)
-    controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot))
+    # the pull-up stops short of the stall (STALL_MARGIN below the lift's peak at this Mach),
+    # and pulls at most half the g above 1 the aircraft has there (PULLUP_G_SHARE): a light
+    # aircraft's 4-5 g would zoom it below its stall speed
+    a_max = n_max = None
+    if maneuver == "pullup":
+        a_stall, cz_max = stall(model, h, mach)
+        a_max = a_stall - STALL_MARGIN
+        n_avail = -cz_max * tp_q(fdm) * fdm["metrics/Sw-sqft"] / fdm["inertia/weight-lbs"]
+        n_max = 1.0 + PULLUP_G_SHARE * max(n_avail - 1.0, 0.0)
+    controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot), a_max, n_max)
     if has_property(fdm, "simulation/randomseed"):
         fdm["simulation/randomseed"] = int(s_air.generate_state(1)[0] % 2 ** 31)
     _turbulence(fdm, turbulence)
@@ -291,12 +284,18 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
     extra = {key: data.pop(key) for key in ("da", "dr", "psi", "u", "v", "w")}
     meta = dict(jsbsim_model=model, maneuver=maneuver, seed=seed, dt=dt, seconds=seconds,
                 turbulence=turbulence, aircraft=label or Path(model).stem, h_ft=h, mach=mach,
+                elevator=sf.convention, alpha_max=a_max, n_max=n_max,
                 trim=dict(alpha=tp.alpha, de=tp.de, throttle=tp.throttle, va=tp.vt, h=h),
                 gains=dict(g_per_stick=gains.g_per_stick, p_per_aileron=gains.p_per_aileron,
                            beta_per_rudder=gains.beta_per_rudder),
                 extra=extra)
     assert set(data) <= set(CHANNELS)
     return FlightRecord(data, meta)
+
+
+def tp_q(fdm) -> float:
+    """The dynamic pressure (lb/ft^2) of the trimmed state."""
+    return fdm["aero/qbar-psf"]
 
 
 def _check_envelope(row: dict, where: str) -> None:
@@ -318,6 +317,14 @@ def _check_envelope(row: dict, where: str) -> None:
         why = f"altitude {row['h']:.0f} ft"
     if why:
         raise UserError(f"{where}: the aircraft left the flight envelope at t = {t:.2f} s ({why})")
+
+
+BAND = 0.2                   # the Mach band a flight is sampled and fitted over: its Mach +-20 %
+
+
+def flown_band(mach: float) -> tuple[float, float]:
+    """The Mach band a flight at ``mach`` is sampled and fitted over (its +-BAND)."""
+    return round(max(0.05, (1 - BAND) * mach), 4), round((1 + BAND) * mach, 4)
 
 
 def condition(fc: int | None, altitude: float | None, mach: float | None) -> tuple[float, float]:

@@ -1,48 +1,38 @@
 """A JSBSim model opened as the world's aircraft (docs/jsbsim.md): the optional ``jsbsim`` module
 (``require_jsbsim``), its own messages kept quiet and turned into one-line errors
-(``model_errors``), a model opened by name or file, its control surfaces and engines found
-(``surfaces``: the elevator in ``fcs/elevator-pos-rad`` or normalised, flaps, throttles), and
-its level-flight trim at an altitude and Mach (``trim``). ``jsbsim_fly`` flies it.
+(``model_errors``), a model opened by name or file (FlightGear's properties made, J-4), its
+engines counted and started as JSBSim's scripts start them (``start_engines``, ``full_thrust``,
+``throttle_full``). sim.world.jsbsim_trim finds its surfaces and trims it; ``jsbsim_fly``
+flies it; the report's Method III reads the C_z it gives (Section V.1.3, eq. 36).
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import functools
 import math
 import os
+import re
+import shutil
 import tempfile
-import time
-from dataclasses import dataclass
 from pathlib import Path
 
 from alpha69.errors import UserError
-from alpha69.sim.world.channels import G
+from alpha69.sim.world.jsbsim_xml import HINT, read_model, require_jsbsim
 
 __all__ = ["require_jsbsim", "quiet", "model_errors", "model_names", "open_model",
-           "has_property", "engines_of", "Surfaces", "surfaces", "throttle_full", "JTrim", "trim", "HINT",
-           "DT", "TERRAIN_FT", "ENVELOPE", "MODEL_FLAPS"]
+           "has_property", "engines_of", "throttle_full", "HINT", "DT", "TERRAIN_FT", "ENVELOPE",
+           "start_engines", "full_thrust"]
 
-HINT = "JSBSim is not installed: pip install 'alpha69[jsbsim]' (or: pip install jsbsim)"
 DT = 1 / 200                 # divides the 20 ms A/D period; faster than most FCS rates (120 Hz)
-TRIM_SECONDS = 20.0          # wall-clock limit of one trim
 _DEG = math.pi / 180
-# flap travel (rad) of models whose flap is only a normalised position
-MODEL_FLAPS = {"F4N": ("fcs/flap-pos-norm", 45 * _DEG)}
 # the terrain is put this far below sea level, so that the report's sea-level conditions (FC-1,
 # 3, 10: h = 0, as our 6-DOF flies them) are flown clear of the ground
 TERRAIN_FT = -3000.0
 # the envelope a maneuver must stay in (Section I's study envelope, with margin)
 ENVELOPE = dict(alpha=(-20 * _DEG, 35 * _DEG), nz_g=(-6.0, 10.0), vt_min=100.0,
                 h_min=TERRAIN_FT + 50.0)
-
-
-def require_jsbsim():
-    """The jsbsim module, or a one-line UserError saying how to get it."""
-    try:
-        import jsbsim          # deferred: the optional extra (pip install 'alpha69[jsbsim]')
-    except ImportError:
-        raise UserError(HINT) from None
-    return jsbsim
 
 
 @contextlib.contextmanager
@@ -97,6 +87,15 @@ def model_names() -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").is_file())
 
 
+@functools.cache
+def _output_scratch() -> str:
+    """Where the <output> files some models name (JSBout*.csv, pogo.csv ...) go instead of the
+    user's folder: a private folder, removed when the process ends (output is also disabled)."""
+    d = tempfile.mkdtemp(prefix="alpha69-jsbsim-out.")
+    atexit.register(shutil.rmtree, d, ignore_errors=True)
+    return d
+
+
 def open_model(model: str, dt: float = DT):
     """A loaded FGFDMExec for ``model``: a name shipped with jsbsim (``f16``) or the path of an
     aircraft XML file ``DIR/NAME/NAME.xml`` (or ``DIR/NAME.xml``). Unknown model: UserError."""
@@ -108,8 +107,9 @@ def open_model(model: str, dt: float = DT):
                 raise UserError(f"JSBSim aircraft file '{model}' not found")
             fdm = jsbsim.FGFDMExec(None)
             fdm.set_debug_level(0)
+            fdm.set_output_path(_output_scratch())
             d = str(p.parent.resolve())
-            ok = fdm.load_model_with_paths(p.stem, d, d, d, False)
+            ok = fdm.load_model_with_paths(p.stem, d, _engine_dir(p, jsbsim), d, False)
         else:
             root = Path(jsbsim.get_default_root_dir()) / "aircraft"
             if not (root / model / f"{model}.xml").is_file():
@@ -117,45 +117,99 @@ def open_model(model: str, dt: float = DT):
                                 f"{', '.join(model_names()[:12])}, ...; or give NAME.xml)")
             fdm = jsbsim.FGFDMExec(None)
             fdm.set_debug_level(0)
+            fdm.set_output_path(_output_scratch())
             ok = fdm.load_model(model)
     if not ok:
+        read_model(model)                    # a cause it can name (a table, a property) first
         raise UserError(f"JSBSim could not load '{model}': {_last_error(log[0])}")
+    fdm.disable_output()
     fdm.set_dt(dt)
+    _host_inputs(fdm, model, jsbsim)
     return fdm
+
+
+_MISSING = re.compile(r"property (\S+) does not exist")
+HOST_INPUTS_MAX = 12
+
+
+def _host_inputs(fdm, model: str, jsbsim) -> None:
+    """Properties FlightGear gives a model (absolute paths: ``/sim/...``, ``/controls/...``,
+    ``/gear/...``) that standalone JSBSim lacks are made, at 0 (the pushback tug detached, no
+    FlightGear lever); any other property a model reads and nothing defines is its own error,
+    one line naming it (interpretations J-4)."""
+    fdm["ic/h-sl-ft"], fdm["ic/mach"] = 10000.0, 0.3
+    for _ in range(HOST_INPUTS_MAX):
+        try:
+            with quiet():
+                fdm.run_ic()
+            return
+        except jsbsim.BaseError as exc:
+            m = _MISSING.search(str(exc))
+            if m is None:
+                raise
+            name = m.group(1)
+            fdm[name] = 0.0        # made even when refused: JSBSim reads it again when freed
+            if not name.startswith("/"):
+                raise UserError(f"JSBSim '{model}': it reads the property {name}, which "
+                                "nothing in the model defines") from None
+
+
+def _engine_dir(p: Path, jsbsim) -> str:
+    """Where an aircraft file's engines are: beside it (or in its engine/ folder), else the
+    engines shipped with jsbsim (a user's aircraft may use a stock engine)."""
+    # deferred: only an aircraft file given by path needs its engines looked up
+    import xml.etree.ElementTree as ET
+    try:
+        names = [e.get("file", "") for e in ET.parse(p).getroot().iter("engine")]
+    except (ET.ParseError, OSError):
+        names = []
+    for d in (p.parent, p.parent / "engine", p.parent / "Engines"):
+        if names and all((d / f"{n}.xml").is_file() for n in names):
+            return str(d.resolve())
+    if names:
+        return str(Path(jsbsim.get_default_root_dir()) / "engine")
+    return str(p.parent.resolve())
 
 
 def has_property(fdm, name: str) -> bool:
     return fdm.get_property_manager().hasNode(name)
 
 
-@dataclass(frozen=True)
-class Surfaces:
-    """Where a model keeps its surface positions (radians) and how its flap is read."""
-    elevator: str
-    aileron: str | None
-    rudder: str | None
-    flap: str | None
-    flap_scale: float          # flap property value -> radians
+# the engine controls JSBSim's own scripts set before flight (scripts/b171.xml): magnetos both,
+# starter, fuel on, mixture rich, propellers fine, turboprop condition levers up
+ENGINE_START = (("propulsion/magneto_cmd", 3.0), ("propulsion/starter_cmd", 1.0),
+                ("propulsion/cutoff_cmd", 0.0))
+ENGINE_LEVERS = ("mixture-cmd-norm", "advance-cmd-norm", "condition-cmd-norm")
 
 
-def surfaces(fdm, model: str) -> Surfaces:
-    def first(*names):
-        return next((n for n in names if has_property(fdm, n)), None)
-    elev = first("fcs/elevator-pos-rad")
-    if elev is None:
-        raise UserError(f"JSBSim model '{model}' has no fcs/elevator-pos-rad")
-    name = Path(model).stem
-    if name in MODEL_FLAPS:
-        prop, travel = MODEL_FLAPS[name]
-        flap, scale = (prop, travel) if has_property(fdm, prop) else (None, 0.0)
-    elif has_property(fdm, "fcs/flap-pos-rad"):
-        flap, scale = "fcs/flap-pos-rad", 1.0
-    elif has_property(fdm, "fcs/flap-pos-deg"):
-        flap, scale = "fcs/flap-pos-deg", _DEG
-    else:
-        flap, scale = None, 0.0
-    return Surfaces(elev, first("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad"),
-                    first("fcs/rudder-pos-rad"), flap, scale)
+def start_engines(fdm) -> None:
+    """Set the engine controls of ENGINE_START and ENGINE_LEVERS the model has."""
+    for k, v in ENGINE_START:
+        if has_property(fdm, k):
+            fdm[k] = v
+    for i in range(engines_of(fdm)):
+        for k in ENGINE_LEVERS:
+            if has_property(fdm, f"fcs/{k}[{i}]"):
+                fdm[f"fcs/{k}[{i}]"] = 1.0
+
+
+def full_thrust(model: str, h: float, mach: float, seconds: float = 5.0,
+                dt: float = DT) -> float:
+    """The engines' total thrust (lb) after ``seconds`` at full throttle from ``h``, ``mach``
+    (the measured cause when a trim fails: an engine that does not run, or too little)."""
+    fdm = open_model(model, dt)
+    fdm["ic/terrain-elevation-ft"] = TERRAIN_FT
+    fdm["ic/h-sl-ft"], fdm["ic/mach"] = h, mach
+    with quiet():
+        fdm["propulsion/set-running"] = -1
+        fdm.run_ic()
+        start_engines(fdm)
+        fdm["fcs/throttle-cmd-norm"] = 1.0
+        for _ in range(int(seconds / dt)):
+            fdm.run()
+    n = engines_of(fdm)
+    t = sum(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(n))
+    return t if math.isfinite(t) else float("nan")
 
 
 def engines_of(fdm) -> int:
@@ -172,6 +226,7 @@ def throttle_full(model: str, dt: float = DT) -> float:
     fdm["ic/h-sl-ft"], fdm["ic/mach"] = 20000.0, 0.8
     with quiet():
         fdm.run_ic()
+        start_engines(fdm)
         fdm["fcs/throttle-cmd-norm"] = 1.0
         for _ in range(int(1 / dt)):
             fdm.run()
@@ -179,68 +234,3 @@ def throttle_full(model: str, dt: float = DT) -> float:
         return 1.0                         # no engine: the trace's throttle stays 0
     full = fdm["fcs/throttle-pos-norm"]
     return full if full > 0 else 1.0
-
-
-@dataclass
-class JTrim:
-    model: str
-    h: float
-    mach: float
-    alpha: float
-    theta: float
-    de: float
-    throttle: float
-    elevator_cmd: float
-    aileron_cmd: float
-    rudder_cmd: float
-    throttle_cmd: float
-    pitch_trim: float
-    vt: float
-
-
-def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
-    """(fdm, JTrim): the model trimmed in level flight at ``h`` ft and ``mach``. A trim that does
-    not converge (or takes longer than TRIM_SECONDS) is a UserError."""
-    jsbsim = require_jsbsim()
-    if not (0 < mach < 5) or not (-1000 <= h <= 80000):
-        raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
-                        "0..5")
-    fdm = fdm if fdm is not None else open_model(model, dt)
-    fdm["ic/terrain-elevation-ft"] = TERRAIN_FT
-    fdm["ic/h-sl-ft"] = h
-    fdm["ic/mach"] = mach
-    fdm["ic/gamma-deg"] = 0.0
-    fdm["ic/psi-true-deg"] = 0.0
-    for k in ("gear-cmd-norm", "speedbrake-cmd-norm"):     # clean configuration
-        if has_property(fdm, f"fcs/{k}"):
-            fdm[f"fcs/{k}"] = 0.0
-    if has_property(fdm, "gear/gear-cmd-norm"):
-        fdm["gear/gear-cmd-norm"] = 0.0
-    t0 = time.monotonic()
-    with quiet():
-        try:
-            fdm["propulsion/set-running"] = -1
-            fdm.run_ic()
-            fdm["simulation/do_simple_trim"] = 1          # full trim: longitudinal and lateral
-        except (jsbsim.TrimFailureError, RuntimeError, jsbsim.BaseError) as exc:
-            failure = str(exc) or type(exc).__name__
-        else:
-            failure = None
-    where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
-    if failure is not None:
-        raise UserError(f"{where}: no level-flight trim ({failure.strip()})")
-    if time.monotonic() - t0 > TRIM_SECONDS:
-        raise UserError(f"{where}: trim took longer than {TRIM_SECONDS:g} s")
-    alpha = fdm["aero/alpha-rad"]
-    nz = -fdm["forces/fbz-total-lbs"] / fdm["inertia/mass-slugs"] / G
-    if not (ENVELOPE["alpha"][0] < alpha < ENVELOPE["alpha"][1]) or abs(nz - 1) > 0.05 \
-            or abs(fdm["velocities/h-dot-fps"]) > 5.0:
-        raise UserError(f"{where}: the trim found alpha {math.degrees(alpha):.1f} deg, "
-                        f"{nz:.2f} g: not level flight")
-    tp = JTrim(model, h, mach, alpha, fdm["attitude/theta-rad"], fdm["fcs/elevator-pos-rad"],
-               fdm["fcs/throttle-pos-norm"], fdm["fcs/elevator-cmd-norm"],
-               fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"],
-               fdm["fcs/throttle-cmd-norm"],
-               fdm["fcs/pitch-trim-cmd-norm"] if has_property(fdm, "fcs/pitch-trim-cmd-norm") else 0.0,
-               fdm["velocities/vt-fps"])
-    return fdm, tp

@@ -1,0 +1,245 @@
+"""A JSBSim model's surfaces as the report's Method III reads them, and its level-flight trim
+(docs/jsbsim.md): the elevator and flap its lift reads (sim.world.jsbsim_xml) with the elevator's
+sign convention measured from its pitching moment (``elevator_convention``: positive trailing
+edge down = nose down, Table IV's sign; interpretations J-1), the elevator driven past the
+flight-control system (``Drive``, J-5), and the trim at an altitude and Mach (``trim``, with
+JSBSim's own diagnosis when it fails).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from alpha69.errors import UserError
+from alpha69.sim.world.channels import G
+from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, TERRAIN_FT, has_property, open_model,
+                                             quiet, require_jsbsim, start_engines)
+from alpha69.sim.world.jsbsim_xml import Travel, read_model
+
+__all__ = ["Surfaces", "surfaces", "Drive", "elevator_convention", "CONVENTION_STATE", "JTrim",
+           "trim", "TRIM_SECONDS"]
+
+TRIM_SECONDS = 20.0          # wall-clock limit of one trim
+_DEG = math.pi / 180
+
+
+@dataclass(frozen=True)
+class Surfaces:
+    """Where a model keeps its surface positions and how the trace's angles are read from them
+    (docs/jsbsim.md, "Which properties"): the elevator the lift reads (``elevator``, its
+    ``travel`` to radians, the other forms of it driven together when the flight-control system
+    is bypassed) and its sign convention ``sign`` (trace de = sign x the property's angle),
+    measured from the pitching moment (``convention`` says which); the flap the lift reads."""
+    elevator: str
+    travel: Travel
+    forms: tuple
+    sign: float
+    convention: str
+    aileron: str | None
+    rudder: str | None
+    flap: str | None
+    flap_travel: Travel | None
+
+    @property
+    def flap_scale(self) -> float:          # rad per unit of the flap property (above zero)
+        return self.flap_travel.pos if self.flap_travel else 0.0
+
+    def de(self, fdm) -> float:
+        """The trace's elevator angle (rad, the file's convention) of the model's state."""
+        return self.sign * self.travel.to_rad(fdm[self.elevator])
+
+    def df(self, fdm) -> float:
+        return self.flap_travel.to_rad(fdm[self.flap]) if self.flap else 0.0
+
+
+class Drive:
+    """The elevator held where we put it, whatever the flight-control system commands (a
+    fly-by-wire law, an actuator's lag): its position nodes are made read-only between our own
+    writes, so JSBSim's components cannot overwrite them (``release`` gives them back)."""
+
+    def __init__(self, fdm, sf: Surfaces):
+        jsbsim = require_jsbsim()
+        self.W = jsbsim.Attribute.WRITE
+        pm = fdm.get_property_manager()
+        self.nodes = [(pm.get_node(t.prop), t) for t in sf.forms if has_property(fdm, t.prop)]
+        self.sf = sf
+
+    def set(self, de: float) -> None:
+        """Put the elevator at ``de`` (rad, the trace's convention)."""
+        angle = de / self.sf.sign
+        for node, t in self.nodes:
+            node.set_attribute(self.W, True)
+            node.set_double_value(t.from_rad(angle))
+            node.set_attribute(self.W, False)
+
+    def release(self) -> None:
+        for node, _ in self.nodes:
+            node.set_attribute(self.W, True)
+
+
+def _static(fdm, h: float, mach: float, alpha: float) -> tuple[float, float]:
+    """(C_z, C_m) of the model's aerodynamics at a static state (run_ic, automatic surfaces at
+    their schedule: JSBSim's trim status lets actuators reach their input at once)."""
+    fdm["ic/h-sl-ft"], fdm["ic/mach"], fdm["ic/alpha-rad"] = h, mach, alpha
+    fdm["ic/beta-rad"] = fdm["ic/p-rad_sec"] = fdm["ic/q-rad_sec"] = fdm["ic/r-rad_sec"] = 0.0
+    with quiet():
+        fdm.set_trim_status(True)
+        fdm.run_ic()
+        fdm.run_ic()
+    qs = fdm["aero/qbar-psf"] * fdm["metrics/Sw-sqft"]
+    return (fdm["forces/fbz-aero-lbs"] / qs,
+            fdm["moments/m-aero-lbsft"] / (qs * fdm["metrics/cbarw-ft"]))
+
+
+# the state the elevator's sign is measured at (any attached-flow state does: the sign of a
+# surface's moment does not change across the envelope)
+CONVENTION_STATE = dict(h=10000.0, mach=0.3, alpha=2 * _DEG)
+CONVENTION_STEP = 2 * _DEG
+
+
+def surfaces(fdm, model: str) -> Surfaces:
+    """The model's surfaces (jsbsim_xml.read_model) on ``fdm`` (its state untouched), with the
+    elevator convention measured on a copy of the model (:func:`elevator_convention`)."""
+    x = read_model(model)
+    for t in (x.elevator, x.flap):
+        if t is not None and not has_property(fdm, t.prop):
+            raise UserError(f"JSBSim '{model}': {t.prop}, which its lift reads, is not a "
+                            "property of the loaded model")
+    sign, conv = elevator_convention(model, _stamp(x.path))
+    return Surfaces(x.elevator.prop, x.elevator, tuple(x.elevator_forms), sign, conv,
+                    next((n for n in ("fcs/left-aileron-pos-rad", "fcs/aileron-pos-rad")
+                          if has_property(fdm, n)), None),
+                    "fcs/rudder-pos-rad" if has_property(fdm, "fcs/rudder-pos-rad") else None,
+                    x.flap.prop if x.flap else None, x.flap)
+
+
+def _stamp(path) -> float:
+    return Path(path).stat().st_mtime
+
+
+@functools.lru_cache(maxsize=64)
+def elevator_convention(model: str, stamp: float = 0.0) -> tuple[float, str]:
+    """(sign, text): trace de = sign x the elevator property's angle, measured from the
+    model's pitching moment at CONVENTION_STATE (``stamp``: the file's time, so an edited file
+    is measured again)."""
+    x = read_model(model)
+    fdm = open_model(model)
+    if not has_property(fdm, x.elevator.prop):
+        raise UserError(f"JSBSim '{model}': {x.elevator.prop}, which its lift reads, is not a "
+                        "property of the loaded model")
+    raw = Surfaces(x.elevator.prop, x.elevator, tuple(x.elevator_forms), 1.0, "", None, None,
+                   None, None)
+    drive = Drive(fdm, raw)
+    res = []
+    for d in (-CONVENTION_STEP, CONVENTION_STEP):
+        drive.set(d)
+        res.append(_static(fdm, **CONVENTION_STATE))
+    (z1, m1), (z2, m2) = res
+    if not all(math.isfinite(v) for v in (z1, m1, z2, m2)):
+        raise UserError(f"JSBSim '{model}': its lift or pitching moment is not finite (NaN) "
+                        f"with {x.elevator.prop} driven")
+    cm_de, cz_de = (m2 - m1) / (2 * CONVENTION_STEP), (z2 - z1) / (2 * CONVENTION_STEP)
+    if abs(cm_de) < 1e-6:
+        raise UserError(f"JSBSim '{model}': {x.elevator.prop} does not change its pitching "
+                        "moment: no elevator to take the sign convention from")
+    sign = 1.0 if cm_de < 0 else -1.0           # + = trailing edge down = nose down
+    conv = (f"de = {'+' if sign > 0 else '-'}{x.elevator.prop} ({x.elevator.source}): "
+            f"positive trailing edge down, nose down (C_m_de {sign * cm_de:+.3g} per rad)")
+    if sign * cz_de > 0:
+        # the lift falls with a nose-down elevator (a canard, or the F-16's tail table): the
+        # aircraft file's C_z_de < 0 holds it in the opposite sense; Method III reads only the
+        # product C_z_de de (interpretations J-1)
+        sign = -sign
+        conv = (f"de = {'+' if sign > 0 else '-'}{x.elevator.prop} ({x.elevator.source}): "
+                "positive nose up, because this model's lift falls with a nose-down elevator "
+                f"(C_z_de {-sign * cz_de:+.3g} per rad nose down, C_m_de {sign * cm_de:+.3g} "
+                "per rad nose up); the file's C_z_de < 0 in this sense")
+    return sign, conv
+
+
+_TRIM_WHY = re.compile(r"(\w+) doesn't appear to be trimmable")
+_TRIM_FAILED = re.compile(r"^\s*([A-Z][\w ]+?)\s*:\s*\S+\s+(\w+)\s*:\s*(\S+)\s+Tolerance: "
+                          r"(\S+)\s+Failed", re.M)
+
+
+def _trim_why(text: str) -> str:
+    """JSBSim's trim diagnosis (debug level 1): the axes it could not trim, and the residuals."""
+    bad = sorted(set(_TRIM_WHY.findall(text)))
+    res = [f"{acc} {val}" for _, acc, val, _ in _TRIM_FAILED.findall(text)]
+    out = (f"; JSBSim: {', '.join(bad)} not trimmable" if bad else "")
+    return out + (f"; residuals {', '.join(res[-3:])}" if res else "")
+
+
+@dataclass
+class JTrim:
+    model: str
+    h: float
+    mach: float
+    alpha: float
+    theta: float
+    de: float
+    throttle: float
+    elevator_cmd: float
+    aileron_cmd: float
+    rudder_cmd: float
+    throttle_cmd: float
+    pitch_trim: float
+    vt: float
+
+
+def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
+    """(fdm, JTrim): the model trimmed in level flight at ``h`` ft and ``mach``. A trim that does
+    not converge (or takes longer than TRIM_SECONDS) is a UserError."""
+    jsbsim = require_jsbsim()
+    if not (0 < mach < 5) or not (-1000 <= h <= 80000):
+        raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
+                        "0..5")
+    fdm = fdm if fdm is not None else open_model(model, dt)
+    fdm["ic/terrain-elevation-ft"] = TERRAIN_FT
+    fdm["ic/h-sl-ft"] = h
+    fdm["ic/mach"] = mach
+    fdm["ic/gamma-deg"] = 0.0
+    fdm["ic/psi-true-deg"] = 0.0
+    for k in ("gear-cmd-norm", "speedbrake-cmd-norm"):     # clean configuration
+        if has_property(fdm, f"fcs/{k}"):
+            fdm[f"fcs/{k}"] = 0.0
+    for k in ("gear/gear-cmd-norm", "gear/gear-pos-norm"):       # retracted, not retracting
+        if has_property(fdm, k):
+            fdm[k] = 0.0
+    t0 = time.monotonic()
+    with quiet() as log:
+        try:
+            fdm["propulsion/set-running"] = -1
+            start_engines(fdm)
+            fdm.run_ic()
+            fdm.set_debug_level(1)            # the trim's own diagnosis, captured by quiet()
+            fdm["simulation/do_simple_trim"] = 1          # full trim: longitudinal and lateral
+        except (jsbsim.TrimFailureError, RuntimeError, jsbsim.BaseError) as exc:
+            failure = str(exc) or type(exc).__name__
+        else:
+            failure = None
+        finally:
+            fdm.set_debug_level(0)
+    where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
+    if failure is not None:
+        raise UserError(f"{where}: no level-flight trim ({failure.strip()}{_trim_why(log[0])})")
+    if time.monotonic() - t0 > TRIM_SECONDS:
+        raise UserError(f"{where}: trim took longer than {TRIM_SECONDS:g} s")
+    alpha = fdm["aero/alpha-rad"]
+    nz = -fdm["forces/fbz-total-lbs"] / fdm["inertia/mass-slugs"] / G
+    if not (ENVELOPE["alpha"][0] < alpha < ENVELOPE["alpha"][1]) or abs(nz - 1) > 0.05 \
+            or abs(fdm["velocities/h-dot-fps"]) > 5.0:
+        raise UserError(f"{where}: the trim found alpha {math.degrees(alpha):.1f} deg, "
+                        f"{nz:.2f} g: not level flight")
+    tp = JTrim(model, h, mach, alpha, fdm["attitude/theta-rad"], surfaces(fdm, model).de(fdm),
+               fdm["fcs/throttle-pos-norm"], fdm["fcs/elevator-cmd-norm"],
+               fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"],
+               fdm["fcs/throttle-cmd-norm"],
+               fdm["fcs/pitch-trim-cmd-norm"] if has_property(fdm, "fcs/pitch-trim-cmd-norm") else 0.0,
+               fdm["velocities/vt-fps"])
+    return fdm, tp
