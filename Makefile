@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q -e '.[dev,jsbsim,sweep]'
+	$(BIN)/python -m pip install -q -e '.[dev,jsbsim,sweep,formal]'
 	touch $(STAMP)
 
 run: $(STAMP)

@@ -57,7 +57,7 @@ class ArithmeticUnit(wiring.Component):
         m.submodules.acc = acc = Accumulator()
         m.submodules.mq = mq = MQRegister()
         m.submodules.adder = add = SerialAdder(fault=self._fault)
-        m.submodules.div = div = DivideControl()
+        m.submodules.div = div = DivideControl(fault=self._fault)
         delay = Signal()                       # one-bit delay: a left shift by one place
         op = self.op_bit
 

@@ -41,6 +41,12 @@ class DivideControl(wiring.Component):
     adj_pos: Out(1)    # quotient adjustment +1 / -1 (DIV_EXCHANGE)
     adj_neg: Out(1)
 
+    def __init__(self, *, fault: str | None = None):
+        # fault="correction" (tests only): the final correction misses a remainder of exactly
+        # -/+ D (only the wrong-sign case corrects). The formal proof must refute it.
+        self._fault = fault
+        super().__init__()
+
     def elaborate(self, platform):
         m = Module()
         # named: the flip-flops an upset reaches are named by the design (rtl/state.py)
@@ -74,5 +80,6 @@ class DivideControl(wiring.Component):
                 with m.If(self.last):
                     # acc_lsb at bit time 15 is the remainder's sign (the accumulator recirculates)
                     wrong_sign = nz_acc_now & (self.acc_lsb != sa)
-                    m.d.sync += correct.eq(~ovf & (wrong_sign | ~nz_sum_now))
+                    exact = 0 if self._fault == "correction" else ~nz_sum_now
+                    m.d.sync += correct.eq(~ovf & (wrong_sign | exact))
         return m
