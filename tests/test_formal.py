@@ -2,9 +2,10 @@
 models (hypothesis, Amaranth's simulator), and SymbiYosys proves the RTL equal to them.
 
 The chain: RTL = spec (the proofs), spec = golden (the hypothesis tests here). ``make test`` runs
-the quick proofs (six, about a minute of solver time on a lightly loaded machine): the add order
+the quick proofs (ten, about a minute of solver time on a lightly loaded machine): the add order
 and a multiply step proved, the carry faults of both machines and the divider's correction
-fault refuted with a counterexample VCD, a needed assumption shown needed. ``make check-long``
+fault refuted with a counterexample VCD, a needed assumption shown needed; the DDA's shift
+memories aligned with its counters and its increment generator's step proved. ``make check-long``
 (HYPOTHESIS_PROFILE=long) proves every property and runs its Cover; each has a time limit,
 after which its verdict is TIMEOUT, a failure.
 """
@@ -173,6 +174,10 @@ QUICK = [
     ("wnc", "mul_step15", "bmc", "carry", None, "FAIL"),
     ("wnc", "div_tail_000", "bmc", "correction", None, "FAIL"),
     ("wnc", "mul_step0", "bmc", None, "no_interrupt", "FAIL"),
+    ("dda", "align", "bmc", None, None, "PASS"),
+    ("dda", "align", "bmc", None, "in_range", "FAIL"),
+    ("dda", "generator", "bmc", None, None, "PASS"),
+    ("dda", "generator", "bmc", "carry", None, "FAIL"),
 ]                               # (and the DDA's carry fault: test_prove_cli_reports_...)
 LONG_RUNS = [(m, n, mode, None, None, "PASS") for m, props in PROPERTIES.items()
              for n in props for mode in ("bmc", "cover")] + [
