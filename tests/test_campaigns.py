@@ -187,7 +187,8 @@ def test_an_upset_campaign_grows_and_each_upset_runs_again_alone(tmp_path, capsy
 def test_known_upsets_recover_or_stay():
     """The WNC's ALPHA word flipped after the program wrote it, just before the readout:
     wrong in that frame and the next (the seed of its iteration), then right. A high bit of
-    the DDA's Y memory flipped at 49.5 ms: alpha 28 deg off to the end; an R bit: the state
+    the DDA's Y memory flipped at 49.5 ms: alpha runs off at the slew rate (32.6 deg/s, 6.9 deg
+    by the end) and stays off; an R bit: the state
     differs, alpha not yet; with a reset every 60 ms both gone."""
     prog = lf.scenario({"machine": "wnc", "fc": 3, "maneuver": "pullup", "seconds": 0.4,
                         "check_points": False})[1]
@@ -205,7 +206,8 @@ def test_known_upsets_recover_or_stay():
     # the sign bit of unit sum3's Y and R at 49.5 ms (unit 37, by its name and by number)
     y, r_ = "mem:y_memory:sum3:247330:19", "mem:r_memory:37:247330:19"
     plain = uc.run_batch({**spec, "upsets": [["y", y], ["r", r_]]})["upsets"]
-    assert plain["y"]["class"] == "not recovered" and plain["y"]["peak_deg"] > 10
+    slewed = 32.6 * (0.25 - 0.0495)                         # deg: the slew rate, to the end
+    assert plain["y"]["class"] == "not recovered" and plain["y"]["peak_deg"] > 0.8 * slewed
     assert plain["r"]["class"] == "latent"                  # a remainder: in, not yet seen
     reset = uc.run_batch({**spec, "reload_every_s": 0.06, "upsets": [["y", y], ["r", r_]]})
     y_, r2 = reset["upsets"]["y"], reset["upsets"]["r"]

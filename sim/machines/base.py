@@ -138,6 +138,11 @@ class Machine:
         """One line of what the program uses (the ROM words, the units)."""
         raise NotImplementedError
 
+    def fingerprint(self, program) -> str:
+        """A text that changes whenever what ``program`` loads into the machine changes: a
+        campaign's results are kept under its hash, so a new program is never read as old."""
+        raise NotImplementedError
+
     def fly(self, program, record, engine, **options):
         """Run ``program`` on ``engine`` over one flight: ``record`` at the flight model's rate
         (``sim.loop.flights.fly``, or a trace as read). Returns a ``sim.loop.result.FlightRun``

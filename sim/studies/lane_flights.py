@@ -147,12 +147,21 @@ def netlist_hash(machine: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def program_hash(machine: str, check_points: bool = False) -> str:
+    """The campaign's program (the alpha program or patch it flies), hashed: results of an
+    older firmware are not results of this one."""
+    m = descriptor(machine)
+    prog = m.program(**({"check_points": True} if check_points else {}))
+    return hashlib.sha256(m.fingerprint(prog).encode()).hexdigest()[:16]
+
+
 def results_file(kind: str, meta: dict, folder="build/campaigns") -> Path:
     """The default results file of a campaign: named by its kind, machine, corrections,
-    netlist and flight."""
+    netlist, program and flight."""
     extra = "".join(f"-{k.replace('_', '')}" + ("" if isinstance(v, bool) else f"{v:g}")
                     for k, v in sorted(meta.get("options", {}).items()) if v)
-    return Path(folder) / (f"{kind}-{meta['machine']}{extra}-{meta['netlist']}-fc{meta['fc']}-"
+    return Path(folder) / (f"{kind}-{meta['machine']}{extra}-{meta['netlist']}-"
+                           f"{meta.get('program', 'p')}-fc{meta['fc']}-"
                            f"{meta['maneuver']}-{float(meta['seconds']):g}s.jsonl")
 
 

@@ -189,7 +189,7 @@ def meta(machine: str, fc: int, maneuver: str, seconds: float) -> dict:
     rep, members = classes(machine)
     return {"kind": KIND, "machine": machine, "fc": fc, "maneuver": maneuver,
             "seconds": float(seconds), "netlist": lf.netlist_hash(machine),
-            "faults": len(rep), "classes": len(members)}
+            "program": lf.program_hash(machine), "faults": len(rep), "classes": len(members)}
 
 
 def expand(machine: str, done: dict) -> dict:

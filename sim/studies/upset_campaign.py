@@ -187,6 +187,7 @@ def meta(machine: str, fc: int, maneuver: str, seconds: float, observe: float, s
     return {"kind": KIND, "inject": INJECT, "machine": machine, "fc": fc, "maneuver": maneuver,
             "seconds": float(seconds), "observe": float(observe), "seed": seed,
             "options": opts, "netlist": lf.netlist_hash(machine),
+            "program": lf.program_hash(machine, check_points),
             "state": [list(p) for p in state_parts(machine)]}
 
 

@@ -103,6 +103,10 @@ class DDA(Machine):
         """The RTL of the variant ``--word BITS --units I+S`` (UserError naming a bad one)."""
         return machine_for(parse_params(word, units))
 
+    def fingerprint(self, program) -> str:
+        """The patch at its nominal reset point, and the machine it runs on."""
+        return f"{program.nominal()[0].text}\n{program.params!r}"
+
     def describe_program(self, program) -> str:
         usage = program.nominal()[1].usage()
         p = program.params

@@ -89,6 +89,9 @@ class WNC(Machine):
     def describe_program(self, program) -> str:
         return program.image.usage()
 
+    def fingerprint(self, program) -> str:
+        return f"{program.image.rom} {program.w_init!r}"      # the ROM and the power-up preset
+
     def recovery(self, clean, bad, upset, spec, fly_again):
         """Frames until alpha is back within the threshold for good (the readout of frame k is
         frame k's result: 0 frames = corrected by the frame the fault was made in)."""
