@@ -27,7 +27,8 @@ LAYERS = [
     (4, ("alpha69.sim.engines",)),
     (5, ("alpha69.sim.loop",)),
     (6, ("alpha69.sim.machines",)),
-    (7, ("alpha69.sim.studies",)),
+    (7, ("alpha69.sim.studies", "alpha69.sim.session", "alpha69.sim.debug",
+         "alpha69.sim.panel")),
     (8, ("alpha69.cli", "alpha69.__main__")),
 ]
 # what a layer may not import although it is below it: the world knows no machine
