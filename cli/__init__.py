@@ -28,9 +28,14 @@ _COMMAND_MODULES = [
     "alpha69.cli.timing",     # timing
     "alpha69.cli.accuracy",   # accuracy
     "alpha69.cli.compare",    # compare
+    "alpha69.cli.dda_budget",  # dda-budget
     "alpha69.cli.gates",      # gates, faults
     "alpha69.cli.upsets",     # upsets, fault-report
     "alpha69.cli.jsbsim",     # jsbsim-fly, jsbsim-aircraft, aircraft, jsbsim-run
+    "alpha69.cli.prove",      # prove
+    "alpha69.cli.panel",      # panel
+    "alpha69.cli.fleet",      # fleet
+    "alpha69.cli.debug",      # debug
 ]
 
 
