@@ -216,6 +216,6 @@ def test_the_q_term_needs_a_chord_and_the_rate(tmp_path, capsys, pitch_fit):
                      "11.32", "-o", str(tmp_path / "x.inc")]) == 0
     assert "DIV     VT" in (tmp_path / "pitch.inc").read_text()
     prog = build(pitch_fit)
-    values = {n: np.zeros(3) for n in INPUT_CHANNELS}
+    values = {n: np.zeros(3) for n in INPUT_CHANNELS if n != "QR"}   # a flight without q
     with pytest.raises(UserError, match="QR"):
         prog.input_words(values)

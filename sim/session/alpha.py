@@ -25,8 +25,8 @@ __all__ = ["AlphaLink", "wnc_words"]
 
 def wnc_words(prog, sample: dict) -> dict[int, int]:
     """The WNC program's A/D words (address -> word) for one sample."""
-    values = {name: np.array([float(sample[ch]) * factor])
-              for name, (ch, factor) in INPUT_CHANNELS.items()}
+    values = {name: np.array([float(sample[INPUT_CHANNELS[name][0]]) * INPUT_CHANNELS[name][1]])
+              for name in prog.inputs}                 # QR only where the program reads it
     words = prog.input_words(values)
     return {prog.inputs[name][0]: int(w[0]) for name, w in words.items()}
 
