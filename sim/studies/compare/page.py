@@ -3,6 +3,7 @@ stated, then confirmed or refuted by a number of ``compare.measure``."""
 
 from __future__ import annotations
 
+from alpha69.isa.dda.params import REPORT
 from alpha69.sim.loop.metrics import FAULT_THRESHOLD_DEG as THRESHOLD
 from alpha69.sim.studies.compare.measure import FAULT_FLIGHT
 from alpha69.sim.studies.upset_campaign import CLASSES as UPSET_CLASSES
@@ -13,7 +14,7 @@ __all__ = ["HEADINGS", "page"]
 HEADINGS = ["## Claims of Section V.4.1", "## Accuracy over the same flights",
             "## Slew rate of the DDA", "## Step response and lag", "## Drift over a long flight",
             "## Faults and recovery", "## Fault campaign", "## Hardware",
-            "## How this page was made"]
+            "## The V.4.1 verdict restated with the error budget", "## How this page was made"]
 
 
 def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s) -> str:
@@ -42,17 +43,27 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s) -> st
     a("")
     a("| claim (V.4.1, V.3.3-3.5) | measured | verdict |")
     a("|---|---|---|")
+    inc_deg = pred * REPORT.cycle_seconds       # one alpha increment a 192 us cycle
     a(f"| the DDA slews at most 130 deg/s with 0.025 deg increments (V.3.5) | "
-      f"{slew['measured_dps']:.1f} deg/s on the RTL (predicted {pred:.1f}) | confirmed |")
+      f"{slew['measured_dps']:.1f} deg/s on the RTL with this patch's {inc_deg:.5g} deg "
+      f"increment (predicted {pred:.1f}); at 0.025 deg: {0.025 / REPORT.cycle_seconds:.1f} "
+      f"deg/s | confirmed (the slew is the increment a cycle; this patch trades it for "
+      f"accuracy: last section) |")
     a(f"| DDA: \"when an error goes in, it remains in\" (V.3.3) | one wrong increment: "
       f"{inc['final_deg']:.3f} deg still there "
       f"{FAULT_FLIGHT['seconds'] - FAULT_FLIGHT['t_fault']:.1f} s "
       f"later{verdicts.get('DDA', '')} | confirmed for open-loop paths; an increment inside "
       f"the implicit loop (the alpha servo) is corrected by the loop (next section); the "
       f"campaign: {verdicts.get('DDA verdict', '-')} |")
-    a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with a "
-      f"reload every 1 s the error is gone "
-      f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
+    if inc["final_deg"] >= THRESHOLD:
+        a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | with "
+          f"a reload every 1 s the error is gone "
+          f"{_fmt(inc_r['recovered_after_s'])} s after the fault | confirmed |")
+    else:           # one increment of this patch is below the threshold: the campaign judges
+        a(f"| the periodic reset-and-slew removes any error within its period (V.3.3) | one "
+          f"wrong increment leaves {inc['final_deg']:.3f} deg, under the {THRESHOLD:g} deg "
+          f"threshold, so this experiment cannot tell; the reset campaign of docs/faults.md "
+          f"judges it | see docs/faults.md |")
     cp_i = pick(unit="sd2", check_points=True)
     cp_ok = bool(cp_i.get("y_restored_at_check_point"))
     a("| check points: \"whenever the angle passes through zero, the sine can be set ... "
@@ -98,16 +109,9 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s) -> st
           f"{1000 * r['dda_lag_s']:.0f} | {r['max_rate_dps']:.1f} | "
           f"{'yes' if r['max_rate_dps'] <= pred else 'NO'} |")
     a("")
-    a("The DDA's own error (against the same equations in double precision) comes from the "
-      "20-bit word: an integrator sends at most one increment for every two dx increments, so "
-      "the C_z increment of the implicit loop must be at least about 2.5 x |C_z,alpha| x "
-      "0.025 deg (with ds split into two half streams, docs/dda-alpha.md), 0.005 to 0.006, "
-      "i.e. 0.05 deg of alpha, and each product's remainder holds up to half an increment; "
-      "the Az count (0.01 to 0.15 g) adds its share. The rest is the C_z fit: the DDA "
-      "evaluates the fit's single quartic in Mach (alpha69 fit's global polynomials), the "
-      "whole-number program its own Mach segments (docs/firmware.md); the DDA's chains are the "
-      "fit's quartics as quadratics about the reset Mach (at most 0.03 deg apart over their "
-      "window, D19).")
+    a("Where the DDA's error comes from is measured source by source in docs/dda-alpha.md "
+      "(`alpha69 dda-budget`: each source switched off in a switchable golden twin, and "
+      "alone in an ideal machine); the last section restates the verdict with it.")
     a("")
     a(HEADINGS[2])
     a("")
@@ -246,13 +250,51 @@ def page(acc, slew, step, dr, flt, camp, hw, pred, wall, seconds, drift_s) -> st
     a("| report's estimate (Table II, V.3.5) | 175 in^3, 6 lb, 25 W, about $4000 | 4.5 lb, "
       "20 W, about $3000 |")
     a("")
-    a(HEADINGS[8])
+    _verdict(a, acc, pred, inc_deg)
+    a(HEADINGS[9])
     a("")
     a(f"`alpha69 compare` (seconds per flight: {seconds or 'each flight own'}, drift "
       f"{drift_s:.0f} s; the campaign section from the campaigns' results files, the commands "
       f"it names); {wall / 60:.1f} minutes of wall time. The raw figures are in "
       "build/compare/compare.json.")
     return "\n".join(L) + "\n"
+
+
+def _verdict(a, acc, pred, inc_deg) -> None:
+    """Section V.4.1's verdict with the error budget (docs/dda-alpha.md, issue 20)."""
+    met = lambda peak, r: peak <= r["target"]
+    n_dda, n_wnc = sum(met(r["dda_peak"], r) for r in acc), sum(met(r["wnc_peak"], r) for r in acc)
+    a(HEADINGS[8])
+    a("")
+    a(f"**Can the report's DDA meet its own target?** On the report's machine (20-bit words, "
+      f"32 integrators and 16 servos, 5 MHz) this patch meets it on {n_dda} of {len(acc)} "
+      f"flights, the WNC on {n_wnc}. The error budget of the report's own increment "
+      "(`alpha69 dda-budget --patch first`, docs/dda-alpha.md) put the first patch's error "
+      "in the C_z model (the single quartic in Mach), the divider and the Az count, the "
+      "elevator and Mach counts, and the C_z streams' remainders with the alpha servo's dead "
+      "zone; every one of the machine's is set by the alpha increment, since a product "
+      "integrator sends at most one increment for every two at its dx whatever the word "
+      "length. So the patch takes the whole-number program's segment quadratics and a finer "
+      f"increment, {inc_deg:.5g} deg:")
+    a("")
+    a("| flight | target (deg) | DDA rms / peak | DDA vs its float model, peak | WNC rms / peak |")
+    a("|---|---|---|---|---|")
+    for r in acc:
+        flag = lambda peak: "" if met(peak, r) else " missed"
+        a(f"| {r['flight']} | +-{r['target']:g} | {r['dda_rms']:.3f} / {r['dda_peak']:.3f}"
+          f"{flag(r['dda_peak'])} | {r['dda_vs_model_peak']:.3f} | {r['wnc_rms']:.3f} / "
+          f"{r['wnc_peak']:.3f}{flag(r['wnc_peak'])} |")
+    a("")
+    a(f"**What it costs.** The slew: {pred:.1f} deg/s instead of the report's "
+      f"{0.025 / REPORT.cycle_seconds:.1f} (one increment a 192 us cycle), against the "
+      f"flights' fastest true alpha rate of {max(r['max_rate_dps'] for r in acc):.1f} deg/s; "
+      f"a 10 deg step takes {10 / pred:.2f} s. No unit is added and the machine is the "
+      "report's (Hardware above). A longer word lengthens the cycle and does not help; a "
+      "four times faster clock (`alpha69 run --machine dda --clock 20`) restores 130 deg/s "
+      "but FC-3 pull-up then misses (0.36 / 0.66 deg, measured by that command): the trade "
+      "is the slew. **The WNC** meets the target as it is; the accuracy gap of the first "
+      "patch was its choice of increment, not the machine's.")
+    a("")
 
 
 def _state(r):
