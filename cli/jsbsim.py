@@ -15,6 +15,7 @@ Without the optional extra (``pip install 'alpha69[jsbsim]'``) each says so in o
 from __future__ import annotations
 
 import argparse
+import math
 import tempfile
 from pathlib import Path
 
@@ -231,6 +232,29 @@ def cmd_jsbsim_aircraft(args) -> int:
     return 0
 
 
+def _fit_argv(model: str, ac_file: str, trace_file: str, d: dict, machine: str) -> list[str]:
+    """The fit's options for a flight of a JSBSim model, as the fleet's (interpretations J-8,
+    J-9): the alpha band the flight reaches, and on the WNC the model's pitch-rate lift."""
+    # deferred: the simulation is imported when a command runs
+    from alpha69.sim.loop.fits import flown_alpha_range, has_pitch_term
+    from alpha69.sim.world.trace import read_trace
+    (lo, hi), note = flown_alpha_range(ac_file, read_trace(trace_file)["alpha"])
+    lo_d, hi_d = math.degrees(lo), math.degrees(hi)
+    argv = [f"--alpha-range={lo_d:.4f}:{hi_d:.4f}"]
+    text = f"fit over alpha {lo_d:.2f}..{hi_d:.2f} deg (the band flown, +-1 deg" + (
+        f"; {note})" if note else ")")
+    if has_pitch_term(d["C_z_q"]):
+        if machine == "wnc":
+            argv += [f"--pitch-rate={d['C_z_q']:.6g}", f"--chord={d['c']:.6g}"]
+            text += (f", with the model's pitch-rate lift C_z_q {d['C_z_q']:.3g} per rad "
+                     "(beyond the report: a rate gyro on A/D word 30)")
+        else:
+            text += (f"; the model's pitch-rate lift (C_z_q {d['C_z_q']:.3g} per rad) is left "
+                     "out: no DDA unit is free for it")
+    print(f"JSBSim '{model}': {text}")
+    return argv
+
+
 def cmd_jsbsim_run(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built;
     # the command line's parser is this module's caller
@@ -248,13 +272,13 @@ def cmd_jsbsim_run(args) -> int:
         ac_file = str(Path(tmp) / f"{name}.toml")
         with model_errors(args.model):                   # fails before the flight
             # sampled over the band flown, at the altitude flown; the fit takes that band
-            Path(ac_file).write_text(format_toml(extract(
-                args.model, mach_range=flown_band(mach), altitudes=[h])))
+            d = extract(args.model, mach_range=flown_band(mach), altitudes=[h])
+            Path(ac_file).write_text(format_toml(d))
         trace_file = str(Path(tmp) / f"{name}-{args.maneuver}.csv")
         cfg = sensor_config(args.sensor_errors)          # the run's own sensor conversion
         print(fly_to_trace(args, trace_file, config=cfg))
         argv = ["run", "--input", trace_file, "--aircraft", ac_file, "--engine", args.engine,
-                "-o", folder]
+                "-o", folder] + _fit_argv(args.model, ac_file, trace_file, d, args.machine)
         if args.json:
             argv += ["--json", args.json]
         argv += ["--machine", args.machine]

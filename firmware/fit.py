@@ -270,7 +270,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
     if alpha_range is None:
         alpha_range = attached_range(aero, mach_range)
     alpha_range = tuple(float(x) for x in alpha_range)
-    if not (alpha_range[0] < 0 < alpha_range[1] and -math.radians(28) <= alpha_range[0]
+    if not (alpha_range[0] <= 0 < alpha_range[1] and -math.radians(28) <= alpha_range[0]
             and alpha_range[1] <= math.radians(28)):
         how = ("given" if given_alpha else "detected as the attached flow (set it with "
                "--alpha-range=LO:HI)")

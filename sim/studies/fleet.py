@@ -5,9 +5,10 @@ alpha program of both machines (the WNC of Section V.4 and the DDA of Section V.
 report's target (IV.4: +-0.2 deg above 125 kt, +-0.5 deg below), through the sweep runner
 (sim.studies.sweep: local processes or Dask).
 
-One task per aircraft (``fly_aircraft``): choose its conditions, and at each: extract the
-aircraft file over the band flown (sim.world.jsbsim_aircraft), fit the firmware to it, fly the
-two flights, run both machines. Every stage that refuses records its one-line reason, so the
+One task per aircraft (``fly_aircraft``): choose its conditions, and at each: fly the two
+flights, extract the aircraft file over the Mach band flown (sim.world.jsbsim_aircraft), fit
+the firmware to it over the alpha band the flights reach (interpretations J-8), run both
+machines. Every stage that refuses records its one-line reason, so the
 table names the measured cause of every aircraft that does not trim, fit or meet the target.
 ``fleet_models`` says which shipped models are in the fleet and why the others are not.
 """
@@ -70,10 +71,9 @@ def _weights(run) -> list[float] | None:
     return [float(w.min()), float(w.max())] if len(w) else None
 
 
-def _flight(model, c, turb, progs, engine, seconds, cfg) -> dict:
+def _fly(model, c, turb, seconds, cfg):
+    """(the measured flight or None, its row): one flight of a condition, its true numbers."""
     # deferred: the simulation is imported in the worker that runs the task
-    from alpha69.sim.loop.metrics import summary_row
-    from alpha69.sim.machines import machine
     from alpha69.sim.world.jsbsim_fly import fly_jsbsim
     from alpha69.sim.world.sensors import measure
     row = {"turbulence": turb}
@@ -81,11 +81,19 @@ def _flight(model, c, turb, progs, engine, seconds, cfg) -> dict:
         rec = fly_jsbsim(model, c.h, c.mach, c.maneuver, seconds, turb, seed=SEED)
     except UserError as exc:
         row["why"] = f"flight: {exc.message}"
-        return row
+        return None, row
     rec = measure(rec, cfg, seed=SEED)
     row["weight_true"] = float(np.mean(rec["mass"])) * 32.174
     row["alpha_max_deg"] = float(np.degrees(np.max(rec["alpha"])))
     row["vt_min_kt"] = float(np.min(rec["vt"])) / 1.68781
+    return rec, row
+
+
+def _run(rec, row, c, progs, engine) -> None:
+    """Both machines' alpha programs on one measured flight, into its row."""
+    # deferred: the machines are imported in the worker that runs the task
+    from alpha69.sim.loop.metrics import summary_row
+    from alpha69.sim.machines import machine
     for name, prog in progs.items():
         if isinstance(prog, str):
             row[name] = {"why": prog}
@@ -100,31 +108,24 @@ def _flight(model, c, turb, progs, engine, seconds, cfg) -> dict:
         row[name] = {"rms": s["rms_deg"], "peak": s["peak_deg"], "target": s["target_deg"],
                      "met": s["verdict"] == "met", "weight": _weights(run),
                      "twin_rms": s["twin_rms_deg"]}
-    return row
 
 
-ALPHA_LOW_DEG = -0.5      # where the model's lift is flat below zero alpha, the fit starts here
-
-
-def _fit(ac_file: str):
-    """(the firmware fit, a note): the fit over the attached flow it detects; where that starts
-    above zero alpha (a model whose lift table stops at zero and is held flat below it: the
-    Fokker 100, the Concorde), over ALPHA_LOW_DEG.. its top instead, which the report's fit
-    needs (it must contain zero; interpretations J-6)."""
+def _fit(ac_file: str, recs, d: dict):
+    """(fits by machine, the alpha band, a note): the fit over the alpha band the condition's
+    flights reach (sim.loop.fits.flown_alpha_range: widened by 1 deg, containing zero, within
+    the attached flow; interpretations J-8), as over the Mach band flown (J-3); where the
+    model's lift has a pitch-rate term (``d["C_z_q"]``, measured by the extraction), the WNC's
+    fit takes it (``--pitch-rate``, beyond the report: J-9) and the DDA's, which has no unit for
+    it, does not."""
     # deferred: the fit is imported in the worker that runs the task
-    import math
-    from alpha69.firmware.fit import attached_range
-    from alpha69.sim.loop.fits import fit_aircraft
-    from alpha69.sim.world.aero import AeroModel
-    from alpha69.sim.world.aircraft import load_aircraft
-    aero = AeroModel(load_aircraft(ac_file))
-    lo, hi = attached_range(aero, (aero.ac.cz.mach[0], aero.ac.cz.mach[-1]))
-    if lo < 0 < hi:
-        return fit_aircraft(ac_file), ""
-    rng = (math.radians(ALPHA_LOW_DEG), hi)
-    return (fit_aircraft(ac_file, alpha_range=rng),
-            f"its lift is flat below {math.degrees(lo):.1f} deg: fitted from "
-            f"{ALPHA_LOW_DEG:g} deg")
+    from alpha69.sim.loop.fits import fit_aircraft, flown_alpha_range, has_pitch_term
+    band, note = flown_alpha_range(ac_file, np.concatenate([r["alpha"] for r in recs]))
+    plain = fit_aircraft(ac_file, alpha_range=band)
+    fits = {name: plain for name in MACHINES}
+    if has_pitch_term(d["C_z_q"]):
+        fits["wnc"] = fit_aircraft(ac_file, alpha_range=band, pitch_rate=d["C_z_q"],
+                                   chord=d["c"])
+    return fits, band, note
 
 
 def fly_aircraft(arg: dict) -> dict:
@@ -149,10 +150,17 @@ def fly_aircraft(arg: dict) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         for c in conds:
             row = {"maneuver": c.maneuver, "h": c.h, "mach": c.mach, "cl": c.cl,
-                   "vt_kt": c.vt_kt, "flights": []}
+                   "vt_kt": c.vt_kt, "gamma": c.gamma, "flights": []}
             out["conditions"].append(row)
             if not c.ok:
                 row["why"] = f"trim: {c.why}"
+                continue
+            # the flights first: the fit takes the alpha band they reach (J-8)
+            flown = [_fly(model, c, turb, arg.get("seconds", SECONDS), cfg)
+                     for turb in arg.get("turbulence", TURBULENCE)]
+            row["flights"] = [r for _, r in flown]
+            recs = [rec for rec, _ in flown if rec is not None]
+            if not recs:
                 continue
             ac_file = str(Path(tmp) / f"{Path(model).stem}-{c.maneuver}.toml")
             try:
@@ -160,21 +168,24 @@ def fly_aircraft(arg: dict) -> dict:
                     d = extract(model, mach_range=flown_band(c.mach), altitudes=[c.h])
                 Path(ac_file).write_text(format_toml(d))
                 row["W"], row["convention"] = d["W"], d["convention"]
-                fit, row["alpha_note"] = _fit(ac_file)
-                row["fit_rms"] = float(fit.report["alpha_error_deg_rms"])
-                row["fit_max"] = float(fit.report["alpha_error_deg_max"])
+                fits, band, row["alpha_note"] = _fit(ac_file, recs, d)
+                row["alpha_band_deg"] = [float(np.degrees(b)) for b in band]
+                row["C_z_q"] = d["C_z_q"]
+                row["pitch_term"] = fits["wnc"].kq is not None
+                row["fit_rms"] = float(fits["wnc"].report["alpha_error_deg_rms"])
+                row["fit_max"] = float(fits["wnc"].report["alpha_error_deg_max"])
             except UserError as exc:
                 row["why"] = f"extract/fit: {exc.message.replace(ac_file, 'the aircraft file')}"
                 continue
             progs = {}
             for name in arg["machines"]:
                 try:
-                    progs[name] = machine(name).program(fit, ac_file)
+                    progs[name] = machine(name).program(fits[name], ac_file)
                 except UserError as exc:
                     progs[name] = f"program: {exc.message.replace(ac_file, 'the aircraft file')}"
-            for turb in arg.get("turbulence", TURBULENCE):
-                row["flights"].append(_flight(model, c, turb, progs, arg["engine"],
-                                              arg.get("seconds", SECONDS), cfg))
+            for rec, frow in flown:
+                if rec is not None:
+                    _run(rec, frow, c, progs, arg["engine"])
     out["seconds"] = time.monotonic() - t0
     return out
 

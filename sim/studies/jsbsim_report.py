@@ -146,7 +146,7 @@ def _stage(res: dict | None, name: str) -> str | None:
 
 
 _STAGES = {"model": "refused as the model's own error (a property nothing defines)",
-           "trim": "do not trim in level flight in JSBSim at a condition",
+           "trim": "have no steady flight in JSBSim (level, descending or gliding) at a condition",
            "fit": "refused by the extraction or the fit",
            "flight": "left the flight envelope in a flight",
            "target": "flown, but miss the target"}
@@ -193,6 +193,10 @@ def fleet_markdown(results: dict, excluded: dict, models, engine: str, seconds: 
         for c in base["conditions"]:
             cond = (f"{c['maneuver']} {c['h']:,.0f} ft M {c['mach']:.3g} ({c['vt_kt']:.0f} kt)"
                     if c.get("mach") else c["maneuver"])
+            if c.get("gamma", 0.0) < 0:                   # a steady descent or glide (J-10)
+                cond += f", descending {-c['gamma']:.1f} deg"
+            if c.get("pitch_term"):                        # the WNC's fit with C_z_q (J-9)
+                cond += ", WNC with the q term"
             fl = {f["turbulence"]: f for f in c["flights"]}
             dc = dconds.get(c["maneuver"], {})
             dfl = {f["turbulence"]: f for f in dc.get("flights", [])}

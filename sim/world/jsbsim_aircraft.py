@@ -33,6 +33,7 @@ DEFAULT_MACH = (0.2, 0.9)                 # a band when none is given (the CLI g
 DEFAULT_ALT_FT = (20000.0,)
 DE_STEP = 2 * math.pi / 180               # the elevator's finite difference (rad)
 DE_ALPHAS_DEG = (0.0, 4.0, 8.0)           # C_z_de(M): the mean of these alphas' differences
+Q_STEP = 0.05                             # rad/s: the pitch rate's finite difference (C_z_q)
 TRIM_POINTS = ((1, 5000.0, 0.4), (2, 20000.0, 0.7), (3, 30000.0, 0.9), (4, 35000.0, 1.2))
 _DEG = math.pi / 180
 
@@ -136,6 +137,19 @@ def _cz_de(s: Sampler, h: float, m: float) -> dict:
     return out
 
 
+def _cz_q(s: Sampler, alts, m: float) -> float:
+    """dC_z / d(q c / 2V) (per rad) at Mach ``m``, the mean over DE_ALPHAS_DEG and ``alts``:
+    the model's pitch-rate lift (C_L_q), which eq. (36) leaves out (the fit's option,
+    ``--pitch-rate``)."""
+    vals = []
+    for h in alts:
+        for a in DE_ALPHAS_DEG:
+            up = s.sample(h, m, a * _DEG, q=Q_STEP)
+            dn = s.sample(h, m, a * _DEG, q=-Q_STEP)
+            vals.append((up["cz"] - dn["cz"]) / (2 * Q_STEP * s.c / (2 * up["vt"])))
+    return float(np.mean(vals))
+
+
 def _monotonic_check(model: str, alphas, rows, machs) -> None:
     """Method III inverts C_z in alpha: the sampled lift must rise with alpha near zero."""
     for m, row in zip(machs, rows):
@@ -186,7 +200,8 @@ def extract(model: str, full: bool = False, check: bool = True, mach_range=None,
         cd0.append(max(float(c0), 1e-4))
         kk.append(max(float(k), 0.0))
     _monotonic_check(model, ALPHA_DEG, table, machs)
-    out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk, alt_spread=spread)
+    out.update(cz=table, cz_de=cz_de, cd0=cd0, k=kk, alt_spread=spread,
+               C_z_q=_cz_q(s, alts, machs[len(machs) // 2]))
     bad = [(m, v) for m, v in zip(machs, cz_de) if not v < 0]
     if bad and check:
         m, v = bad[0]
@@ -299,6 +314,9 @@ def format_toml(d: dict) -> str:
          "# and driven directly (the flight-control system bypassed)"
          + ("; the derivatives are finite differences at each trim." if full else "."),
          f"# elevator convention: {d['convention']}",
+         f"# pitch-rate lift: C_z_q = {d.get('C_z_q', 0.0):.4g} per rad of q c/(2V), chord "
+         f"{d['c']:.4g} ft at Mach {d['mach'][len(d['mach']) // 2]:g} (beyond the report: "
+         "fit --pitch-rate)",
          "format = 1", f'name = "JSBSim {d["model"]}"', "", "[constants]",
          f"S_ft2 = {d['S']:.6g}", f"W_lb = {d['W']:.6g}"]
     if full:

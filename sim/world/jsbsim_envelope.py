@@ -41,6 +41,7 @@ class Condition:
     cl: float                 # the lift coefficient it was chosen at
     vt_kt: float              # true airspeed at the trim
     why: str = ""             # non-empty: no trim (the last reason)
+    gamma: float = 0.0        # deg: the trim's path (negative: a steady descent or glide, J-10)
 
     @property
     def ok(self) -> bool:
@@ -75,7 +76,7 @@ def conditions(model: str) -> list[Condition]:
             except UserError as exc:
                 why = exc.message
                 continue
-            out.append(Condition(maneuver, h, mach, cl, tp.vt / 1.68781))
+            out.append(Condition(maneuver, h, mach, cl, tp.vt / 1.68781, gamma=tp.gamma))
             break
         else:
             if "trim" in why:

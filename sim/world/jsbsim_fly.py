@@ -109,7 +109,9 @@ def pilot(maneuver: str, tp: JTrim, gains: Gains, rng, alpha_max: float | None =
     def attitude(f, theta_ref, n_ff=0.0):   # elevator loop on pitch attitude, in g
         dn = n_ff + v_g * (1.0 * (theta_ref - f["attitude/theta-rad"])
                            - 0.6 * f["velocities/q-rad_sec"])
-        return stick(max(-2.0, min(3.0, dn)))
+        # 0 to 4 g: a pilot levelling off from a zoom pushes to zero g, not through it (at -1 g
+        # a light aircraft's alpha leaves its lift table's slope: J-6)
+        return stick(max(-1.0, min(3.0, dn)))
 
     u = rng.uniform
     if maneuver == "steady":
@@ -249,8 +251,13 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
     # and pulls at most half the g above 1 the aircraft has there (PULLUP_G_SHARE): a light
     # aircraft's 4-5 g would zoom it below its stall speed
     a_max = n_max = None
+    a_stall, cz_max = stall(model, h, mach)
+    # the airspeed floor: the study envelope's, or where the aircraft flies slower, its own 1-g
+    # stall speed here (below it no pilot holds it in flight; J-6)
+    w_lb, s_ft2 = fdm["inertia/weight-lbs"], fdm["metrics/Sw-sqft"]
+    v_stall = math.sqrt(2 * w_lb / (fdm["atmosphere/rho-slugs_ft3"] * s_ft2 * max(-cz_max, 1e-3)))
+    vt_min = min(ENVELOPE["vt_min"], v_stall)
     if maneuver == "pullup":
-        a_stall, cz_max = stall(model, h, mach)
         a_max = a_stall - STALL_MARGIN
         n_avail = -cz_max * tp_q(fdm) * fdm["metrics/Sw-sqft"] / fdm["inertia/weight-lbs"]
         n_max = 1.0 + PULLUP_G_SHARE * max(n_avail - 1.0, 0.0)
@@ -268,7 +275,7 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
             t = k * dt
             row = _sample(fdm, sf, n_eng, thr_full, t)
             rows.append(row)
-            _check_envelope(row, where)
+            _check_envelope(row, where, vt_min)
             if k == n:
                 break
             e, a, r = controls(t, fdm)
@@ -298,7 +305,7 @@ def tp_q(fdm) -> float:
     return fdm["aero/qbar-psf"]
 
 
-def _check_envelope(row: dict, where: str) -> None:
+def _check_envelope(row: dict, where: str, vt_min: float = ENVELOPE["vt_min"]) -> None:
     t = row["t"]
     vals = (row["alpha"], row["az"], row["vt"], row["h"])
     if not all(math.isfinite(v) for v in vals):
@@ -311,8 +318,10 @@ def _check_envelope(row: dict, where: str) -> None:
         why = f"alpha {math.degrees(row['alpha']):.1f} deg"
     elif not ENVELOPE["nz_g"][0] <= nz <= ENVELOPE["nz_g"][1]:
         why = f"load factor {nz:.1f} g"
-    elif row["vt"] < ENVELOPE["vt_min"]:
-        why = f"airspeed {row['vt']:.0f} ft/s"
+    elif row["vt"] < vt_min:
+        why = (f"airspeed {row['vt']:.0f} ft/s, below "
+               + ("the study envelope's 100 ft/s" if vt_min >= ENVELOPE["vt_min"] else
+                  f"its 1-g stall speed here, {vt_min:.0f} ft/s"))
     elif row["h"] < ENVELOPE["h_min"]:
         why = f"altitude {row['h']:.0f} ft"
     if why:

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import io
 import functools
 import math
 import os
 import re
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
@@ -40,18 +42,22 @@ def quiet():
     """Silence JSBSim's C++ console output (banner, warnings) at the file-descriptor level; the
     captured text is in the yielded list (for error messages)."""
     out: list[str] = []
+    text = io.StringIO()      # the jsbsim module writes its C++ output through sys.stdout
     with tempfile.TemporaryFile(mode="w+b") as tmp:
         saved = [os.dup(1), os.dup(2)]
+        py = sys.stdout, sys.stderr
         try:
+            sys.stdout = sys.stderr = text
             for fd in (1, 2):
                 os.dup2(tmp.fileno(), fd)
             yield out
         finally:
+            sys.stdout, sys.stderr = py
             for fd, s in zip((1, 2), saved):
                 os.dup2(s, fd)
                 os.close(s)
             tmp.seek(0)
-            out.append(tmp.read().decode("utf-8", "replace"))
+            out.append(text.getvalue() + tmp.read().decode("utf-8", "replace"))
 
 
 @contextlib.contextmanager

@@ -17,14 +17,18 @@ from pathlib import Path
 
 from alpha69.errors import UserError
 from alpha69.sim.world.channels import G
-from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, TERRAIN_FT, has_property, open_model,
-                                             quiet, require_jsbsim, start_engines)
+from alpha69.sim.world.jsbsim_glide import GLIDE_BOUNDS, glide
+from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, TERRAIN_FT, engines_of, has_property,
+                                             open_model, quiet, require_jsbsim, start_engines)
 from alpha69.sim.world.jsbsim_xml import Travel, read_model
 
 __all__ = ["Surfaces", "surfaces", "Drive", "elevator_convention", "CONVENTION_STATE", "JTrim",
            "trim", "TRIM_SECONDS"]
 
 TRIM_SECONDS = 20.0          # wall-clock limit of one trim
+# the steepest descent trimmed where the engines cannot hold level flight: a path at a
+# lift-to-drag ratio of 1 (steeper, drag exceeds lift: a dive, not wing-borne flight; J-10)
+DESCENT_MAX_DEG = -GLIDE_BOUNDS[1][0] * 180 / math.pi
 _DEG = math.pi / 180
 
 
@@ -190,20 +194,19 @@ class JTrim:
     throttle_cmd: float
     pitch_trim: float
     vt: float
+    gamma: float = 0.0       # deg: 0 level, negative a steady descent (J-10)
 
 
-def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
-    """(fdm, JTrim): the model trimmed in level flight at ``h`` ft and ``mach``. A trim that does
-    not converge (or takes longer than TRIM_SECONDS) is a UserError."""
-    jsbsim = require_jsbsim()
-    if not (0 < mach < 5) or not (-1000 <= h <= 80000):
-        raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
-                        "0..5")
+DESCENT_MARGIN_DEG = 1.0     # the descent's path below the one the level trim's udot gives
+
+
+def _setup(model: str, h: float, mach: float, gamma_deg: float, dt: float, fdm=None):
+    """The model at ``h``, ``mach`` and path ``gamma_deg``, clean, its engines started."""
     fdm = fdm if fdm is not None else open_model(model, dt)
     fdm["ic/terrain-elevation-ft"] = TERRAIN_FT
     fdm["ic/h-sl-ft"] = h
     fdm["ic/mach"] = mach
-    fdm["ic/gamma-deg"] = 0.0
+    fdm["ic/gamma-deg"] = gamma_deg
     fdm["ic/psi-true-deg"] = 0.0
     for k in ("gear-cmd-norm", "speedbrake-cmd-norm"):     # clean configuration
         if has_property(fdm, f"fcs/{k}"):
@@ -211,12 +214,19 @@ def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
     for k in ("gear/gear-cmd-norm", "gear/gear-pos-norm"):       # retracted, not retracting
         if has_property(fdm, k):
             fdm[k] = 0.0
-    t0 = time.monotonic()
+    with quiet():
+        fdm["propulsion/set-running"] = -1
+        start_engines(fdm)
+        fdm.run_ic()
+    return fdm
+
+
+def _attempt(model: str, h: float, mach: float, gamma_deg: float, dt: float, fdm=None):
+    """(fdm, failure text or None, JSBSim's log): one JSBSim full trim at path angle gamma."""
+    jsbsim = require_jsbsim()
+    fdm = _setup(model, h, mach, gamma_deg, dt, fdm)
     with quiet() as log:
         try:
-            fdm["propulsion/set-running"] = -1
-            start_engines(fdm)
-            fdm.run_ic()
             fdm.set_debug_level(1)            # the trim's own diagnosis, captured by quiet()
             fdm["simulation/do_simple_trim"] = 1          # full trim: longitudinal and lateral
         except (jsbsim.TrimFailureError, RuntimeError, jsbsim.BaseError) as exc:
@@ -225,21 +235,73 @@ def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
             failure = None
         finally:
             fdm.set_debug_level(0)
+    return fdm, failure, log[0]
+
+
+def _descent(text: str) -> float | None:
+    """The path angle (deg) of a steady descent where a level trim failed on udot alone at full
+    throttle: sin(gamma) = udot / g of its residual, DESCENT_MARGIN_DEG steeper (the throttle
+    then has room to trim); None where udot was trimmable or not short of thrust."""
+    if "udot" not in _TRIM_WHY.findall(text):
+        return None
+    res = [float(v) for _, acc, v, _ in _TRIM_FAILED.findall(text) if acc == "udot"]
+    if not res or not math.isfinite(res[-1]) or res[-1] >= 0:
+        return None
+    return -math.degrees(math.asin(min(1.0, -res[-1] / G))) - DESCENT_MARGIN_DEG
+
+
+def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
+    """(fdm, JTrim): the model trimmed at ``h`` ft and ``mach``: in level flight, or, where its
+    engines cannot hold the speed there (JSBSim: udot not trimmable, short of thrust at full
+    throttle), in the steady descent its residual gives, or, where JSBSim's trim still fails,
+    in the glide at full throttle (sim.world.jsbsim_glide); ``JTrim.gamma`` is the path
+    (interpretations J-10). No steady flight (or one that takes longer than TRIM_SECONDS to
+    find) is a UserError naming JSBSim's diagnosis of the level trim."""
+    if not (0 < mach < 5) or not (-1000 <= h <= 80000):
+        raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
+                        "0..5")
+    t0 = time.monotonic()
+    fdm, failure, text = _attempt(model, h, mach, 0.0, dt, fdm)
+    gamma = 0.0
     where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
     if failure is not None:
-        raise UserError(f"{where}: no level-flight trim ({failure.strip()}{_trim_why(log[0])})")
+        level = f"{where}: no level-flight trim ({failure.strip()}{_trim_why(text)})"
+        est = _descent(text)
+        tried = []
+        if est is not None:
+            # the residual's path, at most DESCENT_MAX_DEG; then half of it (a trim that
+            # stopped short on another axis overstates udot's)
+            for gamma in (max(est, -DESCENT_MAX_DEG), max(est, -DESCENT_MAX_DEG) / 2):
+                fdm, failure, _ = _attempt(model, h, mach, gamma, dt)
+                if failure is None:
+                    break
+                tried.append(f"{-gamma:.1f}")
+        if failure is not None:
+            # the glide at full throttle, solved on JSBSim's accelerations (where the throttle
+            # moves nothing JSBSim's trim gives up at once; J-10)
+            fdm = _setup(model, h, mach, 0.0, dt)
+            for i in range(engines_of(fdm)):
+                fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
+            found = glide(fdm, h, mach)
+            if found is None:
+                steady = (f", nor in a steady descent of {' or '.join(tried)} deg" if tried
+                          else "")
+                raise UserError(f"{level}{steady}, nor in a glide")
+            gamma = found[1]
     if time.monotonic() - t0 > TRIM_SECONDS:
         raise UserError(f"{where}: trim took longer than {TRIM_SECONDS:g} s")
     alpha = fdm["aero/alpha-rad"]
     nz = -fdm["forces/fbz-total-lbs"] / fdm["inertia/mass-slugs"] / G
-    if not (ENVELOPE["alpha"][0] < alpha < ENVELOPE["alpha"][1]) or abs(nz - 1) > 0.05 \
-            or abs(fdm["velocities/h-dot-fps"]) > 5.0:
+    hdot = fdm["velocities/vt-fps"] * math.sin(math.radians(gamma))
+    if not (ENVELOPE["alpha"][0] < alpha < ENVELOPE["alpha"][1]) \
+            or abs(nz - math.cos(math.radians(gamma))) > 0.05 \
+            or abs(fdm["velocities/h-dot-fps"] - hdot) > 5.0:
         raise UserError(f"{where}: the trim found alpha {math.degrees(alpha):.1f} deg, "
-                        f"{nz:.2f} g: not level flight")
+                        f"{nz:.2f} g: not {'level' if gamma == 0 else 'steady'} flight")
     tp = JTrim(model, h, mach, alpha, fdm["attitude/theta-rad"], surfaces(fdm, model).de(fdm),
                fdm["fcs/throttle-pos-norm"], fdm["fcs/elevator-cmd-norm"],
                fdm["fcs/aileron-cmd-norm"], fdm["fcs/rudder-cmd-norm"],
                fdm["fcs/throttle-cmd-norm"],
                fdm["fcs/pitch-trim-cmd-norm"] if has_property(fdm, "fcs/pitch-trim-cmd-norm") else 0.0,
-               fdm["velocities/vt-fps"])
+               fdm["velocities/vt-fps"], gamma)
     return fdm, tp

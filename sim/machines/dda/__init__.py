@@ -97,6 +97,12 @@ class DDA(Machine):
         return program, {"reload_every_s": args.reload_every} if args.reload_every else {}
 
     def program(self, fit=None, source_name: str = "", **options):
+        if fit is not None and fit.kq is not None:
+            # the patch uses all 48 units (docs/dda-alpha.md): the term C_z_q q c/(2V) needs a
+            # servo for q c/(2V) and an integrator for its product, and none is free
+            raise UserError("the DDA's patch has no unit free for the pitch-rate term "
+                            "(--pitch-rate needs at least 2 more units: 48 of 48 are used); "
+                            "fly it without")
         return AlphaProgram(appendix_fit() if fit is None else fit, dict(options))
 
     def variant_rtl(self, word=None, units=None):
