@@ -151,7 +151,14 @@ def test_glide_where_the_throttle_moves_nothing():
 
 
 def test_no_steady_flight_names_every_attempt():
-    # the X-15 without propellant: no level trim, no descent, no glide its elevator can hold
+    # the P-51D: JSBSim's trim fails on roll (its propeller's torque), and a glide found on a
+    # static state (where a piston engine gives no thrust) does not hold once the engine runs
     with pytest.raises(UserError, match=r"no level-flight trim .*nor in a steady descent of .* "
                                         r"deg, nor in a glide"):
-        jt.trim("X15", 25000.0, 0.47)
+        jt.trim("p51d", 6000.0, 0.311)
+
+
+def test_level_only_when_asked():
+    with pytest.raises(UserError, match="no level-flight trim") as exc:
+        jt.trim("C130", 25000.0, 0.329, descend=False)
+    assert "glide" not in str(exc.value)

@@ -65,19 +65,26 @@ def conditions(model: str) -> list[Condition]:
     ws = fdm["inertia/weight-lbs"] / fdm["metrics/Sw-sqft"]
     out = []
     for maneuver, h in zip(("doublet", "pullup"), alts):
-        why = ""
-        for cl in LIFT_COEFFICIENTS[maneuver]:
-            mach = round(_mach_for(h, ws, cl), 3)
-            if not MACH_MIN <= mach <= MACH_MAX:
-                why = f"Mach {mach:g} at C_L {cl:g} is outside {MACH_MIN:g}..{MACH_MAX:g}"
-                continue
-            try:
-                _, tp = trim(model, h, mach)
-            except UserError as exc:
-                why = exc.message
-                continue
-            out.append(Condition(maneuver, h, mach, cl, tp.vt / 1.68781, gamma=tp.gamma))
-            break
+        why, found = "", None
+        # level flight at any of the C_L first; a steady descent or glide only where none is
+        # level (J-10): a cruise-like condition rather than a dive at the first C_L
+        for descend in (False, True):
+            for cl in LIFT_COEFFICIENTS[maneuver]:
+                mach = round(_mach_for(h, ws, cl), 3)
+                if not MACH_MIN <= mach <= MACH_MAX:
+                    why = f"Mach {mach:g} at C_L {cl:g} is outside {MACH_MIN:g}..{MACH_MAX:g}"
+                    continue
+                try:
+                    _, tp = trim(model, h, mach, descend=descend)
+                except UserError as exc:
+                    why = exc.message
+                    continue
+                found = Condition(maneuver, h, mach, cl, tp.vt / 1.68781, gamma=tp.gamma)
+                break
+            if found is not None:
+                break
+        if found is not None:
+            out.append(found)
         else:
             if "trim" in why:
                 # the measured cause: what the engines give at full throttle there

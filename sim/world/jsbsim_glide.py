@@ -16,7 +16,7 @@ import math
 
 from alpha69.sim.world.jsbsim_model import quiet
 
-__all__ = ["glide", "GLIDE_BOUNDS"]
+__all__ = ["glide", "GLIDE_BOUNDS", "HOLD_SECONDS", "HOLD_ACCEL"]
 
 _DEG = math.pi / 180
 # the solver's box: alpha as the flight envelope's (ENVELOPE), a path from a dive at lift-to-drag
@@ -27,6 +27,12 @@ GLIDE_BOUNDS = ((-20 * _DEG, 35 * _DEG), (-45 * _DEG, 0.0), (-1.0, 1.0))
 # light turbulence keeps it; JSBSim's own rotating-Earth terms leave about 0.1), and 1/100 of it
 # in rad/s^2 on qdot
 TOLERANCE = 0.2
+# a glide found on a static state is accepted only if a flight from it stays steady: within
+# HOLD_ACCEL ft/s^2 (0.03 g) on udot and wdot over its first HOLD_SECONDS (the engines spin up
+# in flight: a piston engine gives no thrust at a static state, its full throttle 45 % of the
+# weight once running, the P-51D)
+HOLD_SECONDS = 1.0
+HOLD_ACCEL = 1.0
 _HALVINGS = 30               # bisection steps: 2^-30 of the elevator's and alpha's ranges
 
 
@@ -71,9 +77,10 @@ def _balanced(fdm, h: float, mach: float, alpha: float):
     return e, fdm["forces/fbx-total-lbs"], fdm["forces/fbz-total-lbs"]
 
 
-def glide(fdm, h: float, mach: float) -> tuple[float, float] | None:
+def glide(fdm, h: float, mach: float, dt: float) -> tuple[float, float] | None:
     """(alpha rad, gamma deg) of the steady glide of ``fdm`` (its engines started, throttles
-    set), with the model left there; None where none lies inside GLIDE_BOUNDS.
+    set; ``dt`` its time step), with the model left there; None where none lies inside
+    GLIDE_BOUNDS or a flight from it does not stay steady.
 
     In steady wings-level flight with no rotation the forces but gravity (aerodynamic and
     propulsive) carry the weight exactly: their resultant is W and points straight up. So
@@ -111,4 +118,20 @@ def glide(fdm, h: float, mach: float) -> tuple[float, float] | None:
     if not all(math.isfinite(v) and abs(v) < TOLERANCE for v in r):
         return None
     fdm.set_trim_status(False)
+    if not _holds(fdm, dt):
+        return None
+    _state(fdm, h, mach, alpha, gamma, e)      # back to the glide's first instant
+    fdm.set_trim_status(False)
     return alpha, math.degrees(gamma)
+
+
+def _holds(fdm, dt: float) -> bool:
+    """Whether a flight from the model's state stays steady for HOLD_SECONDS (udot, wdot)."""
+    with quiet():
+        for _ in range(max(1, round(HOLD_SECONDS / dt))):
+            if not fdm.run():
+                return False
+            if not all(abs(fdm[f"accelerations/{k}"]) < HOLD_ACCEL
+                       for k in ("udot-ft_sec2", "wdot-ft_sec2")):
+                return False
+    return True

@@ -250,13 +250,14 @@ def _descent(text: str) -> float | None:
     return -math.degrees(math.asin(min(1.0, -res[-1] / G))) - DESCENT_MARGIN_DEG
 
 
-def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
+def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None, descend: bool = True):
     """(fdm, JTrim): the model trimmed at ``h`` ft and ``mach``: in level flight, or, where its
     engines cannot hold the speed there (JSBSim: udot not trimmable, short of thrust at full
     throttle), in the steady descent its residual gives, or, where JSBSim's trim still fails,
     in the glide at full throttle (sim.world.jsbsim_glide); ``JTrim.gamma`` is the path
     (interpretations J-10). No steady flight (or one that takes longer than TRIM_SECONDS to
-    find) is a UserError naming JSBSim's diagnosis of the level trim."""
+    find) is a UserError naming JSBSim's diagnosis of the level trim; ``descend=False``: level
+    flight only."""
     if not (0 < mach < 5) or not (-1000 <= h <= 80000):
         raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
                         "0..5")
@@ -266,6 +267,8 @@ def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
     where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
     if failure is not None:
         level = f"{where}: no level-flight trim ({failure.strip()}{_trim_why(text)})"
+        if not descend:
+            raise UserError(level)
         est = _descent(text)
         tried = []
         if est is not None:
@@ -282,7 +285,7 @@ def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None):
             fdm = _setup(model, h, mach, 0.0, dt)
             for i in range(engines_of(fdm)):
                 fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
-            found = glide(fdm, h, mach)
+            found = glide(fdm, h, mach, dt)
             if found is None:
                 steady = (f", nor in a steady descent of {' or '.join(tried)} deg" if tried
                           else "")
