@@ -46,6 +46,7 @@ def register(sub) -> None:
 def cmd_fleet(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.sim.studies.fleet import SECONDS, fleet_models, run_fleet
+    from alpha69.sim.studies.sweep import SweepError
     from alpha69.sim.studies.jsbsim_report import (CROSS_BEGIN, CROSS_END, crosscheck_table,
                                                    fleet_markdown, write_fleet_doc,
                                                    write_section)
@@ -69,10 +70,16 @@ def cmd_fleet(args) -> int:
     check_results_file(args.results)
     pairs = [(m, "wnc") for m in models] + [(m, "dda") for m in dda]
     with progress("alpha69 fleet", total=len(pairs)) as bar:
-        res = run_fleet(pairs, args.results, engine=args.engine, workers=args.workers,
-                        scheduler=args.scheduler,
-                        progress=lambda k: (bar.describe(f"fleet: {k.split('|')[0]}"),
-                                            bar.advance()))
+        try:
+            res = run_fleet(pairs, args.results, engine=args.engine, workers=args.workers,
+                            scheduler=args.scheduler,
+                            progress=lambda k: (bar.describe(f"fleet: {k.split('|')[0]}"),
+                                                bar.advance()))
+        except SweepError as exc:
+            # a task that raised is alpha69's defect, not the user's: one line, and the
+            # finished aircraft are kept in the results file (a rerun resumes from them)
+            raise UserError(f"{exc} (a defect of alpha69; the aircraft finished so far are in "
+                            f"{args.results}, and a rerun resumes from them)") from None
     shown = {k: v for k, v in excluded.items() if not args.models}
     table = fleet_markdown(res, shown, models, args.engine, SECONDS)
     if args.doc:

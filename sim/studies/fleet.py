@@ -94,6 +94,7 @@ def _run(rec, row, c, progs, engine) -> None:
     # deferred: the machines are imported in the worker that runs the task
     from alpha69.sim.loop.metrics import summary_row
     from alpha69.sim.machines import machine
+    from alpha69.sim.studies.fleet_cause import cause
     for name, prog in progs.items():
         if isinstance(prog, str):
             row[name] = {"why": prog}
@@ -108,6 +109,8 @@ def _run(rec, row, c, progs, engine) -> None:
         row[name] = {"rms": s["rms_deg"], "peak": s["peak_deg"], "target": s["target_deg"],
                      "met": s["verdict"] == "met", "weight": _weights(run),
                      "twin_rms": s["twin_rms_deg"]}
+        if not row[name]["met"]:
+            row[name]["cause"] = cause(run, rec)
 
 
 def _fit(ac_file: str, recs, d: dict):

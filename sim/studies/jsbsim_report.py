@@ -107,7 +107,8 @@ def _reason(cond: dict, name: str) -> str:
     return (f"peak {f[name]['peak']:.2f} deg > {f[name]['target']:g} ({f['turbulence']}); C_z "
             f"fit {cond.get('fit_rms', float('nan')):.2f} deg rms, "
             f"{cond.get('fit_max', float('nan')):.2f} max; alpha up to "
-            f"{f['alpha_max_deg']:.1f} deg; float twin {f[name]['twin_rms']:.3f} deg rms")
+            f"{f['alpha_max_deg']:.1f} deg; float twin {f[name]['twin_rms']:.3f} deg rms"
+            + (f"; {f[name]['cause']}" if f[name].get("cause") else ""))
 
 
 def aircraft_met(res: dict, name: str) -> bool | None:
