@@ -49,9 +49,10 @@ __all__ = ["Fit", "fit", "parse_range", "attached_range", "default_mach_range", 
 MACH_DEGREE = 4          # the DDA patch's c0, c1, cde: quartic in u over the whole range
 FLAP_MARGIN = 1.25       # the flap word's full scale over the flap travel
 ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
-# the Mach word holds 0..4 (alpha.s, MA_FS) and the report's envelope reaches Mach 3 (IV.4);
-# weight and wing area have no window: the scales follow them (firmware/wnc/words.py)
-ACCEPT = {"Mach": (0.1, 3.0)}
+# the Mach word holds 0..4 (alpha.s, MA_FS): its step, 4/32768 = 1.2e-4, is 1.2 % of Mach 0.01,
+# the lowest a fit takes (the Wright Flyer flies at 0.06); the report's envelope reaches Mach 3
+# (IV.4); weight and wing area have no window: the scales follow them (firmware/wnc/words.py)
+ACCEPT = {"Mach": (0.01, 3.0)}
 RHO_SL = 0.0023769       # slug/ft^3: sea level, for the airspeed of a q (equivalent airspeed)
 TARGET_FROM_KT = 90.0    # the report's accuracy targets start at 90 kt (IV.4)
 

@@ -162,3 +162,13 @@ def test_level_only_when_asked():
     with pytest.raises(UserError, match="no level-flight trim") as exc:
         jt.trim("C130", 25000.0, 0.329, descend=False)
     assert "glide" not in str(exc.value)
+
+
+def test_a_slow_aircraft_is_fitted_down_to_mach_001(tmp_path, capsys):
+    # the Wright Flyer at 41-48 kt (Mach 0.064-0.074): the fit's Mach floor was 0.1, a number no
+    # physics or word gave; now Mach 0.01, where the Mach word's step is 1.2 % of it
+    path, _ = _file(tmp_path, "wrightFlyer1903", 3000.0, 0.074)
+    f = fit_aircraft(path, alpha_range=(-2 * DEG, 4 * DEG))
+    assert f.report["alpha_error_deg_rms"] < 1.0
+    with pytest.raises(UserError, match="Mach range 0.005..0.09 is outside the accepted 0.01..3"):
+        fit_aircraft(path, mach_range=(0.005, 0.09))
