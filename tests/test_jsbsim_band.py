@@ -172,3 +172,13 @@ def test_a_slow_aircraft_is_fitted_down_to_mach_001(tmp_path, capsys):
     assert f.report["alpha_error_deg_rms"] < 1.0
     with pytest.raises(UserError, match="Mach range 0.005..0.09 is outside the accepted 0.01..3"):
         fit_aircraft(path, mach_range=(0.005, 0.09))
+
+
+def test_the_stick_probe_is_outside_the_elevator_dead_band():
+    # the Cessna 172X's elevator does not answer a pull of 0.03 (the probe gave +0.11 g per
+    # unit, the wrong sign: the doublet then took it to 14 deg of alpha and 5.6 g)
+    g = jf.probe_gains("c172x", 6000.0, 0.163).g_per_stick
+    assert g < -jf.PROBE_G_MIN
+    rec = jf.fly_jsbsim("c172x", 6000.0, 0.163, "doublet", seconds=8.0)
+    nz = -np.asarray(rec["az"]) / G
+    assert nz.max() < 2.0 and np.degrees(np.max(rec["alpha"])) < 8.0

@@ -45,6 +45,9 @@ from alpha69.sim.world.maneuvers import MANEUVERS, pulse, ramp
 _DEG = math.pi / 180
 STALL_MARGIN = 3 * _DEG      # the pull-up's alpha limit below the lift's peak
 PULLUP_G_SHARE = 0.35        # the pull-up's g limit: this share of the g above 1 available
+# g per unit of stick below which the first probe is taken to be inside a dead band: full stick
+# giving less than 1 g at the fleet's speeds is no elevator a pilot could fly
+PROBE_G_MIN = 1.0
 RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simulated second + 10
 
 # JSBSim MIL-F-8785C turbulence: probability-of-exceedance curve index (JSBSim's POE table, 1..7;
@@ -80,6 +83,10 @@ def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
     def nz(f):
         return -f["forces/fbz-total-lbs"] / f["inertia/mass-slugs"] / G - 1.0
     g = _probe(model, h, mach, dt, "elevator-cmd-norm", -0.03, 1.2, nz)
+    if not g < -PROBE_G_MIN:
+        # a pull of 0.03 inside the model's elevator dead band (the Cessna 172X: +0.11 g per
+        # unit, the DHC-6 -0.45; at 0.1 they give -1.8 and -1.2): probe again, harder
+        g = _probe(model, h, mach, dt, "elevator-cmd-norm", -0.1, 1.2, nz)
     p = _probe(model, h, mach, dt, "aileron-cmd-norm", 0.05, 0.8,
                lambda f: f["velocities/p-rad_sec"])
     b = _probe(model, h, mach, dt, "rudder-cmd-norm", 0.05, 2.0, lambda f: f["aero/beta-rad"])
