@@ -13,12 +13,13 @@ runs at pending upsets, the run's limits and the stop's report are here, once.
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 from dataclasses import dataclass, field
 
 from alpha69.errors import UserError, clip
 
-__all__ = ["Stop", "Session", "REASONS", "SLICE_CLOCKS"]
+__all__ = ["Stop", "Session", "REASONS", "SLICE_CLOCKS", "enqueue"]
 
 # why a run stopped
 REASONS = ("clock", "step", "break", "watch")
@@ -242,3 +243,9 @@ class Session:
                "watch": f"watch {stop.watch} changed"}[stop.reason]
         made = f"; upset {', '.join(stop.upsets)}" if stop.upsets else ""
         return f"{why} at clock {stop.clock}{made}"
+
+
+def enqueue(queue: list, clock: int, key: int, value: int) -> None:
+    """A fed A/D word into a session's queue of (clock, address or channel, word), kept in
+    clock order; a word fed for the same clock as a queued one lands after it."""
+    queue.insert(bisect.bisect_right(queue, clock, key=lambda q: q[0]), (clock, key, value))

@@ -30,7 +30,7 @@ from alpha69.isa.dda.tables import (CHANNELS, CLOCK_HZ, DA_CHANNELS, REPORT, dec
 from alpha69.rtl.dda import machine_for
 from alpha69.sim.engines.dda.golden import golden_flip, refusal
 from alpha69.sim.machines.dda.upsets import parse_upset
-from alpha69.sim.session.base import Session
+from alpha69.sim.session.base import Session, enqueue
 
 __all__ = ["DDASession", "GoldenDDA", "RTLDDA", "parse_watch", "record_dict", "VARS",
            "FRAME_CLOCKS"]
@@ -165,10 +165,7 @@ class GoldenDDA(DDASession):
         return self._units
 
     def _feed(self, clock, ch, value):
-        i = len(self._queue)
-        while i and self._queue[i - 1][0] > clock:
-            i -= 1
-        self._queue.insert(i, (clock, ch, value))
+        enqueue(self._queue, clock, ch, value)
 
     def _input(self, clock, kind):
         b = self.word_clocks

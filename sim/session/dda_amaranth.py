@@ -9,6 +9,7 @@ from __future__ import annotations
 from alpha69.isa.dda.tables import CLOCK_HZ, signed
 from alpha69.rtl.dda import DDA
 from alpha69.sim.engines.dda.common import load_image
+from alpha69.sim.session.base import enqueue
 from alpha69.sim.session.bench import Bench
 from alpha69.sim.session.dda import VARS, RTLDDA, parse_watch, record_dict
 
@@ -51,10 +52,7 @@ class AmaranthDDA(RTLDDA):
         return self._units
 
     def _feed(self, clock, ch, value):
-        i = len(self._queue)
-        while i and self._queue[i - 1][0] > clock:
-            i -= 1
-        self._queue.insert(i, (clock, ch, value & ((1 << self.params.word_bits) - 1)))
+        enqueue(self._queue, clock, ch, value & ((1 << self.params.word_bits) - 1))
 
     def _input(self, clock, kind):
         self._inputs = sorted(self._inputs + [(clock, kind)])

@@ -31,7 +31,7 @@ from alpha69.isa.wnc.tables import (BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS, INDEX_ADD
 from alpha69.sim.engines.wnc.common import check_image
 from alpha69.sim.engines.wnc.golden import STATE as GOLDEN_STATE, refusal
 from alpha69.sim.machines.wnc.upsets import parse_upset
-from alpha69.sim.session.base import Session
+from alpha69.sim.session.base import Session, enqueue
 
 __all__ = ["WNCSession", "GoldenWNC", "RTLWNC", "ARCH", "SCRATCHPAD", "watch_cell"]
 
@@ -136,10 +136,7 @@ class GoldenWNC(WNCSession):
         return self._retired
 
     def _feed(self, clock, addr, value):
-        i = len(self._queue)
-        while i and self._queue[i - 1][0] > clock:
-            i -= 1
-        self._queue.insert(i, (clock, addr, value))
+        enqueue(self._queue, clock, addr, value)
 
     def _value(self, cell) -> int:
         target, word = cell

@@ -11,6 +11,7 @@ import copy
 from alpha69.isa.wnc.tables import BIT_TIMES, CLOCK_HZ, FRAME_CLOCKS
 from alpha69.rtl.state import targets
 from alpha69.rtl.wnc import MACHINE as RTL, WNC
+from alpha69.sim.session.base import enqueue
 from alpha69.sim.session.bench import Bench
 from alpha69.sim.session.wnc import RTLWNC, watch_cell
 
@@ -61,10 +62,7 @@ class AmaranthWNC(RTLWNC):
         return self._retired
 
     def _feed(self, clock, addr, value):
-        i = len(self._queue)
-        while i and self._queue[i - 1][0] > clock:
-            i -= 1
-        self._queue.insert(i, (clock, addr, value))
+        enqueue(self._queue, clock, addr, value)
 
     def _record(self, ctx, interrupt: bool) -> None:
         r = self.dut.retire
