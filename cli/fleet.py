@@ -47,9 +47,8 @@ def cmd_fleet(args) -> int:
     # deferred: the simulation is imported when a command runs, not when the parser is built
     from alpha69.sim.studies.fleet import SECONDS, fleet_models, run_fleet
     from alpha69.sim.studies.sweep import SweepError
-    from alpha69.sim.studies.jsbsim_report import (CROSS_BEGIN, CROSS_END, crosscheck_table,
-                                                   fleet_markdown, write_fleet_doc,
-                                                   write_section)
+    from alpha69.sim.studies.jsbsim_report import (crosscheck_table, fleet_markdown,
+                                                   write_fleet_doc)
     from alpha69.sim.studies.sweep import check_results_file
     from alpha69.sim.world.jsbsim_model import require_jsbsim
     require_jsbsim()
@@ -85,8 +84,7 @@ def cmd_fleet(args) -> int:
     if args.doc:
         with progress("the Appendix cross-check (our 6-DOF against JSBSim)"):
             cross = crosscheck_table()
-        write_section(args.doc, CROSS_BEGIN, CROSS_END, cross)
-        write_fleet_doc(args.doc, table)
+        write_fleet_doc(args.doc, table, cross)
         print(f"wrote the fleet table ({len(models)} aircraft) and the cross-check table into "
               f"{args.doc}")
     else:

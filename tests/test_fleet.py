@@ -92,3 +92,19 @@ def test_results_are_json(sweep):
     for line in out.read_text().splitlines():
         row = json.loads(line)
         assert row["key"].endswith("|golden") and row["result"]["model"]
+
+
+def test_fleet_doc_is_written_whole_in_one_replace(tmp_path, monkeypatch):
+    # both tables land together, through the atomic writer: an interrupt between the two
+    # tables (a Ctrl-C after the cross-check) left the doc half old, half new before
+    from alpha69.sim.studies import jsbsim_report as jr
+    doc = tmp_path / "doc.md"
+    doc.write_text(f"# t\n\n{jr.CROSS_BEGIN}\nOLD-CROSS\n{jr.CROSS_END}\n\n"
+                   f"{FLEET_BEGIN}\nOLD-FLEET\n{FLEET_END}\n")
+    writes = []
+    real = jr.write_text_atomic
+    monkeypatch.setattr(jr, "write_text_atomic", lambda p, t: (writes.append(t), real(p, t)))
+    write_fleet_doc(doc, "NEW-FLEET", "NEW-CROSS")
+    new = doc.read_text()
+    assert len(writes) == 1 and "NEW-FLEET" in new and "NEW-CROSS" in new
+    assert "OLD" not in new
