@@ -95,8 +95,8 @@ def test_results_are_json(sweep):
 
 
 def test_fleet_doc_is_written_whole_in_one_replace(tmp_path, monkeypatch):
-    # both tables land together, through the atomic writer: an interrupt between the two
-    # tables (a Ctrl-C after the cross-check) left the doc half old, half new before
+    # both tables land together, through the atomic writer: with two plain writes, an
+    # interrupt between them (a Ctrl-C after the cross-check) could leave the doc half old
     from alpha69.sim.studies import jsbsim_report as jr
     doc = tmp_path / "doc.md"
     doc.write_text(f"# t\n\n{jr.CROSS_BEGIN}\nOLD-CROSS\n{jr.CROSS_END}\n\n"
