@@ -85,7 +85,7 @@ def cmd_fit(args) -> int:
     ac = load_aircraft(args.aircraft)
     f = fit_aircraft(args.aircraft, ac,
                      **fit_options(args.alpha_range, args.mach_range, args.weighting,
-                                   args.pitch_rate, args.chord))
+                                   args.pitch_rate, args.chord, args.fit_norm))
     source = args.aircraft or "(Appendix aircraft)"
     with outputs:
         out.stage().write_text(include_text(f, source))

@@ -236,13 +236,13 @@ def _fit_argv(model: str, ac_file: str, trace_file: str, d: dict, machine: str) 
     """The fit's options for a flight of a JSBSim model, as the fleet's (interpretations J-8,
     J-9): the alpha band the flight reaches, and on the WNC the model's pitch-rate lift."""
     # deferred: the simulation is imported when a command runs
-    from alpha69.sim.loop.fits import flown_alpha_range, has_pitch_term
+    from alpha69.sim.loop.fits import JSBSIM_FIT_NORM, flown_alpha_range, has_pitch_term
     from alpha69.sim.world.trace import read_trace
     (lo, hi), note = flown_alpha_range(ac_file, read_trace(trace_file)["alpha"])
     lo_d, hi_d = math.degrees(lo), math.degrees(hi)
-    argv = [f"--alpha-range={lo_d:.4f}:{hi_d:.4f}"]
-    text = f"fit over alpha {lo_d:.2f}..{hi_d:.2f} deg (the band flown, +-1 deg" + (
-        f"; {note})" if note else ")")
+    argv = [f"--alpha-range={lo_d:.4f}:{hi_d:.4f}", f"--fit-norm={JSBSIM_FIT_NORM}"]
+    text = (f"fit over alpha {lo_d:.2f}..{hi_d:.2f} deg (the band flown, +-1 deg"
+            + (f"; {note})" if note else ")") + ", least peak error")
     if has_pitch_term(d["C_z_q"]):
         if machine == "wnc":
             argv += [f"--pitch-rate={d['C_z_q']:.6g}", f"--chord={d['c']:.6g}"]

@@ -123,3 +123,7 @@ def add_fit_options(p) -> None:
     p.add_argument("--weighting", choices=("envelope", "uniform"), default="envelope",
                    help="fit points: where the flight conditions fly (-5..+8 g, Mach +-10 %%), "
                         "or a uniform alpha-Mach grid (default: envelope)")
+    p.add_argument("--fit-norm", choices=("l2", "peak"), default="l2",
+                   help="what the C_z fit makes least: the r.m.s. alpha error (l2), or the "
+                        "largest (peak: minimax, for flights that cross the whole alpha band; "
+                        "run --jsbsim and the fleet use it) (default: l2)")

@@ -128,10 +128,11 @@ def _check_options(args, machine) -> None:
                             "would be ignored (leave them out)")
     if args.maneuver and args.fc is None:
         raise UserError("--maneuver needs --fc")
-    if (args.alpha_range or args.mach_range or args.weighting != "envelope") and \
-            not args.aircraft:
-        raise UserError("--alpha-range, --mach-range and --weighting refit an aircraft: give "
-                        "--aircraft (or run alpha69 fit for the Appendix aircraft)")
+    if (args.alpha_range or args.mach_range or args.weighting != "envelope"
+            or args.fit_norm != "l2") and not args.aircraft:
+        raise UserError("--alpha-range, --mach-range, --weighting and --fit-norm refit an "
+                        "aircraft: give --aircraft (or run alpha69 fit for the Appendix "
+                        "aircraft)")
     if args.altitude is not None or args.mach is not None:
         raise UserError("--altitude and --mach are for --jsbsim MODEL")
     # another machine's options
@@ -224,7 +225,7 @@ def cmd_run(args) -> int:
     if aircraft is not None:
         fit = fit_aircraft(args.aircraft, aircraft,
                            **fit_options(args.alpha_range, args.mach_range, args.weighting,
-                                       args.pitch_rate, args.chord))
+                                       args.pitch_rate, args.chord, args.fit_norm))
     program = machine.program(fit, args.aircraft or "(Appendix aircraft)", **program_options)
     upsets = [machine.parse_upset(args.inject, program)] if args.inject is not None else []
     if upsets:

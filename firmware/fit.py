@@ -40,13 +40,13 @@ import numpy as np
 
 from alpha69.errors import UserError
 from alpha69.firmware.polyfit import lstsq, seg_poly
-from alpha69.firmware.wnc.segments import choose_split, fit_segments, side_polyfit
-from alpha69.firmware.wnc.words import KT_FPS, Scales, resolution, s_fits, scales, seg_mach
+from alpha69.firmware.shape import MACH_DEGREE, NORMS, fit_shape
+from alpha69.firmware.wnc.segments import side_polyfit
+from alpha69.firmware.wnc.words import KT_FPS, Scales, resolution, scales
 
 __all__ = ["Fit", "fit", "parse_range", "attached_range", "default_mach_range", "envelope",
            "uniform", "ACCEPT", "MACH_DEGREE", "envelope_points"]
 
-MACH_DEGREE = 4          # the DDA patch's c0, c1, cde: quartic in u over the whole range
 FLAP_MARGIN = 1.25       # the flap word's full scale over the flap travel
 ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
 # the Mach word holds 0..4 (alpha.s, MA_FS): its step, 4/32768 = 1.2e-4, is 1.2 % of Mach 0.01,
@@ -252,8 +252,10 @@ def _pitch(ac, pitch_rate, chord):
 
 
 def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
-        split=None, pitch_rate: float | None = None, chord: float | None = None) -> Fit:
-    """Least-squares fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel), over
+        split=None, pitch_rate: float | None = None, chord: float | None = None,
+        norm: str = "l2") -> Fit:
+    """Fit of the firmware's C_z model to ``aero`` (a sim.aero.AeroModel), least squares of the
+    alpha error (``norm="l2"``) or least largest alpha error (``"peak"``, firmware.shape), over
     ``alpha_range`` (rad; default: the attached-flow range, :func:`attached_range`) and
     ``mach_range`` (default: the flight conditions' +-10 %, or the table's), sampled where the
     aircraft flies (:func:`envelope`) or on a uniform grid; then the scales (:func:`scales`).
@@ -281,6 +283,8 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
                         file=ac.path)
     if weighting not in WEIGHTINGS:
         raise UserError(f"weighting {weighting!r}: expected one of {', '.join(WEIGHTINGS)}")
+    if norm not in NORMS:
+        raise UserError(f"fit norm {norm!r}: expected one of {', '.join(NORMS)}")
     if weighting == "envelope" and ac.flight_conditions:
         A, M = envelope(aero, alpha_range, mach_range if mr_given else None)
     else:
@@ -293,43 +297,14 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
     mc, mr = (fit_mach[0] + fit_mach[1]) / 2, (fit_mach[1] - fit_mach[0]) / 2
     mr = max(mr, 1e-3)
     a, m, y = A.ravel(), (M.ravel() - mc) / mr, cz.ravel()
-    pw = [m ** j for j in range(MACH_DEGREE + 1)]
-    s2 = s3 = 0.0
     # weight C_z errors as errors in alpha; a flat (stalled or clamped) point counts as a
     # slope of 0.1 per rad, never a division by zero
     floor = max(0.1, 0.05 * float(np.median(np.abs(slope))))
     slope_safe = np.where(np.abs(slope) < floor, -floor, slope)
     w = 1.0 / np.abs(slope_safe)
-    for _ in range(40):                       # alternate: Mach polynomials, then the alpha shape
-        s = a + s2 * a ** 2 + s3 * a ** 3
-        coef = lstsq(pw + [s * p for p in pw], y, w)
-        c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
-        c0v = np.polynomial.polynomial.polyval(m, c0)
-        c1v = np.polynomial.polynomial.polyval(m, c1)
-        s2, s3 = lstsq([c1v * a ** 2, c1v * a ** 3], y - c0v - c1v * a, w)
-    shape_scale = 1.0
-    while shape_scale > 0 and not s_fits(s2 * shape_scale, s3 * shape_scale):
-        shape_scale = round(shape_scale - 0.1, 1)    # a flatter shape, down to a straight line
-    if shape_scale < 1.0:
-        s2, s3 = s2 * shape_scale, s3 * shape_scale
-        s = a + s2 * a ** 2 + s3 * a ** 3
-        coef = lstsq(pw + [s * p for p in pw], y, w)
-        c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
-    # the WNC program's two quadratic segments, split where the lift slope bends (the DDA
-    # keeps the single quartic, refitted with the segments' alpha shape)
-    split = choose_split(aero, a, M, y, w, fit_mach, s2, s3) if split is None else float(split)
-    msplit, mrs = seg_mach(fit_mach[0], fit_mach[1], split)
-    cw, s2, s3 = fit_segments(a, M, y, w, msplit, mrs, s2, s3, 40)
-    scale2 = 1.0
-    while scale2 > 0 and not s_fits(s2 * scale2, s3 * scale2):
-        scale2 = round(scale2 - 0.1, 1)
-    if scale2 < 1.0:
-        s2, s3 = s2 * scale2, s3 * scale2
-        cw, s2, s3 = fit_segments(a, M, y, w, msplit, mrs, s2, s3, 0)
-        shape_scale = min(shape_scale, scale2)
-    s = a + s2 * a ** 2 + s3 * a ** 3
-    coef = lstsq(pw + [s * p for p in pw], y, w)
-    c0, c1 = coef[:MACH_DEGREE + 1], coef[MACH_DEGREE + 1:]
+    sh = fit_shape(aero, a, m, M, y, w, fit_mach, split, norm)
+    s2, s3, c0, c1, cw = sh.s2, sh.s3, sh.c0, sh.c1, sh.cw
+    msplit, mrs, shape_scale = sh.split, sh.seg_range, sh.shape_scale
     cde = np.polyfit((mg - mc) / mr, [aero.cz_de(x) for x in mg], MACH_DEGREE)[::-1]
     ug = np.clip((mg - msplit) / mrs, -1, 1)
     cde_de = np.array([aero.cz_de(x) for x in mg])
@@ -355,7 +330,7 @@ def fit(aero, alpha_range=None, mach_range=None, weighting: str = "envelope",
         "alpha_error_deg_max": float(np.abs(err).max()),
         "alpha_error_deg_rms": float(np.sqrt((err ** 2).mean())),
         "zt_error_lb_max": float(np.abs(np.polynomial.polynomial.polyval(th, zt) - zts).max()),
-        "per_fc": {}, "weighting": weighting, "alpha_shape_scale": shape_scale,
+        "per_fc": {}, "weighting": weighting, "norm": norm, "alpha_shape_scale": shape_scale,
     }
     for fc in ac.flight_conditions.values():
         near = np.abs(M - fc.mach) <= ENVELOPE_MACH * fc.mach * 1.0001

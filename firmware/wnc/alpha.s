@@ -61,6 +61,7 @@
         .equ    T1, COEF + 1    ; temporaries in the table's gaps
         .equ    T2, COEF + 3
         .var    B0              ; c0 + cde de + F0 df, |B0| < 1/2 (fit)    FS CZ_FS
+        .var    B0H             ; B0/2, for the weight path                FS CZ_FS
         .var    B1              ; c1 + F1 df (per 0.5 rad of s), |B1| < 1/2 FS CZ_FS
         .var    DEN             ; q, or 16 q below 256 lb/ft^2             FS 4096 lb/ft^2
         .var    CZW             ; (W Az - Z_T)/(q S), |CZW| < 1/2          FS CZ_FS
@@ -118,6 +119,8 @@ cdone:  LOAD    CDE             ; B0 = c0 + cde de + F0 df: max|c0| + max|cde| +
         MUL     DF
         ADD     B0
         STORE   B0
+        SR      1
+        STORE   B0H
         LOAD    CZ_F1           ; B1 = c1 + F1 df: max|c1| + |F1| < 1/2
         MUL     DF
         ADD     C1
@@ -183,16 +186,15 @@ qset:   LOAD    WT
         LOAD    K_CZMIN         ; the weight is observable only with lift: hold it while
         SUB     CZW             ; C_z > -0.3 (high q, or negative g)
         JN      method3
-        LOAD    CZ_S3           ; C_z at alpha_i: B0 + B1 s, s(a) = a + a^2 (S2 + S3 a),
-        MUL     ALPHAI          ; |s| < 1 for |a| <= 1 (fit)
-        ADD     CZ_S2
-        MUL     ALPHAI
-        MUL     ALPHAI
-        ADD     ALPHAI          ; s per 0.5 rad
-        MUL     B1
-        ADD     B0              ; |.| < 1
-        SR      1               ; the weight that explains Az: W C_z / (q S C_z measured)
-        DIV     CZW             ; ratio/2, near 1/2
+        LOAD    CZ_S3           ; C_z at alpha_i, halved: B0/2 + B1 s/2, with the shape
+        MUL     ALPHAI          ; s(a)/2 = a (1/2 + a (S2 + S3 a)/2) (S2, S3 stored halved):
+        ADD     CZ_S2           ; s itself may pass 1 where |a| nears 1, its half cannot
+        MUL     ALPHAI          ; |(S2 + S3 a)/2| < 1 (fit)
+        ADD     HALF            ; 1/2 + a (S2 + S3 a)/2, |.| < 1 (fit)
+        MUL     ALPHAI          ; s/2 per 0.5 rad
+        MUL     B1              ; |.| < 1/2
+        ADD     B0H             ; B0/2 + B1 s/2, |.| < 3/4: the weight that explains Az is
+        DIV     CZW             ; W C_z / (q S C_z measured): ratio/2, near 1/2
         JN      method3         ; a model C_z of the wrong sign tells nothing: hold
         SUB     HALF            ; e/2: relative weight error / 2, in [-1/2, 1/2)
         MUL     WT
@@ -216,8 +218,7 @@ method3: LOAD   CZ_S3           ; alpha = s - a^2 (S2 + S3 a): a fixed-point ste
         ADD     CZ_S2
         MUL     ALPHA
         MUL     ALPHA
-        SR      1
-        STORE   T1              ; a^2 (S2 + S3 a) / 2, |.| < 1/2 (fit)
+        STORE   T1              ; a^2 (S2 + S3 a) / 2 (S2, S3 halved), |.| < 1/2 (fit)
         LOAD    CZW             ; C_z measured less B0: |.| < 1
         SUB     B0
         DIV     B1              ; s(alpha) = (C_z - B0)/B1 per 0.5 rad, saturated

@@ -30,7 +30,7 @@ MAX = 32767 / 32768          # the largest fraction a word holds
 # The range every state word of alpha.s stays in, for any A/D words (its comments give the
 # reasons): name -> (low, high) as fractions of the word. A wrap would leave it.
 STATE_BOUNDS = {
-    "VD": (-0.79, 0.79), "KH": (-0.26, 0.26), "U": (-1.0, MAX), "B0": (-0.5, 0.5),
+    "VD": (-0.79, 0.79), "KH": (-0.26, 0.26), "U": (-1.0, MAX), "B0": (-0.5, 0.5), "B0H": (-0.25, 0.25),
     "B1": (-0.5, 0.5), "CZW": (-0.5, 0.5), "ZT": (-0.25, 0.25), "WL": (-64 / 32768, 63 / 32768),
     "WT": (-0.5, 0.5), "ALPHA": (-1.0, MAX), "ALPHAI": (-1.0, MAX),
 }
@@ -105,15 +105,15 @@ def run_float(prog: AlphaProgram, words: dict[str, np.ndarray]) -> dict[str, np.
             ai = _sat(4 * (ai / 4 + _div(mf2, az) / 2))
             if c["K_CZMIN"] - czw >= 0:                      # enough lift to observe the weight
                 a = ai
-                s = a + a * a * (c["CZ_S2"] + c["CZ_S3"] * a)
-                ratio = _div((b0 + b1 * s) / 2, czw)
+                s_half = a * (0.5 + a * (c["CZ_S2"] + c["CZ_S3"] * a))   # S2, S3 halved
+                ratio = _div(b0 / 2 + b1 * s_half, czw)
                 if ratio >= 0:                               # a model C_z of the right sign
                     w = w + (ratio - 0.5) * w * c["K_MF"] / 128
                     w = min(w, 0.5 - 1 / 32768)              # DIV by 1/2, SR 1: below WT_FS/2
         # 5. Method III, alpha saturated at +-0.5 rad
-        t1 = al * al * (c["CZ_S2"] + c["CZ_S3"] * al)
+        t1 = al * al * (c["CZ_S2"] + c["CZ_S3"] * al)           # a^2 (S2 + S3 a)/2
         st = _div(czw - b0, b1)
-        al = _sat(2 * (st / 2 - t1 / 2))
+        al = _sat(2 * (st / 2 - t1))
         out["ALPHA"][k], out["ALPHAI"][k] = al * prog.outputs["ALPHA"][1], ai * \
             prog.outputs["ALPHAI"][1]
         out["WT"][k] = w * prog.outputs["WT"][1]

@@ -129,19 +129,19 @@ def _bounds(f, cz_fs: float) -> dict[str, tuple[float, float]]:
 
 
 def _s_bounds_q(s2: float, s3: float) -> dict[str, tuple[float, float]]:
-    """(value, limit) of the sums of s(a) = a + a^2 (S2 + S3 a) for every a the words hold,
-    with the constants as quantized; the last sum a + T reaches -1 and MAX itself when the
-    shape is a straight line, so it is checked as a margin from the ends (3 LSB of rounding)."""
-    q2, q3 = round(s2 * ALPHA_FS * 32768) / 32768, round(s3 * ALPHA_FS ** 2 * 32768) / 32768
+    """(value, limit) of the sums alpha.s forms with the shape s(a) = a + a^2 (S2 + S3 a), for
+    every a the words hold, with the constants as quantized (stored halved): Horner's partial
+    sum (S2 + S3 a)/2; Method III's a^2 (S2 + S3 a)/2, which it subtracts from s/2 (|s/2| <=
+    1/2); and the weight path's 1/2 + a (S2 + S3 a)/2, whose product with a is s/2. s itself is
+    never formed whole: it may pass 1 where |a| nears 1 (alpha_i at 0.5 rad) and its half
+    cannot, so a shape that steepens toward the word's ends is held (interpretations F5)."""
+    h2 = round(s2 * ALPHA_FS / 2 * 32768) / 32768
+    h3 = round(s3 * ALPHA_FS ** 2 / 2 * 32768) / 32768
     a = np.linspace(-1, MAX_FRACTION, 4001)
-    t = a * a * (q2 + q3 * a)
-    out = {"|S2| + |S3| (s(alpha) shape)": (abs(q2) + abs(q3), LIMIT),
-           "|a^2 (S2 + S3 a)|": (float(np.abs(t).max()), LIMIT)}
-    if q2 or q3:
-        slack = 3 / 32768
-        out["s(a) beyond the word's ends"] = (max(float((a + t).max()) + slack - MAX_FRACTION,
-                                                  -1 - float((a + t).min()) + slack) + 1.0, 1.0)
-    return out
+    inner = h2 + h3 * a
+    return {"|S2| + |S3| (s(alpha) shape, halved)": (abs(h2) + abs(h3), LIMIT),
+            "|a^2 (S2 + S3 a)|/2": (float(np.abs(a * a * inner).max()), LIMIT / 2),
+            "|1/2 + a (S2 + S3 a)/2|": (float(np.abs(0.5 + a * inner).max()), LIMIT)}
 
 
 def s_fits(s2: float, s3: float) -> bool:

@@ -23,6 +23,9 @@ ALPHA_MARGIN_DEG = 1.0    # the flown alpha band's widening on each side (interp
 PITCH_TERM_MIN = 0.01
 ALPHA_LOW_DEG = 0.0       # where the model's lift is flat below zero alpha, the fit starts here:
                           # no lift slope, so Method III cannot see alpha there (J-8)
+# a JSBSim flight's fit makes its largest alpha error least (J-13): its band is the band the
+# flights cross, and the target they are judged by is a peak
+JSBSIM_FIT_NORM = "peak"
 
 
 @functools.lru_cache(maxsize=1)
@@ -33,7 +36,7 @@ def appendix_fit() -> Fit:
 
 def fit_aircraft(path: str | None, aircraft=None, **options) -> Fit:
     """The fit of the aircraft file ``path`` (or of ``aircraft`` already loaded); ``options``:
-    ``alpha_range`` (rad), ``mach_range``, ``weighting``, ``pitch_rate`` and ``chord``."""
+    ``alpha_range`` (rad), ``mach_range``, ``weighting``, ``pitch_rate``, ``chord``, ``norm``."""
     if path is None and aircraft is None and not options:
         return appendix_fit()
     ac = aircraft if aircraft is not None else load_aircraft(path)
@@ -46,10 +49,12 @@ def fit_aircraft(path: str | None, aircraft=None, **options) -> Fit:
 
 
 def fit_options(alpha_range: str | None, mach_range: str | None, weighting: str,
-                pitch_rate: float | None = None, chord: float | None = None) -> dict:
+                pitch_rate: float | None = None, chord: float | None = None,
+                norm: str = "l2") -> dict:
     """The fit's keyword arguments from the command line's ``LO:HI`` texts (degrees of alpha);
-    ``pitch_rate``: C_z_q per rad of q c/(2V), with ``chord`` (ft), beyond the report."""
-    out = {"weighting": weighting}
+    ``pitch_rate``: C_z_q per rad of q c/(2V), with ``chord`` (ft), beyond the report; ``norm``:
+    l2 or peak (firmware.shape)."""
+    out = {"weighting": weighting, "norm": norm}
     if pitch_rate is not None:
         out.update(pitch_rate=pitch_rate, chord=chord)
     if alpha_range:

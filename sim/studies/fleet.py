@@ -121,13 +121,14 @@ def _fit(ac_file: str, recs, d: dict):
     fit takes it (``--pitch-rate``, beyond the report: J-9) and the DDA's, which has no unit for
     it, does not."""
     # deferred: the fit is imported in the worker that runs the task
-    from alpha69.sim.loop.fits import fit_aircraft, flown_alpha_range, has_pitch_term
+    from alpha69.sim.loop.fits import (JSBSIM_FIT_NORM, fit_aircraft, flown_alpha_range,
+                                       has_pitch_term)
     band, note = flown_alpha_range(ac_file, np.concatenate([r["alpha"] for r in recs]))
-    plain = fit_aircraft(ac_file, alpha_range=band)
+    plain = fit_aircraft(ac_file, alpha_range=band, norm=JSBSIM_FIT_NORM)
     fits = {name: plain for name in MACHINES}
     if has_pitch_term(d["C_z_q"]):
         fits["wnc"] = fit_aircraft(ac_file, alpha_range=band, pitch_rate=d["C_z_q"],
-                                   chord=d["c"])
+                                   chord=d["c"], norm=JSBSIM_FIT_NORM)
     return fits, band, note
 
 
