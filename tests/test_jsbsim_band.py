@@ -151,11 +151,11 @@ def test_glide_where_the_throttle_moves_nothing():
 
 
 def test_no_steady_flight_names_every_attempt():
-    # the P-51D: JSBSim's trim fails on roll (its propeller's torque), and a glide found on a
-    # static state (where a piston engine gives no thrust) does not hold once the engine runs
-    with pytest.raises(UserError, match=r"no level-flight trim .*nor in a steady descent of .* "
-                                        r"deg, nor in a glide"):
-        jt.trim("p51d", 6000.0, 0.311)
+    # the X-24B: its rocket's 40 % minimum throttle gives 102 % of its weight, and its glide's
+    # elevator lies between two positions its self-scheduled pitch law jumps across (J-11)
+    with pytest.raises(UserError, match=r"no level-flight trim .*nor in a glide, nor with its "
+                                        r"engines run in flight: "):
+        jt.trim("x24b", 25000.0, 0.503)
 
 
 def test_level_only_when_asked():

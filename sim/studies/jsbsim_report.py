@@ -197,6 +197,8 @@ def fleet_markdown(results: dict, excluded: dict, models, engine: str, seconds: 
                     if c.get("mach") else c["maneuver"])
             if c.get("gamma", 0.0) < 0:                   # a steady descent or glide (J-10)
                 cond += f", descending {-c['gamma']:.1f} deg"
+            elif c.get("gamma", 0.0) > 0:                 # a steady climb (J-11)
+                cond += f", climbing {c['gamma']:.1f} deg"
             if c.get("pitch_term"):                        # the WNC's fit with C_z_q (J-9)
                 cond += ", WNC with the q term"
             fl = {f["turbulence"]: f for f in c["flights"]}

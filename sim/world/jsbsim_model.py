@@ -25,7 +25,7 @@ from alpha69.sim.world.jsbsim_xml import HINT, read_model, require_jsbsim
 
 __all__ = ["require_jsbsim", "quiet", "model_errors", "model_names", "open_model",
            "has_property", "engines_of", "throttle_full", "HINT", "DT", "TERRAIN_FT", "ENVELOPE",
-           "start_engines", "full_thrust"]
+           "start_engines", "full_thrust", "set_throttle"]
 
 DT = 1 / 200                 # divides the 20 ms A/D period; faster than most FCS rates (120 Hz)
 _DEG = math.pi / 180
@@ -129,8 +129,12 @@ def open_model(model: str, dt: float = DT):
         read_model(model)                    # a cause it can name (a table, a property) first
         raise UserError(f"JSBSim could not load '{model}': {_last_error(log[0])}")
     fdm.disable_output()
-    fdm.set_dt(dt)
     _host_inputs(fdm, model, jsbsim)
+    # the time step after the host inputs: a run_ic that raises (a property nothing defines yet)
+    # leaves JSBSim's integration suspended (RunIC saves dt and zeroes it; the exception skips
+    # the restore, and the next RunIC saves the zero): the Dr.I, Fokker 50 and Fokker 100 flew
+    # with dt = 0, frozen at their trim
+    fdm.set_dt(dt)
     return fdm
 
 
@@ -199,6 +203,18 @@ def start_engines(fdm) -> None:
                 fdm[f"fcs/{k}[{i}]"] = 1.0
 
 
+def set_throttle(fdm, value: float) -> None:
+    """Every engine's throttle command at ``value``, and FlightGear's lever
+    ``/controls/engines/engine[i]/throttle`` where the model reads it: FlightGear moves both
+    from one lever, and a model may take its throttle from the lever alone (the P-51D's
+    manifold-pressure hold, Systems/propulsion.xml, reads no fcs/throttle-cmd-norm)."""
+    fdm["fcs/throttle-cmd-norm"] = value
+    for i in range(engines_of(fdm)):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = value
+        if has_property(fdm, f"/controls/engines/engine[{i}]/throttle"):
+            fdm[f"/controls/engines/engine[{i}]/throttle"] = value
+
+
 def full_thrust(model: str, h: float, mach: float, seconds: float = 5.0,
                 dt: float = DT) -> float:
     """The engines' total thrust (lb) after ``seconds`` at full throttle from ``h``, ``mach``
@@ -210,7 +226,7 @@ def full_thrust(model: str, h: float, mach: float, seconds: float = 5.0,
         fdm["propulsion/set-running"] = -1
         fdm.run_ic()
         start_engines(fdm)
-        fdm["fcs/throttle-cmd-norm"] = 1.0
+        set_throttle(fdm, 1.0)
         for _ in range(int(seconds / dt)):
             fdm.run()
     n = engines_of(fdm)
@@ -233,7 +249,7 @@ def throttle_full(model: str, dt: float = DT) -> float:
     with quiet():
         fdm.run_ic()
         start_engines(fdm)
-        fdm["fcs/throttle-cmd-norm"] = 1.0
+        set_throttle(fdm, 1.0)
         for _ in range(int(1 / dt)):
             fdm.run()
     if not has_property(fdm, "fcs/throttle-pos-norm"):

@@ -17,10 +17,10 @@ from pathlib import Path
 
 from alpha69.errors import UserError
 from alpha69.sim.world.channels import G
-from alpha69.sim.world.jsbsim_glide import GLIDE_BOUNDS, glide
+from alpha69.sim.world.jsbsim_glide import GLIDE_BOUNDS, flown, glide, replay
 from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, TERRAIN_FT, engines_of, has_property,
                                              open_model, quiet, require_jsbsim, start_engines)
-from alpha69.sim.world.jsbsim_xml import Travel, read_model
+from alpha69.sim.world.jsbsim_xml import Travel, model_file, read_model
 
 __all__ = ["Surfaces", "surfaces", "Drive", "elevator_convention", "CONVENTION_STATE", "JTrim",
            "trim", "TRIM_SECONDS"]
@@ -176,7 +176,9 @@ def _trim_why(text: str) -> str:
     bad = sorted(set(_TRIM_WHY.findall(text)))
     res = [f"{acc} {val}" for _, acc, val, _ in _TRIM_FAILED.findall(text)]
     out = (f"; JSBSim: {', '.join(bad)} not trimmable" if bad else "")
-    return out + (f"; residuals {', '.join(res[-3:])}" if res else "")
+    # every axis that failed (up to the six of a full trim): the F-22's wdot 24, qdot 6 were
+    # hidden behind its lateral three
+    return out + (f"; residuals {', '.join(res[-6:])}" if res else "")
 
 
 @dataclass
@@ -198,6 +200,9 @@ class JTrim:
 
 
 DESCENT_MARGIN_DEG = 1.0     # the descent's path below the one the level trim's udot gives
+# (model, file time, h, mach, dt) -> what the fallbacks found: ("ok", alpha, gamma, commands)
+# with the engines run in flight, ("jsbsim",) JSBSim's descent or the glide, ("no", refusal)
+_FLOWN: dict = {}
 
 
 def _setup(model: str, h: float, mach: float, gamma_deg: float, dt: float, fdm=None):
@@ -250,48 +255,91 @@ def _descent(text: str) -> float | None:
     return -math.degrees(math.asin(min(1.0, -res[-1] / G))) - DESCENT_MARGIN_DEG
 
 
+def _commands(fdm) -> dict:
+    return {k: fdm[f"fcs/{k}-cmd-norm"] for k in ("throttle", "elevator", "aileron", "rudder")}
+
+
+def _fallback(model: str, h: float, mach: float, dt: float, key, level: str, text: str,
+              not_level: bool):
+    """(fdm, gamma deg) where JSBSim's level trim failed (its log ``text``), in this order:
+    level flight with the engines run in flight (J-11; ``not_level``: known to have none),
+    JSBSim's steady descent where udot was short (J-10), the glide on JSBSim's forces at full
+    throttle, the flight with the engines run in flight at any path; none: UserError. What was
+    found is kept in _FLOWN."""
+    ran = alpha = None
+    if not not_level:
+        # the engines run in flight (JSBSim's trim runs them at a standstill, where a
+        # propeller does not spin up), the throttle searched for level flight (J-11)
+        ran = _setup(model, h, mach, 0.0, dt)
+        alpha, path, why = flown(ran, h, mach, dt)
+        if alpha is not None and path == 0.0:
+            _FLOWN[key] = ("ok", alpha, path, _commands(ran))
+            return ran, 0.0
+    est, tried = _descent(text), []
+    if est is not None:
+        # the residual's path, at most DESCENT_MAX_DEG; then half of it (a trim that
+        # stopped short on another axis overstates udot's)
+        for gamma in (max(est, -DESCENT_MAX_DEG), max(est, -DESCENT_MAX_DEG) / 2):
+            fdm, failure, _ = _attempt(model, h, mach, gamma, dt)
+            if failure is None:
+                _FLOWN[key] = ("jsbsim",)
+                return fdm, gamma
+            tried.append(f"{-gamma:.1f}")
+    # the glide at full throttle, solved on JSBSim's accelerations (where the throttle moves
+    # nothing JSBSim's trim gives up at once; J-10)
+    fdm = _setup(model, h, mach, 0.0, dt)
+    for i in range(engines_of(fdm)):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
+    found = glide(fdm, h, mach, dt)
+    if found is not None:
+        _FLOWN[key] = ("jsbsim",)
+        return fdm, found[1]
+    if ran is None:
+        ran = _setup(model, h, mach, 0.0, dt)
+        alpha, path, why = flown(ran, h, mach, dt)
+    if alpha is None:
+        steady = f", nor in a steady descent of {' or '.join(tried)} deg" if tried else ""
+        _FLOWN[key] = ("no", f"{level}{steady}, nor in a glide, nor with its engines run in "
+                             f"flight: {why}")
+        raise UserError(_FLOWN[key][1])
+    _FLOWN[key] = ("ok", alpha, path, _commands(ran))
+    return ran, path
+
+
 def trim(model: str, h: float, mach: float, dt: float = DT, fdm=None, descend: bool = True):
-    """(fdm, JTrim): the model trimmed at ``h`` ft and ``mach``: in level flight, or, where its
-    engines cannot hold the speed there (JSBSim: udot not trimmable, short of thrust at full
-    throttle), in the steady descent its residual gives, or, where JSBSim's trim still fails,
-    in the glide at full throttle (sim.world.jsbsim_glide); ``JTrim.gamma`` is the path
-    (interpretations J-10). No steady flight (or one that takes longer than TRIM_SECONDS to
+    """(fdm, JTrim): the model trimmed at ``h`` ft and ``mach``: by JSBSim in level flight, or,
+    where that fails, in level flight with its engines run in flight (J-11), or, where its
+    engines cannot hold the speed (JSBSim: udot not trimmable, short of thrust at full
+    throttle), by JSBSim in the steady descent its residual gives, or in the glide at full
+    throttle, or with its engines run in flight at any path (sim.world.jsbsim_glide;
+    ``_fallback``); ``JTrim.gamma`` is the path (interpretations J-10, J-11; positive: a climb).
+    No steady flight (or one that takes longer than TRIM_SECONDS to
     find) is a UserError naming JSBSim's diagnosis of the level trim; ``descend=False``: level
     flight only."""
     if not (0 < mach < 5) or not (-1000 <= h <= 80000):
         raise UserError(f"JSBSim trim: altitude {h:g} ft / Mach {mach:g} outside -1000..80000 ft, "
                         "0..5")
     t0 = time.monotonic()
-    fdm, failure, text = _attempt(model, h, mach, 0.0, dt, fdm)
-    gamma = 0.0
     where = f"JSBSim '{model}' at {h:g} ft, Mach {mach:g}"
-    if failure is not None:
-        level = f"{where}: no level-flight trim ({failure.strip()}{_trim_why(text)})"
-        if not descend:
-            raise UserError(level)
-        est = _descent(text)
-        tried = []
-        if est is not None:
-            # the residual's path, at most DESCENT_MAX_DEG; then half of it (a trim that
-            # stopped short on another axis overstates udot's)
-            for gamma in (max(est, -DESCENT_MAX_DEG), max(est, -DESCENT_MAX_DEG) / 2):
-                fdm, failure, _ = _attempt(model, h, mach, gamma, dt)
-                if failure is None:
-                    break
-                tried.append(f"{-gamma:.1f}")
+    # what the fallbacks found is found again the same way: kept (the pilot's probes and the
+    # flight trim five times at one condition)
+    key = (model, _stamp(model_file(model)), h, mach, dt)
+    known = _FLOWN.get(key) if fdm is None and descend else None
+    if known is not None and known[0] == "no":
+        raise UserError(known[1])
+    if known is not None and known[0] == "ok":
+        fdm, gamma = _setup(model, h, mach, 0.0, dt), known[2]
+        replay(fdm, h, mach, dt, *known[1:])
+    else:
+        fdm, failure, text = _attempt(model, h, mach, 0.0, dt, fdm)
+        gamma = 0.0
         if failure is not None:
-            # the glide at full throttle, solved on JSBSim's accelerations (where the throttle
-            # moves nothing JSBSim's trim gives up at once; J-10)
-            fdm = _setup(model, h, mach, 0.0, dt)
-            for i in range(engines_of(fdm)):
-                fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
-            found = glide(fdm, h, mach, dt)
-            if found is None:
-                steady = (f", nor in a steady descent of {' or '.join(tried)} deg" if tried
-                          else "")
-                raise UserError(f"{level}{steady}, nor in a glide")
-            gamma = found[1]
+            level = f"{where}: no level-flight trim ({failure.strip()}{_trim_why(text)})"
+            if not descend:
+                raise UserError(level)
+            fdm, gamma = _fallback(model, h, mach, dt, key, level, text, known is not None)
     if time.monotonic() - t0 > TRIM_SECONDS:
+        _FLOWN.pop(key, None)                 # not kept: found again, and timed again
         raise UserError(f"{where}: trim took longer than {TRIM_SECONDS:g} s")
     alpha = fdm["aero/alpha-rad"]
     nz = -fdm["forces/fbz-total-lbs"] / fdm["inertia/mass-slugs"] / G
