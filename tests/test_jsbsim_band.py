@@ -99,13 +99,14 @@ def test_run_jsbsim_fits_the_band_flown_and_says_how(tmp_path, capsys):
 
 
 def test_trim_in_a_steady_descent_where_the_engines_cannot_hold_level():
-    # the B-17's engines at 6,000 ft and Mach 0.23: JSBSim's level trim fails on udot; the
-    # descent its residual gives trims, at part throttle
+    # the B-17's engines at 6,000 ft and Mach 0.23: JSBSim's level trim fails on udot (its
+    # residual gives a 6.5 deg descent, at part throttle); with the engines run in flight full
+    # throttle holds a shallower one, 2.9 deg, which is taken (J-11)
     fdm, tp = jt.trim("B17", 6000.0, 0.229)
-    assert -jt.DESCENT_MAX_DEG <= tp.gamma < -1.0
+    assert -6.0 < tp.gamma < -1.0
     assert fdm["velocities/h-dot-fps"] == pytest.approx(tp.vt * math.sin(tp.gamma * DEG),
                                                         abs=5.0)
-    assert 0.0 < tp.throttle < 1.0
+    assert tp.throttle == pytest.approx(1.0)
     _, level = jt.trim("A4", 12000.0, 0.52)
     assert level.gamma == 0.0
 

@@ -276,6 +276,11 @@ def _fallback(model: str, h: float, mach: float, dt: float, key, level: str, tex
             _FLOWN[key] = ("ok", alpha, path, _commands(ran))
             return ran, 0.0
     est, tried = _descent(text), []
+    if alpha is not None and path < 0 and est is not None and path > est:
+        # full throttle with the engines running holds a shallower path than JSBSim's descent,
+        # whose udot came from engines at a standstill (the Cessna 310's 0.4 deg, not 19.5)
+        _FLOWN[key] = ("ok", alpha, path, _commands(ran))
+        return ran, path
     if est is not None:
         # the residual's path, at most DESCENT_MAX_DEG; then half of it (a trim that
         # stopped short on another axis overstates udot's)
