@@ -8,6 +8,9 @@ high) and the Mach at which the aircraft's weight is carried at a chosen lift co
 pull-up's g before the stall) for the pull-up. Where JSBSim cannot trim it there (the engine
 cannot hold the speed, or the trim does not converge), the next C_L is tried; the reason of the
 last failure is kept (``Condition.why``) when none trims.
+
+The pull-up's pilot keeps alpha inside the model's own lift band (``lift_band``: where the lift
+is attached over the Mach band flown, and its peak), as the fit detects that band (J-8, J-12).
 """
 
 from __future__ import annotations
@@ -15,13 +18,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from alpha69.errors import UserError
 from alpha69.sim.world.atmosphere import density, speed_of_sound
+from alpha69.sim.world.jsbsim_aircraft import ALPHA_DEG, Sampler
 from alpha69.sim.world.jsbsim_model import full_thrust, open_model, quiet
 from alpha69.sim.world.jsbsim_trim import trim
 from alpha69.sim.world.jsbsim_xml import read_model
 
-__all__ = ["Condition", "ALTITUDES_FT", "LIFT_COEFFICIENTS", "conditions", "MACH_MAX"]
+__all__ = ["Condition", "ALTITUDES_FT", "LIFT_COEFFICIENTS", "conditions", "MACH_MAX",
+           "LiftBand", "lift_band", "ATTACHED", "BAND", "flown_band"]
 
 # (doublet, pull-up) altitude by the engines' kind (ft)
 ALTITUDES_FT = {"piston": (6000.0, 3000.0), "electric": (3000.0, 2000.0),
@@ -31,6 +38,15 @@ ALTITUDES_FT = {"piston": (6000.0, 3000.0), "electric": (3000.0, 2000.0),
 LIFT_COEFFICIENTS = {"doublet": (0.3, 0.45, 0.6), "pullup": (0.2, 0.3, 0.45)}
 MACH_MAX = 0.95               # subsonic conditions: the report's target is for its envelope
 MACH_MIN = 0.06               # the trim needs airspeed (above 100 ft/s, ENVELOPE)
+# attached flow: the lift slope at least this share of its slope just above zero alpha, the fit's
+# own criterion (firmware.fit.ATTACHED, which the world may not import; a test holds them equal)
+ATTACHED = 0.5
+BAND = 0.2                   # the Mach band a flight is sampled and fitted over: its Mach +-20 %
+
+
+def flown_band(mach: float) -> tuple[float, float]:
+    """The Mach band a flight at ``mach`` is sampled and fitted over (its +-BAND)."""
+    return round(max(0.05, (1 - BAND) * mach), 4), round((1 + BAND) * mach, 4)
 
 
 @dataclass(frozen=True)
@@ -93,3 +109,46 @@ def conditions(model: str) -> list[Condition]:
                         f"({100 * t / fdm['inertia/weight-lbs']:.1f} % of its weight)")
             out.append(Condition(maneuver, h, 0.0, 0.0, 0.0, why or "no condition tried"))
     return out
+
+
+@dataclass(frozen=True)
+class LiftBand:
+    """The model's lift as the pilot of a maneuver needs it (sim/world/jsbsim_fly.py, ``pilot``):
+    its peak at the flight's Mach and the alpha band over which it is attached (linear) at every
+    Mach of the band the flight is fitted over, the band the fit detects (interpretations J-8)."""
+    alpha_stall: float        # rad: the alpha of the peak lift (the most negative C_z)
+    cz_max: float             # C_z there
+    lo: float                 # rad: the attached band's lower edge (0 where the lift is flat below)
+    hi: float                 # rad: its upper edge
+    cz_alpha: float           # dC_z/d alpha (per rad) at the flight's Mach, just above zero alpha
+
+
+def lift_band(model: str, h: float, mach: float, machs) -> LiftBand:
+    """The LiftBand of ``model`` at ``h`` ft, ``mach``; the attached band over ``machs`` (the Mach
+    band flown): from zero alpha out, while the slope of each 1-deg step of ALPHA_DEG is at least
+    ATTACHED times the slope from 0 to 1 deg, at the worst Mach; the lift's slope from 0 to 1 deg
+    is the reference because the fit's own is taken at zero (a table held flat below zero, the
+    Concorde's at Mach 0.6, has its attached band start there)."""
+    s = Sampler(model)
+    a = np.radians(ALPHA_DEG)
+    i0 = ALPHA_DEG.index(0)
+    lo, hi, k_ref = a[0], a[-1], 0.0
+    peak = None
+    for m in sorted({mach, *machs}):
+        cz = np.array([s.sample(h, m, x)["cz"] for x in a])
+        slope = np.diff(cz) / np.diff(a)          # slope[i]: from ALPHA_DEG[i] to [i + 1]
+        ref = slope[i0]
+        if m == mach:
+            i = int(np.argmin(cz))
+            peak, k_ref = (float(a[i]), float(cz[i])), float(ref)
+        if not ref < 0:
+            continue                              # no lift slope at zero here: the fit's to refuse
+        ok = slope / ref >= ATTACHED
+        j = i0
+        while j + 1 < len(ok) and ok[j + 1]:
+            j += 1
+        i = i0
+        while i - 1 >= 0 and ok[i - 1]:
+            i -= 1
+        lo, hi = max(lo, a[i]), min(hi, a[j + 1])
+    return LiftBand(peak[0], peak[1], float(lo), float(hi), k_ref)

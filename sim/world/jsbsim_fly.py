@@ -39,7 +39,7 @@ from alpha69.sim.world.channels import CHANNELS, G, FlightRecord
 from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, engines_of, has_property, quiet,
                                              require_jsbsim, throttle_full)
 from alpha69.sim.world.jsbsim_trim import JTrim, Surfaces, surfaces, trim
-from alpha69.sim.world.jsbsim_aircraft import stall
+from alpha69.sim.world.jsbsim_envelope import flown_band, lift_band
 from alpha69.sim.world.maneuvers import MANEUVERS, pulse, ramp
 
 _DEG = math.pi / 180
@@ -48,6 +48,21 @@ PULLUP_G_SHARE = 0.35        # the pull-up's g limit: this share of the g above 
 # g per unit of stick below which the first probe is taken to be inside a dead band: full stick
 # giving less than 1 g at the fleet's speeds is no elevator a pilot could fly
 PROBE_G_MIN = 1.0
+# the pull-up's g the stick is probed at again where it has a dead band (probe_gains): the
+# middle of its 4-5 g, or less where the limits below give less
+PULL_G_PROBE = 4.5
+# the pull-up's alpha limiter: on alpha LIMIT_LEAD_S ahead (alpha + 0.15 s x its rate: the X-15's
+# alpha rose 35 deg/s in its pull), it asks for LIMIT_GAIN x the g that the lift's slope gives
+# for the alpha beyond the limit. The limiter it replaces asked for 20 rad/s of path rate per
+# rad beyond (20 V/g g per rad): on the X-15 7.2 g per deg, 30 times its lift's 0.22, a bang of
+# the stick (its elevator from -15 to +35 deg in one 5 ms step) whose own lift gave 10 g
+LIMIT_LEAD_S = 0.15
+LIMIT_GAIN = 2.0
+LIMIT_G_PER_RAD_V = 20.0     # its g per rad (x V/g) where the lift's slope is not given
+# the pull-up keeps alpha this far inside the band where the lift is attached (sampled over the
+# Mach band flown, as the fit detects it; jsbsim_envelope.lift_band): the fit takes the band
+# flown +-1 deg (sim/loop/fits.py), which then ends 0.5 deg inside the attached band's edge
+EDGE_MARGIN = 1.5 * _DEG
 RUN_SECONDS_PER_SIM_S = 5.0  # wall-clock limit of a flight: this much per simulated second + 10
 
 # JSBSim MIL-F-8785C turbulence: probability-of-exceedance curve index (JSBSim's POE table, 1..7;
@@ -79,7 +94,10 @@ def _probe(model, h, mach, dt, cmd: str, step: float, seconds: float, read):
     return float(np.mean(vals)) / step
 
 
-def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
+def probe_gains(model: str, h: float, mach: float, dt: float = DT,
+                pull_g: float | None = None) -> Gains:
+    """The Gains from probe flights; ``pull_g``: the g above trim the maneuver pulls, at which
+    the stick is probed again (twice: the secant at the pull's own stick)."""
     def nz(f):
         return -f["forces/fbz-total-lbs"] / f["inertia/mass-slugs"] / G - 1.0
     g = _probe(model, h, mach, dt, "elevator-cmd-norm", -0.03, 1.2, nz)
@@ -87,6 +105,15 @@ def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
         # a pull of 0.03 inside the model's elevator dead band (the Cessna 172X: +0.11 g per
         # unit, the DHC-6 -0.45; at 0.1 they give -1.8 and -1.2): probe again, harder
         g = _probe(model, h, mach, dt, "elevator-cmd-norm", -0.1, 1.2, nz)
+        for _ in range(2 if pull_g and g < -PROBE_G_MIN else 0):
+            # past a dead band the stick's g is not linear in it (the Cessna 172X: -2.8 g per
+            # unit at 0.1, -6.3 at 0.5, and its pull-up went to 6.8 g for 3.9): probe twice
+            # more at the pull's own stick (the secant there)
+            step = min(1.0, pull_g / -g)
+            g_pull = _probe(model, h, mach, dt, "elevator-cmd-norm", -step, 1.2, nz)
+            if not g_pull < -PROBE_G_MIN:
+                break
+            g = g_pull
     p = _probe(model, h, mach, dt, "aileron-cmd-norm", 0.05, 0.8,
                lambda f: f["velocities/p-rad_sec"])
     b = _probe(model, h, mach, dt, "rudder-cmd-norm", 0.05, 2.0, lambda f: f["aero/beta-rad"])
@@ -97,11 +124,19 @@ def probe_gains(model: str, h: float, mach: float, dt: float = DT) -> Gains:
 
 
 def pilot(maneuver: str, tp: JTrim, gains: Gains, rng, alpha_max: float | None = None,
-          n_max: float | None = None):
+          n_max: float | None = None, alpha_min: float | None = None,
+          n_alpha: float | None = None):
     """``controls(t, fdm) -> (elevator, aileron, rudder)`` normalised commands for a maneuver of
     sim.world.maneuvers, re-expressed in g, roll rate and side-slip through ``gains``;
     ``alpha_max``: the pull-up's alpha limit (default trim + 14 deg); ``n_max``: its g limit
-    (default none: 4-5 g)."""
+    (default none: 4-5 g); ``alpha_min``: its low alpha limit (default none); ``n_alpha``: the g
+    per rad of alpha the lift's slope gives at the trim (default 20 V/g).
+
+    The pull-up keeps alpha between its limits: the high one, the low one the higher of
+    ``alpha_min`` and the alpha of 0 g on the lift's slope (trim - 1 / n_alpha), both at most
+    the trim's; it pulls no more g than the slope gives at the high limit, and its recovery
+    pushes to no less than the g at the low one; the limiter asks for LIMIT_GAIN x n_alpha x
+    the alpha (LIMIT_LEAD_S ahead) beyond a limit."""
     kg, kp, kb = gains.g_per_stick, gains.p_per_aileron, gains.beta_per_rudder
     e0, a0, r0 = tp.elevator_cmd, tp.aileron_cmd, tp.rudder_cmd
     v_g = tp.vt / G
@@ -113,9 +148,12 @@ def pilot(maneuver: str, tp: JTrim, gains: Gains, rng, alpha_max: float | None =
         p_c = 1.5 * (phi_c - f["attitude/phi-rad"])
         return a0 + (p_c - 0.3 * f["velocities/p-rad_sec"]) / kp
 
+    def attitude_g(f, theta_ref, n_ff=0.0):  # pitch attitude loop: the g it asks for
+        return n_ff + v_g * (1.0 * (theta_ref - f["attitude/theta-rad"])
+                             - 0.6 * f["velocities/q-rad_sec"])
+
     def attitude(f, theta_ref, n_ff=0.0):   # elevator loop on pitch attitude, in g
-        dn = n_ff + v_g * (1.0 * (theta_ref - f["attitude/theta-rad"])
-                           - 0.6 * f["velocities/q-rad_sec"])
+        dn = attitude_g(f, theta_ref, n_ff)
         # 0 to 4 g: a pilot levelling off from a zoom pushes to zero g, not through it (at -1 g
         # a light aircraft's alpha leaves its lift table's slope: J-6)
         return stick(max(-1.0, min(3.0, dn)))
@@ -146,24 +184,34 @@ def pilot(maneuver: str, tp: JTrim, gains: Gains, rng, alpha_max: float | None =
                     r0 + 0.5 * _DEG * env * s(2, t) / kb)
         return gentle
     if maneuver == "pullup":
-        a_lim = tp.alpha + 14 * _DEG if alpha_max is None else min(tp.alpha + 14 * _DEG,
+        a_hi = tp.alpha + 14 * _DEG if alpha_max is None else min(tp.alpha + 14 * _DEG,
                                                                    alpha_max)
+        n_a = LIMIT_G_PER_RAD_V * v_g if n_alpha is None else n_alpha
+        # the low limit: the attached band's (alpha_min), or the alpha of 0 g on the lift's slope
+        # where that is higher (the recovery's floor, kept by alpha whatever the stick gain)
+        a_lo = max(-math.inf if alpha_min is None else alpha_min, tp.alpha - 1.0 / n_a)
+        a_lo = min(a_lo, tp.alpha)
         n_t = u(4.0, 5.0)
         n_t = n_t if n_max is None else min(n_t, n_max)
+        # no more g than the lift gives, on its slope, at the alpha limit
+        n_t = max(1.0, min(n_t, 1.0 + n_a * (a_hi - tp.alpha)))
+        # the recovery's floor: 0 g, or the g at the low alpha limit where that is higher
+        n_floor = max(0.0, min(1.0, 1.0 - n_a * (tp.alpha - a_lo)))
         hold = u(1.5, 2.0)
         b_amp = 3 * _DEG * u(0.9, 1.1)
-
         t_rec = 1.0 + 0.8 + hold          # the pull ends: back to the trim attitude
+
+        def limiter(f):                   # g (<0 pushes) keeping alpha inside a_lo..a_hi
+            pred = f["aero/alpha-rad"] + LIMIT_LEAD_S * f["aero/alphadot-rad_sec"]
+            return -LIMIT_GAIN * n_a * (max(0.0, pred - a_hi) - max(0.0, a_lo - pred))
 
         def pullup(t, f):
             dn = (n_t - 1) * pulse(t, 1.0, 0.8, hold)
-            # an alpha limiter (the aircraft may stall before the g)
-            over = max(0.0, f["aero/alpha-rad"] - a_lim)
-            dn -= 20.0 * over * v_g
-            dr = b_amp * (pulse(t, 5.5, 0.3, 0.7) - pulse(t, 6.8, 0.3, 0.7))
             w = ramp(t, t_rec, t_rec + 0.8)
-            e = (1 - w) * stick(dn) + w * attitude(f, tp.theta)
-            return e, wings_level(f), r0 + dr / kb
+            dn_att = max(n_floor - 1.0, min(3.0, attitude_g(f, tp.theta)))
+            dr = b_amp * (pulse(t, 5.5, 0.3, 0.7) - pulse(t, 6.8, 0.3, 0.7))
+            return (stick((1 - w) * dn + w * dn_att + limiter(f)), wings_level(f),
+                    r0 + dr / kb)
         return pullup
     if maneuver == "pushover":
         n_low = u(-1.0, -0.5)
@@ -247,28 +295,36 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
                         f"{', '.join(TURBULENCE)})")
     if not seconds > 0:
         raise UserError("seconds must be positive")
-    gains = probe_gains(model, h, mach, dt) if maneuver != "steady" else Gains(1, 1, 1)
     thr_full = throttle_full(model, dt)
     fdm, tp = trim(model, h, mach, dt)
     sf = surfaces(fdm, model)
     n_eng = engines_of(fdm)
     ss = np.random.SeedSequence(seed)
     s_pilot, s_air = ss.spawn(2)
-    # the pull-up stops short of the stall (STALL_MARGIN below the lift's peak at this Mach),
-    # and pulls at most half the g above 1 the aircraft has there (PULLUP_G_SHARE): a light
-    # aircraft's 4-5 g would zoom it below its stall speed
-    a_max = n_max = None
-    a_stall, cz_max = stall(model, h, mach)
+    # the pull-up stops short of the stall (STALL_MARGIN below the lift's peak at this Mach) and
+    # EDGE_MARGIN inside the band where the lift is attached, and pulls at most PULLUP_G_SHARE
+    # of the g above 1 the aircraft has there: a light aircraft's 4-5 g would zoom it below its
+    # stall speed
+    a_max = n_max = a_min = n_alpha = pull_g = None
+    band = lift_band(model, h, mach, flown_band(mach))
+    a_stall, cz_max = band.alpha_stall, band.cz_max
     # the airspeed floor: the study envelope's, or where the aircraft flies slower, its own 1-g
     # stall speed here (below it no pilot holds it in flight; J-6)
     w_lb, s_ft2 = fdm["inertia/weight-lbs"], fdm["metrics/Sw-sqft"]
     v_stall = math.sqrt(2 * w_lb / (fdm["atmosphere/rho-slugs_ft3"] * s_ft2 * max(-cz_max, 1e-3)))
     vt_min = min(ENVELOPE["vt_min"], v_stall)
     if maneuver == "pullup":
-        a_max = a_stall - STALL_MARGIN
-        n_avail = -cz_max * tp_q(fdm) * fdm["metrics/Sw-sqft"] / fdm["inertia/weight-lbs"]
+        a_max = min(a_stall - STALL_MARGIN, band.hi - EDGE_MARGIN)
+        a_min = band.lo + EDGE_MARGIN
+        q_trim = fdm["aero/qbar-psf"]
+        n_avail = -cz_max * q_trim * s_ft2 / w_lb
         n_max = 1.0 + PULLUP_G_SHARE * max(n_avail - 1.0, 0.0)
-    controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot), a_max, n_max)
+        n_alpha = -band.cz_alpha * q_trim * s_ft2 / w_lb
+        a_hi = min(a_max, tp.alpha + 14 * _DEG)
+        pull_g = max(0.0, min(PULL_G_PROBE, n_max, 1.0 + n_alpha * (a_hi - tp.alpha)) - 1.0)
+    gains = probe_gains(model, h, mach, dt, pull_g) if maneuver != "steady" else Gains(1, 1, 1)
+    controls = pilot(maneuver, tp, gains, np.random.default_rng(s_pilot), a_max, n_max, a_min,
+                     n_alpha)
     if has_property(fdm, "simulation/randomseed"):
         fdm["simulation/randomseed"] = int(s_air.generate_state(1)[0] % 2 ** 31)
     _turbulence(fdm, turbulence)
@@ -298,18 +354,13 @@ def fly_jsbsim(model: str, h: float, mach: float, maneuver: str = "steady",
     extra = {key: data.pop(key) for key in ("da", "dr", "psi", "u", "v", "w")}
     meta = dict(jsbsim_model=model, maneuver=maneuver, seed=seed, dt=dt, seconds=seconds,
                 turbulence=turbulence, aircraft=label or Path(model).stem, h_ft=h, mach=mach,
-                elevator=sf.convention, alpha_max=a_max, n_max=n_max,
+                elevator=sf.convention, alpha_max=a_max, n_max=n_max, alpha_min=a_min,
                 trim=dict(alpha=tp.alpha, de=tp.de, throttle=tp.throttle, va=tp.vt, h=h),
                 gains=dict(g_per_stick=gains.g_per_stick, p_per_aileron=gains.p_per_aileron,
                            beta_per_rudder=gains.beta_per_rudder),
                 extra=extra)
     assert set(data) <= set(CHANNELS)
     return FlightRecord(data, meta)
-
-
-def tp_q(fdm) -> float:
-    """The dynamic pressure (lb/ft^2) of the trimmed state."""
-    return fdm["aero/qbar-psf"]
 
 
 def _check_envelope(row: dict, where: str, vt_min: float = ENVELOPE["vt_min"]) -> None:
@@ -333,14 +384,6 @@ def _check_envelope(row: dict, where: str, vt_min: float = ENVELOPE["vt_min"]) -
         why = f"altitude {row['h']:.0f} ft"
     if why:
         raise UserError(f"{where}: the aircraft left the flight envelope at t = {t:.2f} s ({why})")
-
-
-BAND = 0.2                   # the Mach band a flight is sampled and fitted over: its Mach +-20 %
-
-
-def flown_band(mach: float) -> tuple[float, float]:
-    """The Mach band a flight at ``mach`` is sampled and fitted over (its +-BAND)."""
-    return round(max(0.05, (1 - BAND) * mach), 4), round((1 + BAND) * mach, 4)
 
 
 def condition(fc: int | None, altitude: float | None, mach: float | None) -> tuple[float, float]:
