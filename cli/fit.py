@@ -94,7 +94,8 @@ def cmd_fit(args) -> int:
     r = f.report
     print(f"{out_path}: C_z(alpha, Mach) fit over Mach {f.mach_range[0]:.3f}.."
           f"{f.mach_range[1]:.3f}: alpha error rms {r['alpha_error_deg_rms']:.3f} deg, max "
-          f"{r['alpha_error_deg_max']:.3f} deg")
+          f"{r['alpha_error_deg_max']:.3f} deg"
+          + (" (least peak error: --fit-norm peak)" if r.get("norm") == "peak" else ""))
     for fc, (mx, rms) in sorted(r["per_fc"].items()):
         print(f"  near FC-{fc}: rms {rms:.3f} deg, max {mx:.3f} deg")
     print(f"  thrust polynomial: max Z-thrust error {r['zt_error_lb_max']:.0f} lb over the "
