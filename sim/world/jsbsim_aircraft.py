@@ -3,7 +3,8 @@ Method III, Section V.1.3, and the Appendix's Table IV layout).
 
 ``extract(model, mach_range, altitudes)`` samples the model's aerodynamic functions with
 JSBSim's initial-condition pass (``run_ic``: every model evaluated once, no time step), so at
-zero body rates and zero alpha-dot, with the flight-control system bypassed: the elevator the
+zero body rates, zero alpha-dot (``Sampler._zero_alphadot``), in the configuration flown (gear
+up, engines running at full throttle), with the flight-control system bypassed: the elevator the
 lift reads (sim.world.jsbsim_xml) is driven directly (``jsbsim_model.Drive``), in the sign
 convention the model's pitching moment gives (``jsbsim_model.elevator_convention``), and the
 automatic surfaces (the F-16's leading-edge flap) sit at their schedule (JSBSim's trim status).
@@ -24,8 +25,9 @@ import numpy as np
 from alpha69.errors import UserError
 from alpha69.sim.world.aircraft import DERIVATIVES
 from alpha69.sim.world.jsbsim_model import (engines_of, has_property, open_model, quiet,
-                                             start_engines)
+                                             set_throttle, start_engines)
 from alpha69.sim.world.jsbsim_trim import Drive, surfaces, trim
+from alpha69.sim.world.jsbsim_xml import read_model
 
 ALPHA_DEG = tuple(range(-8, 27))          # 1 deg: the issue's "at most 1 deg of alpha"
 MACH_STEP = 0.025
@@ -34,6 +36,7 @@ DEFAULT_ALT_FT = (20000.0,)
 DE_STEP = 2 * math.pi / 180               # the elevator's finite difference (rad)
 DE_ALPHAS_DEG = (0.0, 4.0, 8.0)           # C_z_de(M): the mean of these alphas' differences
 Q_STEP = 0.05                             # rad/s: the pitch rate's finite difference (C_z_q)
+ADOT_PHI_DEG = 180.0                      # the second, upside-down state (zero alpha-dot)
 TRIM_POINTS = ((1, 5000.0, 0.4), (2, 20000.0, 0.7), (3, 30000.0, 0.9), (4, 35000.0, 1.2))
 _DEG = math.pi / 180
 
@@ -54,6 +57,8 @@ class Sampler:
         self.drive = Drive(self.fdm, self.sf)
         f = self.fdm
         self.S, self.b, self.c = f["metrics/Sw-sqft"], f["metrics/bw-ft"], f["metrics/cbarw-ft"]
+        self.adot, self.engines = read_model(model).reads_alphadot, engines_of(f)
+        _flight_configuration(f, self.engines)
 
     def sample(self, h, mach, alpha, de=0.0, beta=0.0, p=0.0, q=0.0, r=0.0, cmds=None) -> dict:
         """The coefficients at ``alpha``, ``mach``, ``h``, the elevator at ``de`` (rad, the
@@ -85,15 +90,11 @@ class Sampler:
                 if last is not None and max(abs(a - b) for a, b in zip(pos, last)) < 1e-6:
                     break
                 last = pos
-        qs = f["aero/qbar-psf"] * self.S
         de_, da, dr, df = self.positions()
-        out = dict(cx=f["forces/fbx-aero-lbs"] / qs, cy=f["forces/fby-aero-lbs"] / qs,
-                   cz=f["forces/fbz-aero-lbs"] / qs,
-                   cl=f["moments/l-aero-lbsft"] / (qs * self.b),
-                   cm=f["moments/m-aero-lbsft"] / (qs * self.c),
-                   cn=f["moments/n-aero-lbsft"] / (qs * self.b),
-                   de=de_, da=da, dr=dr, df=df, qbar=f["aero/qbar-psf"],
+        out = dict(self._coefficients(), de=de_, da=da, dr=dr, df=df, qbar=f["aero/qbar-psf"],
                    vt=f["velocities/vt-fps"], rho=f["atmosphere/rho-slugs_ft3"])
+        if self.adot:
+            out.update(self._zero_alphadot(out))
         if not all(math.isfinite(v) for v in out.values()):
             bad = next(k for k, v in out.items() if not math.isfinite(v))
             raise UserError(f"JSBSim '{self.model}': its aerodynamics give a non-finite (NaN) "
@@ -101,15 +102,55 @@ class Sampler:
                             f"{h:g} ft")
         return out
 
+    def _coefficients(self) -> dict:
+        f = self.fdm
+        qs = f["aero/qbar-psf"] * self.S
+        return dict(cx=f["forces/fbx-aero-lbs"] / qs, cy=f["forces/fby-aero-lbs"] / qs,
+                    cz=f["forces/fbz-aero-lbs"] / qs, cl=f["moments/l-aero-lbsft"] / (qs * self.b),
+                    cm=f["moments/m-aero-lbsft"] / (qs * self.c),
+                    cn=f["moments/n-aero-lbsft"] / (qs * self.b))
+
+    def _zero_alphadot(self, first: dict) -> dict:
+        """The coefficients at zero alpha-dot: JSBSim's alpha-dot at a static state is that of
+        its unbalanced accelerations (the c310's at 8 deg: -0.33 rad/s, C_L_adot lift 0.010),
+        so the state is evaluated again upside down (gravity's wdot reversed) and every
+        coefficient extrapolated linearly (the models' alpha-dot terms are) to alpha-dot 0."""
+        f = self.fdm
+        a1 = f["aero/alphadot-rad_sec"]
+        f["ic/phi-deg"] = ADOT_PHI_DEG
+        with quiet():
+            f.run_ic()
+            f.run_ic()
+        second, a2 = self._coefficients(), f["aero/alphadot-rad_sec"]
+        f["ic/phi-deg"] = 0.0
+        if abs(a2 - a1) < 1e-9:
+            return {}
+        return {k: first[k] - a1 * (second[k] - first[k]) / (a2 - a1) for k in second}
+
     def positions(self):
         f, sf = self.fdm, self.sf
         return (sf.de(f), f[sf.aileron] if sf.aileron else 0.0,
                 f[sf.rudder] if sf.rudder else 0.0, sf.df(f))
 
 
+def _flight_configuration(fdm, engines: int) -> None:
+    """As the flights fly (jsbsim_trim's set-up): gear up, speed brake in, engines running at
+    full throttle (the OV-10's gear and idle-propeller drag moved its C_z 0.019 at 9 deg), in
+    JSBSim's steady state, once: run_ic does not run the engines, so a propeller's thrust
+    coefficient (the Fokker 50's propwash lift reads it) stays that of this state."""
+    for k in ("fcs/gear-cmd-norm", "fcs/speedbrake-cmd-norm", "gear/gear-cmd-norm",
+              "gear/gear-pos-norm"):
+        if has_property(fdm, k):
+            fdm[k] = 0.0
+    if engines:
+        set_throttle(fdm, 1.0)   # FlightGear's lever too: the Fokker 50's EEC reads it
+        with quiet():
+            start_engines(fdm)
+            fdm["propulsion/set-running"] = -1
+
+
 def stall(model: str, h: float, mach: float) -> tuple[float, float]:
-    """(alpha (rad), C_z) of the model's peak lift at ``h``, ``mach`` (elevator at zero, zero
-    rates): the most negative C_z over ALPHA_DEG."""
+    """(alpha (rad), C_z) of the peak lift at ``h``, ``mach``: the most negative sampled C_z."""
     s = Sampler(model)
     cz = [s.sample(h, mach, a * _DEG)["cz"] for a in ALPHA_DEG]
     i = int(np.argmin(cz))
@@ -309,9 +350,9 @@ def format_toml(d: dict) -> str:
          f"# C_z sampled at {', '.join(f'{h:g}' for h in d['altitudes'])} ft (the mean; they "
          f"differ by up to {d['alt_spread']:.2g}), Mach {d['mach'][0]:g}..{d['mach'][-1]:g} in "
          f"steps of {d['mach'][1] - d['mach'][0] if len(d['mach']) > 1 else 0:.4g}, alpha "
-         f"{d['alpha_deg'][0]:g}..{d['alpha_deg'][-1]:g} deg by 1 deg, zero rates, the elevator "
-         "at zero",
-         "# and driven directly (the flight-control system bypassed)"
+         f"{d['alpha_deg'][0]:g}..{d['alpha_deg'][-1]:g} deg by 1 deg, zero rates and alpha-dot, "
+         "gear up, engines at full throttle,",
+         "# the elevator at zero and driven directly (the flight-control system bypassed)"
          + ("; the derivatives are finite differences at each trim." if full else "."),
          f"# elevator convention: {d['convention']}",
          f"# pitch-rate lift: C_z_q = {d.get('C_z_q', 0.0):.4g} per rad of q c/(2V), chord "

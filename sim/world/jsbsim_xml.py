@@ -6,10 +6,13 @@ flights read the surfaces the model's aerodynamics use instead of guessing their
 - the elevator position the lift uses (``fcs/elevator-pos-rad``, ``-deg`` or ``-norm``; a
   normalised one converted to radians by the deflection limits of the flight-control component
   that maps it to an angle, ``aerosurface_scale`` range/domain), and every other form of it the
-  aerodynamics read (driven together when the flight-control system is bypassed);
+  aerodynamics read or JSBSim keeps as one value with it (-rad and -deg), driven together when
+  the flight-control system is bypassed;
 - the flap position the lift uses, with its travel;
 - the engines' kinds (piston, turboprop, turbine, rocket, electric) from their files;
-- that there is a lift (or Z) axis, and that its tables' breakpoints increase.
+- that there is a lift (or Z) axis, and that its tables' breakpoints increase;
+- whether the aerodynamics read alpha-dot (``aero/alphadot-rad_sec``: the C_L_adot and C_m_adot
+  terms, which a static sample must hold at zero, sim.world.jsbsim_aircraft).
 
 A model that lacks what Method III needs is a one-line UserError naming the model and the
 property or table (``read_model``).
@@ -42,6 +45,8 @@ ENGINE_KINDS = {"piston_engine": "piston", "turboprop_engine": "turboprop",
 _ELEV = re.compile(r"^fcs/(elevator|stabilator)-pos-(rad|deg|norm)$")
 _FLAP = re.compile(r"^fcs/flaps?-pos-(rad|deg|norm)$")
 _PREF = {"rad": 0, "deg": 1, "norm": 2}
+_TIED = ("fcs/elevator-pos-rad", "fcs/elevator-pos-deg")
+_ADOT = re.compile(r"^aero/alphadot-(rad|deg)_sec$")
 
 
 @dataclass(frozen=True)
@@ -69,6 +74,13 @@ class ModelXML:
     elevator_forms: list[Travel]               # every elevator form present (driven together)
     flap: Travel | None
     engines: list[str] = field(default_factory=list)
+    # every property the aerodynamics read, in their axes or in the functions they define
+    # (aero/function/kCLge ...): the extraction holds alpha-dot at zero where one is read
+    aero_reads: frozenset = frozenset()
+
+    @property
+    def reads_alphadot(self) -> bool:
+        return any(_ADOT.match(p) for p in self.aero_reads)
 
     @property
     def powered(self) -> bool:
@@ -230,8 +242,11 @@ def read_model(model: str) -> ModelXML:
                         "elevator's lift (docs/jsbsim.md)")
     name = d.name
     elev = _travel(lift_e[0], lift_e[0].rsplit("-")[-1], links, NORM_TRAVEL_DEG, name)
+    # JSBSim's FGFCS keeps elevator-pos-rad and -deg as one value (SetDePos): a flight-control
+    # component writing the -deg form moves the -rad one the lift reads (the Short S.23's)
+    tied = set(_TIED) if elev.prop in _TIED else set()
     all_e = [elev] + [_travel(p, p.rsplit("-")[-1], links, NORM_TRAVEL_DEG, name)
-                      for p in forms(_ELEV, every) if p != elev.prop]
+                      for p in forms(_ELEV, every | tied) if p != elev.prop]
     fl = forms(_FLAP, lift)
     flap = _travel(fl[0], fl[0].rsplit("-")[-1], links, FLAP_NORM_TRAVEL_DEG, name) if fl else None
     engines = []
@@ -246,4 +261,4 @@ def read_model(model: str) -> ModelXML:
         else:
             engines.append("unknown")
     return ModelXML(name=path.stem, path=path, axes=axes, elevator=elev, elevator_forms=all_e,
-                    flap=flap, engines=engines)
+                    flap=flap, engines=engines, aero_reads=frozenset(_reads(aero)))
