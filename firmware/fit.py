@@ -43,12 +43,12 @@ from alpha69.firmware.polyfit import lstsq, seg_poly
 from alpha69.firmware.shape import MACH_DEGREE, NORMS, fit_shape
 from alpha69.firmware.wnc.segments import side_polyfit
 from alpha69.firmware.wnc.words import KT_FPS, Scales, resolution, scales
+from alpha69.sim.world.aero import ATTACHED, attached_run
 
 __all__ = ["Fit", "fit", "parse_range", "attached_range", "default_mach_range", "envelope",
            "uniform", "ACCEPT", "MACH_DEGREE", "envelope_points"]
 
 FLAP_MARGIN = 1.25       # the flap word's full scale over the flap travel
-ATTACHED = 0.5           # attached flow: the lift slope at least half its value at zero alpha
 # the Mach word holds 0..4 (alpha.s, MA_FS): its step, 4/32768 = 1.2e-4, is 1.2 % of Mach 0.01,
 # the lowest a fit takes (the Wright Flyer flies at 0.06); the report's envelope reaches Mach 3
 # (IV.4); weight and wing area have no window: the scales follow them (firmware/wnc/words.py)
@@ -127,14 +127,7 @@ def attached_range(aero, mach_range) -> tuple[float, float]:
         if ref == 0:
             continue
         sloped = True
-        ok = slope / ref > ATTACHED
-        i0 = int(np.argmin(np.abs(grid)))
-        j = i0
-        while j + 1 < len(grid) and ok[j + 1]:
-            j += 1
-        i = i0
-        while i - 1 >= 0 and ok[i - 1]:
-            i -= 1
+        i, j = attached_run(slope / ref > ATTACHED, int(np.argmin(np.abs(grid))))
         lo, hi = max(lo, grid[i]), min(hi, grid[j])
     if not sloped:
         raise UserError("C_z has no slope in alpha near zero alpha at any Mach: Method III "

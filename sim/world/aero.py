@@ -30,6 +30,21 @@ from alpha69.sim.world.aircraft import Aircraft, FlightCondition, default_aircra
 from alpha69.sim.world.atmosphere import RHO0, speed_of_sound
 
 
+# attached flow: the lift slope at least half its value at zero alpha (the C_z fit's band,
+# firmware.fit, and the JSBSim pilot's alpha limits, sim.world.jsbsim_envelope)
+ATTACHED = 0.5
+
+
+def attached_run(ok, i0: int) -> tuple[int, int]:
+    """(first, last) index of the run of true entries of ``ok`` (a slope test per alpha) that
+    reaches out from ``i0`` (zero alpha) on both sides; ``i0`` itself is counted in."""
+    i = j = i0
+    while j + 1 < len(ok) and ok[j + 1]:
+        j += 1
+    while i - 1 >= 0 and ok[i - 1]:
+        i -= 1
+    return i, j
+
 def _interp(x: float, xs, ys) -> float:
     """Piecewise-linear interpolation, held constant outside the breakpoints (drag polar)."""
     if x <= xs[0]:

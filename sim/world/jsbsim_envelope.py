@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from alpha69.errors import UserError
+from alpha69.sim.world.aero import ATTACHED, attached_run
 from alpha69.sim.world.atmosphere import density, speed_of_sound
 from alpha69.sim.world.jsbsim_aircraft import ALPHA_DEG, Sampler
 from alpha69.sim.world.jsbsim_model import full_thrust, open_model, quiet
@@ -38,9 +39,6 @@ ALTITUDES_FT = {"piston": (6000.0, 3000.0), "electric": (3000.0, 2000.0),
 LIFT_COEFFICIENTS = {"doublet": (0.3, 0.45, 0.6), "pullup": (0.2, 0.3, 0.45)}
 MACH_MAX = 0.95               # subsonic conditions: the report's target is for its envelope
 MACH_MIN = 0.06               # the trim needs airspeed (above 100 ft/s, ENVELOPE)
-# attached flow: the lift slope at least this share of its slope just above zero alpha, the fit's
-# own criterion (firmware.fit.ATTACHED, which the world may not import; a test holds them equal)
-ATTACHED = 0.5
 BAND = 0.2                   # the Mach band a flight is sampled and fitted over: its Mach +-20 %
 
 
@@ -143,12 +141,6 @@ def lift_band(model: str, h: float, mach: float, machs) -> LiftBand:
             peak, k_ref = (float(a[i]), float(cz[i])), float(ref)
         if not ref < 0:
             continue                              # no lift slope at zero here: the fit's to refuse
-        ok = slope / ref >= ATTACHED
-        j = i0
-        while j + 1 < len(ok) and ok[j + 1]:
-            j += 1
-        i = i0
-        while i - 1 >= 0 and ok[i - 1]:
-            i -= 1
+        i, j = attached_run(slope / ref >= ATTACHED, i0)   # slope[i]: a[i] to a[i + 1]
         lo, hi = max(lo, a[i]), min(hi, a[j + 1])
     return LiftBand(peak[0], peak[1], float(lo), float(hi), k_ref)
