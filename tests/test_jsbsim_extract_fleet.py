@@ -14,7 +14,7 @@ import pytest
 
 pytest.importorskip("jsbsim", reason="the jsbsim extra: pip install 'alpha69[jsbsim]'")
 
-from alpha69.sim.world.jsbsim_aircraft import Sampler, extract  # noqa: E402
+from alpha69.sim.world.jsbsim_aircraft import Sampler, extract, format_toml  # noqa: E402
 
 DEG = math.pi / 180
 LIGHT = Path(__file__).parent / "data" / "jsbsim" / "light" / "light.xml"
@@ -104,3 +104,22 @@ def test_elevator_held_where_the_fcs_writes_its_degrees(tmp_path):
     assert up["de"] == pytest.approx(0.05)
     assert (up["cz"] - base["cz"]) / 0.05 == pytest.approx(-0.4, abs=2e-3)
     assert "C_m_de -1.2 per rad" in s.sf.convention
+
+
+def test_a_flap_the_fcs_makes_from_the_aileron_is_the_flap_channel(tmp_path):
+    # the F-16's lift reads fcs/flaperon-mix-rad, which its flight-control system makes from the
+    # aileron (its summer adds both sides: the trailing-edge flap cancels): no flap command
+    # moves it, and in flight it moves both ways; it is the trace's flap, its increment sampled
+    # with the node held (J-15)
+    lift = ("<function name='aero/force/Lift_flaperon'><product><property>aero/qbar-psf</property>"
+            "<property>metrics/Sw-sqft</property><property>fcs/flaperon-mix-rad</property>"
+            "<value>0.35</value></product></function>")
+    mix = ("<pure_gain name='fcs/flaperon-mix-rad'><input>fcs/aileron-cmd-norm</input>"
+           "<gain>-0.5</gain></pure_gain>")
+    xml = _variant(tmp_path, "flaperon", "LIFT", lift, fcs=mix)
+    d = extract(xml, mach_range=(0.28, 0.32), altitudes=[H])
+    fl = d["flap"]
+    assert fl["both_ways"] and fl["df_ref_deg"] == pytest.approx(10.0)
+    # body-z: -0.35 per rad of lift, times cos(alpha) at 0 deg
+    assert fl["dcz0"] / math.radians(fl["df_ref_deg"]) == pytest.approx(-0.35, rel=0.02)
+    assert "df_deg = [-40, 40]" in format_toml(d)

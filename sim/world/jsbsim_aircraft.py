@@ -24,8 +24,8 @@ import numpy as np
 
 from alpha69.errors import UserError
 from alpha69.sim.world.aircraft import DERIVATIVES
-from alpha69.sim.world.jsbsim_model import (engines_of, has_property, open_model, quiet,
-                                             set_throttle, start_engines)
+from alpha69.sim.world.jsbsim_model import (engines_of, flight_configuration, has_property,
+                                             held, open_model, quiet, start_engines)
 from alpha69.sim.world.jsbsim_trim import Drive, surfaces, trim
 from alpha69.sim.world.jsbsim_xml import read_model
 
@@ -38,6 +38,12 @@ DE_ALPHAS_DEG = (0.0, 4.0, 8.0)           # C_z_de(M): the mean of these alphas'
 Q_STEP = 0.05                             # rad/s: the pitch rate's finite difference (C_z_q)
 ADOT_PHI_DEG = 180.0                      # the second, upside-down state (zero alpha-dot)
 TRIM_POINTS = ((1, 5000.0, 0.4), (2, 20000.0, 0.7), (3, 30000.0, 0.9), (4, 35000.0, 1.2))
+# a flap no command moves, which the flight-control system makes from other surfaces: its
+# increment sampled with the node held at FLAP_HELD_DEG, and its travel +-FLAP_BOTH_DEG (the
+# F-16's flaperon-mix reached -24..+32 deg in its fleet doublet; the flap word's full scale is a
+# quarter more, 50 deg)
+FLAP_HELD_DEG = 10.0
+FLAP_BOTH_DEG = 40.0
 _DEG = math.pi / 180
 
 
@@ -58,7 +64,7 @@ class Sampler:
         f = self.fdm
         self.S, self.b, self.c = f["metrics/Sw-sqft"], f["metrics/bw-ft"], f["metrics/cbarw-ft"]
         self.adot, self.engines = read_model(model).reads_alphadot, engines_of(f)
-        _flight_configuration(f, self.engines)
+        flight_configuration(f, self.engines)
 
     def sample(self, h, mach, alpha, de=0.0, beta=0.0, p=0.0, q=0.0, r=0.0, cmds=None) -> dict:
         """The coefficients at ``alpha``, ``mach``, ``h``, the elevator at ``de`` (rad, the
@@ -131,22 +137,6 @@ class Sampler:
         f, sf = self.fdm, self.sf
         return (sf.de(f), f[sf.aileron] if sf.aileron else 0.0,
                 f[sf.rudder] if sf.rudder else 0.0, sf.df(f))
-
-
-def _flight_configuration(fdm, engines: int) -> None:
-    """As the flights fly (jsbsim_trim's set-up): gear up, speed brake in, engines running at
-    full throttle (the OV-10's gear and idle-propeller drag moved its C_z 0.019 at 9 deg), in
-    JSBSim's steady state, once: run_ic does not run the engines, so a propeller's thrust
-    coefficient (the Fokker 50's propwash lift reads it) stays that of this state."""
-    for k in ("fcs/gear-cmd-norm", "fcs/speedbrake-cmd-norm", "gear/gear-cmd-norm",
-              "gear/gear-pos-norm"):
-        if has_property(fdm, k):
-            fdm[k] = 0.0
-    if engines:
-        set_throttle(fdm, 1.0)   # FlightGear's lever too: the Fokker 50's EEC reads it
-        with quiet():
-            start_engines(fdm)
-            fdm["propulsion/set-running"] = -1
 
 
 def stall(model: str, h: float, mach: float) -> tuple[float, float]:
@@ -258,16 +248,23 @@ def extract(model: str, full: bool = False, check: bool = True, mach_range=None,
     # flap increment at Mach 0.3 (flaps are low-speed devices), on a fresh copy: a deployed
     # flap retracts over many initial-condition passes and must not leak into other samples
     s = Sampler(model)
-    out["flap"] = dict(df_ref_deg=30.0, dcz0=0.0, dcz_alpha=0.0)
+    out["flap"] = dict(df_ref_deg=30.0, dcz0=0.0, dcz_alpha=0.0, both_ways=False)
     if s.sf.flap:
         b0, b8 = s.sample(10000.0, 0.3, 0.0), s.sample(10000.0, 0.3, 8 * _DEG)
         f0 = s.sample(10000.0, 0.3, 0.0, cmds={"flap-cmd-norm": 1.0})
         f8 = s.sample(10000.0, 0.3, 8 * _DEG, cmds={"flap-cmd-norm": 1.0})
+        if not (f0["df"] > 1e-3 and f8["df"] > 1e-3):
+            # no flap command moves it: a position the flight-control system makes from other
+            # surfaces (the F-16's flaperon-mix, from its aileron), which moves both ways in
+            # flight; its increment with the node held where we put it (J-15)
+            with held(s.fdm, s.sf.flap, s.sf.flap_travel.from_rad(FLAP_HELD_DEG * _DEG)):
+                f0, f8 = s.sample(10000.0, 0.3, 0.0), s.sample(10000.0, 0.3, 8 * _DEG)
+            out["flap"]["both_ways"] = f0["df"] > 1e-3 and f8["df"] > 1e-3
         if f0["df"] > 1e-3 and f8["df"] > 1e-3:
             # each increment per unit of its own flap position (the flap may still be moving)
             inc0, inc8 = (f0["cz"] - b0["cz"]) / f0["df"], (f8["cz"] - b8["cz"]) / f8["df"]
             ref = max(f0["df"], f8["df"])
-            out["flap"] = dict(df_ref_deg=math.degrees(ref), dcz0=inc0 * ref,
+            out["flap"].update(df_ref_deg=math.degrees(ref), dcz0=inc0 * ref,
                                dcz_alpha=(inc8 - inc0) * ref / (8 * _DEG))
     s.drive.release()
     out["thrust"] = _thrust(model)
@@ -382,7 +379,10 @@ def format_toml(d: dict) -> str:
     if full:
         L += ["de_deg = [-25.0, 25.0]", "da_deg = [-21.5, 21.5]", "dr_deg = [-30.0, 30.0]",
               "throttle = [0.0, 1.0]"]
-    L += [f"df_deg = [0.0, {max(fl['df_ref_deg'], 1.0):.6g}]"]
+    if fl.get("both_ways"):      # a flap the flight-control system moves both ways (J-15)
+        L += [f"df_deg = [{-FLAP_BOTH_DEG:.6g}, {FLAP_BOTH_DEG:.6g}]"]
+    else:
+        L += [f"df_deg = [0.0, {max(fl['df_ref_deg'], 1.0):.6g}]"]
     for fc in d["fcs"]:
         a = math.radians(fc["alpha0_deg"])
         L += ["", "[[flight_condition]]", f"id = {fc['id']}", f"h_ft = {fc['h_ft']:g}",

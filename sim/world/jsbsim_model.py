@@ -25,7 +25,7 @@ from alpha69.sim.world.jsbsim_xml import HINT, read_model, require_jsbsim
 
 __all__ = ["require_jsbsim", "quiet", "model_errors", "model_names", "open_model",
            "has_property", "engines_of", "throttle_full", "HINT", "DT", "TERRAIN_FT", "ENVELOPE",
-           "start_engines", "full_thrust", "set_throttle"]
+           "start_engines", "full_thrust", "set_throttle", "held", "flight_configuration"]
 
 DT = 1 / 200                 # divides the 20 ms A/D period; faster than most FCS rates (120 Hz)
 _DEG = math.pi / 180
@@ -256,3 +256,35 @@ def throttle_full(model: str, dt: float = DT) -> float:
         return 1.0                         # no engine: the trace's throttle stays 0
     full = fdm["fcs/throttle-pos-norm"]
     return full if full > 0 else 1.0
+
+
+@contextlib.contextmanager
+def held(fdm, prop: str, value: float):
+    """``prop`` held at ``value`` (read-only between our writes, as jsbsim_trim.Drive holds the
+    elevator), given back after."""
+    jsbsim = require_jsbsim()
+    node = fdm.get_property_manager().get_node(prop)
+    node.set_attribute(jsbsim.Attribute.WRITE, True)
+    node.set_double_value(value)
+    node.set_attribute(jsbsim.Attribute.WRITE, False)
+    try:
+        yield
+    finally:
+        node.set_attribute(jsbsim.Attribute.WRITE, True)
+        node.set_double_value(0.0)
+
+
+def flight_configuration(fdm, engines: int) -> None:
+    """As the flights fly (jsbsim_trim's set-up): gear up, speed brake in, engines running at
+    full throttle (the OV-10's gear and idle-propeller drag moved its C_z 0.019 at 9 deg), in
+    JSBSim's steady state, once: run_ic does not run the engines, so a propeller's thrust
+    coefficient (the Fokker 50's propwash lift reads it) stays that of this state."""
+    for k in ("fcs/gear-cmd-norm", "fcs/speedbrake-cmd-norm", "gear/gear-cmd-norm",
+              "gear/gear-pos-norm"):
+        if has_property(fdm, k):
+            fdm[k] = 0.0
+    if engines:
+        set_throttle(fdm, 1.0)   # FlightGear's lever too: the Fokker 50's EEC reads it
+        with quiet():
+            start_engines(fdm)
+            fdm["propulsion/set-running"] = -1

@@ -44,6 +44,10 @@ ENGINE_KINDS = {"piston_engine": "piston", "turboprop_engine": "turboprop",
                 "electric_engine": "electric"}
 _ELEV = re.compile(r"^fcs/(elevator|stabilator)-pos-(rad|deg|norm)$")
 _FLAP = re.compile(r"^fcs/flaps?-pos-(rad|deg|norm)$")
+# else any position named for a flap that the lift reads (not a command: the Boeing 314's and
+# Concorde's lift read fcs/flap-cmd-norm, which the flights hold at 0): the F-16's
+# fcs/flaperon-mix-rad, which its flight-control system makes from its TEF and aileron commands
+_FLAP_ANY = re.compile(r"^fcs/(?![a-z0-9_-]*-cmd-)[a-z0-9_-]*flap[a-z0-9_-]*-(rad|deg|norm)$")
 _PREF = {"rad": 0, "deg": 1, "norm": 2}
 _TIED = ("fcs/elevator-pos-rad", "fcs/elevator-pos-deg")
 _ADOT = re.compile(r"^aero/alphadot-(rad|deg)_sec$")
@@ -247,7 +251,7 @@ def read_model(model: str) -> ModelXML:
     tied = set(_TIED) if elev.prop in _TIED else set()
     all_e = [elev] + [_travel(p, p.rsplit("-")[-1], links, NORM_TRAVEL_DEG, name)
                       for p in forms(_ELEV, every | tied) if p != elev.prop]
-    fl = forms(_FLAP, lift)
+    fl = forms(_FLAP, lift) or forms(_FLAP_ANY, lift)
     flap = _travel(fl[0], fl[0].rsplit("-")[-1], links, FLAP_NORM_TRAVEL_DEG, name) if fl else None
     engines = []
     prop_el = root.find("propulsion")
