@@ -315,6 +315,11 @@ def test_page_alpha_indicator_moves_with_alpha(page):
         rot = driver.find_element("id", "aoa-needle").get_attribute("transform")
         return deg, float(rot[len("rotate("):-1])
 
+    # the first reading once the page has drawn a world frame (until then the needle is at its
+    # power-up place: a race the test used to lose on a loaded machine)
+    _until(lambda: _get(port, "/api/state")[1].get("world") is not None
+           and driver.find_element("id", "aoa-needle").get_attribute("data-deg") != "0",
+           "the needle drawn from a world frame")
     first, _ = needle()
     _until(lambda: abs(needle()[0] - first) > 1.0, "alpha to change by a degree")
     driver.find_element("id", "pause").click()
