@@ -25,7 +25,8 @@ from alpha69.sim.world.jsbsim_xml import HINT, read_model, require_jsbsim
 
 __all__ = ["require_jsbsim", "quiet", "model_errors", "model_names", "open_model",
            "has_property", "engines_of", "throttle_full", "HINT", "DT", "TERRAIN_FT", "ENVELOPE",
-           "start_engines", "full_thrust", "set_throttle", "held", "flight_configuration"]
+           "start_engines", "full_thrust", "set_throttle", "held", "write_held",
+           "flight_configuration"]
 
 DT = 1 / 200                 # divides the 20 ms A/D period; faster than most FCS rates (120 Hz)
 _DEG = math.pi / 180
@@ -258,19 +259,25 @@ def throttle_full(model: str, dt: float = DT) -> float:
     return full if full > 0 else 1.0
 
 
+def write_held(node, value: float) -> None:
+    """A property node set to ``value`` and left read-only, so that the model's own components
+    (a flight-control system) cannot overwrite it until our next write."""
+    w = require_jsbsim().Attribute.WRITE
+    node.set_attribute(w, True)
+    node.set_double_value(value)
+    node.set_attribute(w, False)
+
+
 @contextlib.contextmanager
 def held(fdm, prop: str, value: float):
-    """``prop`` held at ``value`` (read-only between our writes, as jsbsim_trim.Drive holds the
-    elevator), given back after."""
-    jsbsim = require_jsbsim()
+    """``prop`` held at ``value`` (``write_held``, as jsbsim_trim.Drive holds the elevator),
+    given back writable at 0 after."""
     node = fdm.get_property_manager().get_node(prop)
-    node.set_attribute(jsbsim.Attribute.WRITE, True)
-    node.set_double_value(value)
-    node.set_attribute(jsbsim.Attribute.WRITE, False)
+    write_held(node, value)
     try:
         yield
     finally:
-        node.set_attribute(jsbsim.Attribute.WRITE, True)
+        node.set_attribute(require_jsbsim().Attribute.WRITE, True)
         node.set_double_value(0.0)
 
 

@@ -19,7 +19,8 @@ from alpha69.errors import UserError
 from alpha69.sim.world.channels import G
 from alpha69.sim.world.jsbsim_glide import GLIDE_BOUNDS, flown, glide, replay
 from alpha69.sim.world.jsbsim_model import (DT, ENVELOPE, TERRAIN_FT, engines_of, has_property,
-                                             open_model, quiet, require_jsbsim, start_engines)
+                                             open_model, quiet, require_jsbsim, start_engines,
+                                             write_held)
 from alpha69.sim.world.jsbsim_xml import Travel, model_file, read_model
 
 __all__ = ["Surfaces", "surfaces", "Drive", "elevator_convention", "CONVENTION_STATE", "JTrim",
@@ -77,9 +78,7 @@ class Drive:
         """Put the elevator at ``de`` (rad, the trace's convention)."""
         angle = de / self.sf.sign
         for node, t in self.nodes:
-            node.set_attribute(self.W, True)
-            node.set_double_value(t.from_rad(angle))
-            node.set_attribute(self.W, False)
+            write_held(node, t.from_rad(angle))
 
     def release(self) -> None:
         for node, _ in self.nodes:
